@@ -1,0 +1,229 @@
+//! `selvedge`: the main job on an embedded default scene, `contacts` on a mesh file, `bench`,
+//! `adapters`.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use clap::{Parser, Subcommand};
+use selvedge::cpu::CpuPipeline;
+use selvedge::gpu::{self, LimitsChoice};
+use selvedge::timing::{self, GpuTimes};
+use selvedge::{scene, Config, Contacts, Detector, Mesh, PassMode, Pipelines, Topology};
+
+#[derive(Parser)]
+#[command(name = "selvedge", version, about = "Cloth self-collision on any GPU (wgpu compute shaders)")]
+struct Cli {
+    /// Adapter for the default job (substring of name, driver or backend).
+    #[arg(long, global = true)]
+    adapter: Option<String>,
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Contacts of a mesh file (OBJ or PLY).
+    Contacts {
+        mesh: PathBuf,
+        /// Contact distance h (>= 0), in the mesh's units.
+        #[arg(long)]
+        thickness: f32,
+        /// Write the contacts as JSON here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+        /// Use the CPU path instead of a GPU.
+        #[arg(long)]
+        cpu: bool,
+        /// Also run the f64 brute force and report any difference.
+        #[arg(long)]
+        check: bool,
+    },
+    /// List the adapters wgpu sees.
+    Adapters,
+}
+
+fn main() {
+    env_logger::init();
+    let cli = Cli::parse();
+    let result = match cli.command {
+        None => pollster::block_on(default_job(cli.adapter.as_deref())),
+        Some(Command::Contacts { mesh, thickness, json, cpu, check }) => {
+            pollster::block_on(contacts(&mesh, thickness, json, cpu, check, cli.adapter.as_deref()))
+        }
+        Some(Command::Adapters) => pollster::block_on(async {
+            for a in gpu::adapters().await {
+                println!("{}", gpu::describe(&a.get_info()));
+            }
+            Ok(())
+        }),
+    };
+    if let Err(e) = result {
+        eprintln!("selvedge: {e}");
+        std::process::exit(1);
+    }
+}
+
+type Res<T> = Result<T, Box<dyn std::error::Error>>;
+
+fn ms(d: Duration) -> String {
+    format!("{:9.3} ms", d.as_secs_f64() * 1e3)
+}
+
+fn counts(c: &Contacts) -> String {
+    format!(
+        "{} triangle pairs ({} adjacent), {} vertex-face, {} edge-edge",
+        c.triangle_pairs.len(),
+        c.triangle_pairs.iter().filter(|p| p.adjacent).count(),
+        c.vertex_face.len(),
+        c.edge_edge.len()
+    )
+}
+
+async fn open_gpu(filter: Option<&str>) -> Res<(wgpu::Adapter, wgpu::Device, wgpu::Queue, Arc<Pipelines>)> {
+    let adapter = gpu::select_adapter(filter).await?;
+    let (device, queue) = gpu::request_device(&adapter, LimitsChoice::LargeBuffers).await?;
+    let pipelines = Arc::new(Pipelines::new(&device).await?);
+    Ok((adapter, device, queue, pipelines))
+}
+
+async fn default_job(filter: Option<&str>) -> Res<()> {
+    let mesh = scene::folded_cloth(36_000, 1);
+    let h = 0.5 * scene::median_edge_length(&mesh);
+    println!(
+        "scene: folded cloth, {} triangles, {} vertices, h = {h:.5} (half the median edge)",
+        mesh.num_triangles(),
+        mesh.num_vertices()
+    );
+    let (adapter, device, queue, pipelines) = open_gpu(filter).await?;
+    println!("adapter: {}", gpu::describe(&adapter.get_info()));
+    let mut det = Detector::new(&device, &queue, pipelines, &mesh, Config::new(h))?;
+    let gpu_contacts = det.detect(&device, &queue).await?;
+    let fused = timing::time_gpu(&mut det, &device, &queue, PassMode::Fused, 3, 20).await?;
+    let split = timing::time_gpu(&mut det, &device, &queue, PassMode::PerStage, 2, 10).await?;
+
+    let topo = Topology::new(mesh.num_vertices(), &mesh.triangles)?;
+    let mut cpu_build = vec![];
+    let mut cpu_frame = vec![];
+    let mut cpu = CpuPipeline::new(&topo, &mesh.positions, true);
+    let mut cpu_contacts = Contacts::default();
+    for _ in 0..5 {
+        let t0 = Instant::now();
+        cpu = CpuPipeline::new(&topo, &mesh.positions, true);
+        cpu_build.push(t0.elapsed());
+        let t1 = Instant::now();
+        let (raw, _) = cpu.frame(&topo, &mesh.positions, h);
+        cpu_frame.push(t1.elapsed());
+        cpu_contacts = raw.into_contacts();
+    }
+    print_table(&fused, &split, &cpu);
+    println!(
+        "{:<34}{}   {}",
+        "build (host wall / CPU)",
+        ms(fused.build_wall),
+        ms(timing::median(cpu_build))
+    );
+    println!("{:<34}{}   {}", "frame (host wall / CPU)", ms(fused.frame_wall), ms(timing::median(cpu_frame)));
+    println!("GPU: {}", counts(&gpu_contacts));
+    println!("CPU: {}", counts(&cpu_contacts));
+    if gpu_contacts.same_sets(&cpu_contacts) {
+        println!("GPU and CPU agree: identical pair, vertex-face and edge-edge sets");
+        Ok(())
+    } else {
+        Err("GPU and CPU contact sets differ".into())
+    }
+}
+
+fn print_table(fused: &GpuTimes, split: &GpuTimes, cpu: &CpuPipeline) {
+    let src = if fused.has_timestamps { "GPU timestamps" } else { "no timestamps on this adapter" };
+    println!("\nmedians of {} runs after warm-up ({src}; build stages from a pass-per-stage run)", fused.runs);
+    println!("{:<34}{:>12}   {:>12}", "stage", "GPU", "CPU path");
+    let c = &cpu.times;
+    let rows: [(&str, Duration, Option<Duration>); 9] = [
+        ("  centroid_aabb", split.pass("selvedge.centroid_aabb"), None),
+        ("  longest_axis", split.pass("selvedge.longest_axis"), None),
+        ("  bitonic_sort", split.pass("selvedge.bitonic_sort"), None),
+        ("  subdivide", split.pass("selvedge.subdivide"), None),
+        ("  r_triangle", fused.pass("selvedge.r_triangle"), Some(c.r_triangle)),
+        ("build (one fused pass for levels)", fused.build_gpu, Some(c.build + c.r_triangle)),
+        ("refit", fused.pass("selvedge.refit"), Some(c.refit)),
+        ("traverse", fused.pass("selvedge.traverse"), Some(c.traverse)),
+        ("narrow_phase", fused.pass("selvedge.narrow_phase"), Some(c.narrow_phase)),
+    ];
+    for (name, g, cpu) in rows {
+        println!("{name:<34}{}   {}", ms(g), cpu.map(ms).unwrap_or_default());
+    }
+    println!("{:<34}{}   {}", "frame (refit+traverse+narrow)", ms(fused.frame_gpu), ms(c.refit + c.traverse + c.narrow_phase));
+}
+
+async fn contacts(path: &std::path::Path, h: f32, json: Option<PathBuf>, use_cpu: bool, check: bool, filter: Option<&str>) -> Res<()> {
+    let loaded = selvedge::mesh_io::load_mesh(path)?;
+    let mesh: &Mesh = &loaded.mesh;
+    selvedge::topology::check_thickness(h)?;
+    selvedge::topology::check_positions(&mesh.positions)?;
+    let topo = Topology::new(mesh.num_vertices(), &mesh.triangles)?;
+    println!(
+        "{}: {} vertices, {} triangles{}",
+        path.display(),
+        mesh.num_vertices(),
+        mesh.num_triangles(),
+        if loaded.fan_triangulated { format!(" (from {} faces, fan-triangulated)", loaded.source_faces) } else { String::new() }
+    );
+    let t0 = Instant::now();
+    let (adapter_name, found) = if use_cpu {
+        let mut cpu = CpuPipeline::new(&topo, &mesh.positions, true);
+        let (raw, _) = cpu.frame(&topo, &mesh.positions, h);
+        println!("CPU path: build {} frame {}", ms(cpu.times.build + cpu.times.r_triangle), ms(cpu.times.refit + cpu.times.traverse + cpu.times.narrow_phase));
+        ("cpu".to_string(), raw.into_contacts())
+    } else {
+        let (adapter, device, queue, pipelines) = open_gpu(filter).await?;
+        let info = adapter.get_info();
+        println!("adapter: {}", gpu::describe(&info));
+        let mut det = Detector::new(&device, &queue, pipelines, mesh, Config::new(h))?;
+        let c = det.detect(&device, &queue).await?;
+        let t = timing::time_gpu(&mut det, &device, &queue, PassMode::Fused, 1, 5).await?;
+        println!(
+            "GPU: build {} frame {} (GPU time{}); host wall build {} frame {}",
+            ms(t.build_gpu),
+            ms(t.frame_gpu),
+            if t.has_timestamps { "" } else { " unavailable" },
+            ms(t.build_wall),
+            ms(t.frame_wall)
+        );
+        (info.name, c)
+    };
+    println!("{} in {} total", counts(&found), ms(t0.elapsed()));
+    if check {
+        let band = selvedge::validate::band(&mesh.positions, h);
+        let t = Instant::now();
+        let oracle = selvedge::cpu::brute_force::contacts(mesh, &topo, h as f64, band);
+        let cmp = selvedge::validate::compare_with_oracle(&found, &oracle, band);
+        println!(
+            "brute force (f64, {}): {} missing, {} extra, {} borderline within {band:.2e} of h ({} of them reported)",
+            ms(t.elapsed()),
+            cmp.missing.len(),
+            cmp.extra.len(),
+            cmp.borderline,
+            cmp.borderline_found
+        );
+        if !cmp.is_exact() {
+            return Err(format!("differs from brute force: {:?} {:?}", cmp.missing.first(), cmp.extra.first()).into());
+        }
+    }
+    if let Some(out) = json {
+        let doc = serde_json::json!({
+            "triangles": mesh.num_triangles(),
+            "vertices": mesh.num_vertices(),
+            "thickness": h,
+            "adapter": adapter_name,
+            "source_faces": loaded.source_faces,
+            "triangulation": if loaded.fan_triangulated { "fan (polygons split in file order)" } else { "none (all faces are triangles)" },
+            "triangle_pairs": found.pair_keys().iter().map(|p| [p.0, p.1]).collect::<Vec<_>>(),
+            "vertex_face": found.vf_keys().iter().map(|p| [p.0, p.1]).collect::<Vec<_>>(),
+            "edge_edge": found.ee_keys(),
+        });
+        std::fs::write(&out, serde_json::to_string(&doc)?)?;
+        println!("wrote {}", out.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,176 @@
+//! GPU buffers sized from the mesh (`sizes::BufferSizes`), allocated once and reused every frame.
+//! Contact outputs grow (never shrink) when a frame overflows them.
+
+use wgpu::util::DeviceExt;
+use wgpu::{Buffer, BufferUsages as U};
+
+use crate::sizes::BufferSizes;
+use crate::stages::Res;
+
+/// Where positions come from: our own buffer, or the engine's vertex buffer.
+#[derive(Clone, Debug)]
+pub struct PositionBuffer {
+    pub buffer: Buffer,
+    /// First position, in f32 words from the start of the buffer.
+    pub offset_words: u32,
+    /// Words between consecutive positions (3 for packed `[f32; 3]`, 4 for `vec4`, ...).
+    pub stride_words: u32,
+    /// True when selvedge allocated it (then `set_positions` may write it).
+    pub owned: bool,
+}
+
+pub struct Buffers {
+    pub sizes: BufferSizes,
+    pub params: Buffer,
+    pub pass_table: Buffer,
+    pub positions: PositionBuffer,
+    pub triangles: Buffer,
+    pub tri_edges: Buffer,
+    pub vertex_owner: Buffer,
+    pub edge_owner: Buffer,
+    pub owned: Buffer,
+    pub centroids: Buffer,
+    /// Ping-pong sort layouts: level l reads keys[l % 2] and writes keys[(l + 1) % 2].
+    pub keys: [Buffer; 2],
+    pub node_bounds: Buffer,
+    pub node_axis: Buffer,
+    pub node_range: Buffer,
+    pub leaf_tri: Buffer,
+    pub nodes: Buffer,
+    pub pairs: Buffer,
+    pub vertex_face: Buffer,
+    pub edge_edge: Buffer,
+    pub counters: Buffer,
+    pub args: Buffer,
+    /// MAP_READ copy of the counters, written at the end of every frame.
+    pub counters_readback: Buffer,
+}
+
+fn storage(device: &wgpu::Device, label: &str, size: u64) -> Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size,
+        usage: U::STORAGE | U::COPY_SRC | U::COPY_DST,
+        mapped_at_creation: false,
+    })
+}
+
+/// Bytes of `data`, padded to `size`.
+fn init(device: &wgpu::Device, label: &str, data: &[u8], size: u64, usage: U) -> Buffer {
+    let mut bytes = data.to_vec();
+    bytes.resize(size as usize, 0);
+    device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents: &bytes, usage })
+}
+
+impl Buffers {
+    pub fn new(
+        device: &wgpu::Device,
+        sizes: BufferSizes,
+        positions: Option<PositionBuffer>,
+        triangles: &[u8],
+        tri_edges: &[u8],
+        pass_table: &[u8],
+    ) -> Self {
+        let s = sizes;
+        let st = U::STORAGE | U::COPY_SRC | U::COPY_DST;
+        let positions = positions.unwrap_or_else(|| PositionBuffer {
+            buffer: storage(device, "selvedge.positions", s.positions),
+            offset_words: 0,
+            stride_words: 3,
+            owned: true,
+        });
+        let (pairs, vertex_face, edge_edge) = Self::outputs(device, &s);
+        Self {
+            params: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("selvedge.params"),
+                size: std::mem::size_of::<crate::types::Params>() as u64,
+                usage: U::UNIFORM | U::COPY_DST,
+                mapped_at_creation: false,
+            }),
+            pass_table: init(device, "selvedge.pass_table", pass_table, s.pass_table, U::UNIFORM | U::COPY_DST),
+            positions,
+            triangles: init(device, "selvedge.triangles", triangles, s.triangles, st),
+            tri_edges: init(device, "selvedge.tri_edges", tri_edges, s.tri_edges, st),
+            vertex_owner: storage(device, "selvedge.vertex_owner", s.vertex_owner),
+            edge_owner: storage(device, "selvedge.edge_owner", s.edge_owner),
+            owned: storage(device, "selvedge.owned", s.owned),
+            centroids: storage(device, "selvedge.centroids", s.centroids),
+            keys: [storage(device, "selvedge.keys_a", s.keys), storage(device, "selvedge.keys_b", s.keys)],
+            node_bounds: storage(device, "selvedge.node_bounds", s.node_bounds),
+            node_axis: storage(device, "selvedge.node_axis", s.node_axis),
+            node_range: storage(device, "selvedge.node_range", s.node_range),
+            leaf_tri: storage(device, "selvedge.leaf_tri", s.leaf_tri),
+            nodes: storage(device, "selvedge.nodes", s.nodes),
+            pairs,
+            vertex_face,
+            edge_edge,
+            counters: storage(device, "selvedge.counters", s.counters),
+            args: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("selvedge.args"),
+                size: s.args,
+                usage: U::STORAGE | U::INDIRECT,
+                mapped_at_creation: false,
+            }),
+            counters_readback: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("selvedge.counters_readback"),
+                size: s.counters,
+                usage: U::MAP_READ | U::COPY_DST,
+                mapped_at_creation: false,
+            }),
+            sizes,
+        }
+    }
+
+    fn outputs(device: &wgpu::Device, s: &BufferSizes) -> (Buffer, Buffer, Buffer) {
+        (
+            storage(device, "selvedge.pairs", s.pairs),
+            storage(device, "selvedge.vertex_face", s.vf),
+            storage(device, "selvedge.edge_edge", s.ee),
+        )
+    }
+
+    /// Replaces the contact outputs with larger ones (after an overflow).
+    pub fn regrow_outputs(&mut self, device: &wgpu::Device, sizes: BufferSizes) {
+        self.sizes = sizes;
+        (self.pairs, self.vertex_face, self.edge_edge) = Self::outputs(device, &sizes);
+    }
+
+    /// The buffer a binding names; `parity` picks the ping-pong side for `Keys`/`NextKeys`.
+    pub fn resolve(&self, res: Res, parity: usize) -> wgpu::BufferBinding<'_> {
+        fn whole(buffer: &Buffer) -> wgpu::BufferBinding<'_> {
+            wgpu::BufferBinding { buffer, offset: 0, size: None }
+        }
+        match res {
+            Res::Params => whole(&self.params),
+            Res::PassTable => wgpu::BufferBinding {
+                buffer: &self.pass_table,
+                offset: 0,
+                size: wgpu::BufferSize::new(std::mem::size_of::<crate::types::PassParams>() as u64),
+            },
+            Res::Positions => whole(&self.positions.buffer),
+            Res::Triangles => whole(&self.triangles),
+            Res::TriEdges => whole(&self.tri_edges),
+            Res::VertexOwner => whole(&self.vertex_owner),
+            Res::EdgeOwner => whole(&self.edge_owner),
+            Res::Owned => whole(&self.owned),
+            Res::Centroids => whole(&self.centroids),
+            Res::Keys => whole(&self.keys[parity]),
+            Res::NextKeys => whole(&self.keys[1 - parity]),
+            Res::NodeBounds => whole(&self.node_bounds),
+            Res::NodeAxis => whole(&self.node_axis),
+            Res::NodeRange => whole(&self.node_range),
+            Res::LeafTri => whole(&self.leaf_tri),
+            Res::Nodes => whole(&self.nodes),
+            Res::Pairs => whole(&self.pairs),
+            Res::VertexFace => whole(&self.vertex_face),
+            Res::EdgeEdge => whole(&self.edge_edge),
+            Res::Counters => whole(&self.counters),
+            Res::Args => whole(&self.args),
+        }
+    }
+
+    /// Bytes of GPU memory held (mesh-dependent and outputs).
+    pub fn total_bytes(&self) -> u64 {
+        self.sizes.mesh_bytes() + self.sizes.output_bytes()
+    }
+}

@@ -1,0 +1,128 @@
+//! The CPU path: a shader-shaped mirror of every GPU stage (same inputs, same loop shape, same
+//! f32 operations), parallel with rayon. It is the reference the GPU stages are tested against
+//! and a usable CPU collision path. `brute_force` is the independent f64 oracle.
+
+pub mod bitonic_sort;
+pub mod brute_force;
+pub mod centroid_aabb;
+pub mod longest_axis;
+pub mod narrow_phase;
+pub mod r_triangle;
+pub mod refit;
+pub mod subdivide;
+pub mod traverse;
+
+use std::time::{Duration, Instant};
+
+use crate::contacts::RawContacts;
+use crate::sizes::{Plan, TreeShape};
+use crate::topology::Topology;
+use crate::types::{Node, PassParams, NONE, PAD_REL};
+
+/// The built tree (topology of the BVH; boxes come from [`refit`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Tree {
+    pub centroids: Vec<[f32; 4]>,
+    pub node_bounds: Vec<u32>,
+    pub node_axis: Vec<u32>,
+    pub node_range: Vec<[u32; 2]>,
+    pub leaf_tri: Vec<u32>,
+    /// Each level's layout right after its sort (for stage tests).
+    pub sorted_levels: Vec<Vec<[u32; 2]>>,
+}
+
+/// Builds the tree level by level, in the order `Pipeline::record_build` dispatches.
+pub fn build(positions: &[[f32; 3]], triangles: &[[u32; 3]], plan: &Plan) -> Tree {
+    let shape = plan.shape;
+    let k = shape.triangles;
+    let (centroids, mut keys) = centroid_aabb::centroids(positions, triangles, shape.virtual_len);
+    let mut tree = Tree {
+        node_bounds: vec![0; 6 * shape.internal_nodes() as usize],
+        node_axis: vec![0; shape.internal_nodes() as usize],
+        node_range: vec![[0, 0]; shape.nodes as usize],
+        leaf_tri: vec![0; k as usize],
+        ..Default::default()
+    };
+    if k == 0 {
+        tree.centroids = centroids;
+        return tree;
+    }
+    tree.node_range[0] = [0, k];
+    if k == 1 {
+        tree.leaf_tri[0] = 0;
+    }
+    let mut next = vec![[NONE, NONE]; keys.len()];
+    for level in &plan.levels {
+        let pass = &level.params;
+        centroid_aabb::bounds(pass, &centroids, &keys, &mut tree.node_bounds);
+        longest_axis::longest_axis(k, pass, &tree.node_bounds, &mut tree.node_axis);
+        bitonic_sort::sort_level(k, pass, &centroids, &tree.node_axis, &mut keys);
+        tree.sorted_levels.push(keys.clone());
+        subdivide::subdivide(k, shape.levels, pass, &keys, &mut next, &mut tree.node_range, &mut tree.leaf_tri);
+        std::mem::swap(&mut keys, &mut next);
+    }
+    tree.centroids = centroids;
+    tree
+}
+
+/// Refits every node box: leaves, then each level deepest first. Returns the nodes and whether
+/// every position was finite.
+pub fn refit(positions: &[[f32; 3]], triangles: &[[u32; 3]], tree: &Tree, plan: &Plan, h: f32) -> (Vec<Node>, bool) {
+    let mut nodes = vec![Node::default(); plan.shape.nodes as usize];
+    let finite = refit::leaves(positions, triangles, &tree.leaf_tri, &tree.node_range, h * 0.5, PAD_REL, &mut nodes);
+    for level in plan.levels.iter().rev() {
+        refit::internal(plan.shape.triangles, &level.params, &mut nodes);
+    }
+    (nodes, finite)
+}
+
+/// Wall time of each CPU stage.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct CpuTimes {
+    pub build: Duration,
+    pub r_triangle: Duration,
+    pub refit: Duration,
+    pub traverse: Duration,
+    pub narrow_phase: Duration,
+}
+
+/// The whole CPU path for one frame, from scratch.
+pub struct CpuPipeline {
+    pub plan: Plan,
+    pub tree: Tree,
+    pub owned: Vec<u32>,
+    pub times: CpuTimes,
+}
+
+impl CpuPipeline {
+    /// Builds the tree and ownership (the once-per-topology part).
+    pub fn new(topo: &Topology, positions: &[[f32; 3]], ownership: bool) -> Self {
+        let plan = Plan::new(TreeShape::new(topo.num_triangles()));
+        let t0 = Instant::now();
+        let tree = build(positions, &topo.triangles, &plan);
+        let t1 = Instant::now();
+        let owned = r_triangle::owned(topo.num_vertices, topo.edges.len(), &topo.triangles, &topo.tri_edges, ownership);
+        let times = CpuTimes { build: t1 - t0, r_triangle: t1.elapsed(), ..Default::default() };
+        Self { plan, tree, owned, times }
+    }
+
+    /// Refit, traverse and narrow phase at `positions` (the per-frame part).
+    pub fn frame(&mut self, topo: &Topology, positions: &[[f32; 3]], h: f32) -> (RawContacts, bool) {
+        let t0 = Instant::now();
+        let (nodes, finite) = refit(positions, &topo.triangles, &self.tree, &self.plan, h);
+        let t1 = Instant::now();
+        let pairs = traverse::traverse(&nodes, &topo.triangles);
+        let t2 = Instant::now();
+        let (vertex_face, edge_edge) = narrow_phase::narrow_phase(positions, &topo.triangles, &self.owned, &pairs, h * h);
+        let t3 = Instant::now();
+        self.times.refit = t1 - t0;
+        self.times.traverse = t2 - t1;
+        self.times.narrow_phase = t3 - t2;
+        (RawContacts { pairs, vertex_face, edge_edge }, finite)
+    }
+}
+
+/// Per-level pass parameters, for stage-by-stage tests.
+pub fn level_params(plan: &Plan, level: u32) -> PassParams {
+    plan.levels[level as usize].params
+}

@@ -1,0 +1,220 @@
+//! CPU mirror of `wgsl/narrow_phase.wgsl` (keep the two in sync). The distance functions are
+//! generated for f32 (the mirror) and f64 (the brute-force oracle) from one body.
+
+use rayon::prelude::*;
+
+use crate::types::{GpuEdgeEdge, GpuVertexFace, ADJACENT_BIT};
+
+macro_rules! distance_functions {
+    ($m:ident, $s:ty, $v:ty) => {
+        /// Point–triangle and segment–segment distances in
+        #[doc = stringify!($s)]
+        pub mod $m {
+            type V = $v;
+            type S = $s;
+
+            /// Parameter of the point of segment [a, b] closest to p.
+            pub fn segment_param(p: V, a: V, b: V) -> S {
+                let ab = b - a;
+                let l2 = ab.dot(ab);
+                if l2 <= 0.0 {
+                    return 0.0;
+                }
+                ((p - a).dot(ab) / l2).clamp(0.0, 1.0)
+            }
+
+            pub fn dist2(a: V, b: V) -> S {
+                let d = a - b;
+                d.dot(d)
+            }
+
+            /// (squared distance, barycentric weights of the closest point).
+            pub fn point_triangle(p: V, a: V, b: V, c: V) -> (S, [S; 3]) {
+                let n = (b - a).cross(c - a);
+                let nn = n.dot(n);
+                if nn > 0.0 {
+                    let wa = (b - p).cross(c - p).dot(n);
+                    let wb = (c - p).cross(a - p).dot(n);
+                    let wc = (a - p).cross(b - p).dot(n);
+                    if wa >= 0.0 && wb >= 0.0 && wc >= 0.0 {
+                        let dn = (p - a).dot(n);
+                        return (dn * dn / nn, [wa / nn, wb / nn, wc / nn]);
+                    }
+                }
+                let tab = segment_param(p, a, b);
+                let tbc = segment_param(p, b, c);
+                let tca = segment_param(p, c, a);
+                let dab = dist2(p, a + (b - a) * tab);
+                let dbc = dist2(p, b + (c - b) * tbc);
+                let dca = dist2(p, c + (a - c) * tca);
+                let mut best = (dab, [1.0 - tab, tab, 0.0]);
+                if dbc < best.0 {
+                    best = (dbc, [0.0, 1.0 - tbc, tbc]);
+                }
+                if dca < best.0 {
+                    best = (dca, [tca, 0.0, 1.0 - tca]);
+                }
+                best
+            }
+
+            /// (squared distance, s, t) between segments [p1, q1] and [p2, q2].
+            pub fn segment_segment(p1: V, q1: V, p2: V, q2: V) -> (S, S, S) {
+                let d1 = q1 - p1;
+                let d2 = q2 - p2;
+                let r = p1 - p2;
+                let a = d1.dot(d1);
+                let e = d2.dot(d2);
+                let f = d2.dot(r);
+                let mut best = (dist2(p1, p2), 0.0, 0.0);
+                if a > 0.0 && e > 0.0 {
+                    let b = d1.dot(d2);
+                    let c = d1.dot(r);
+                    let denom = a * e - b * b;
+                    if denom > 0.0 {
+                        let s = ((b * f - c * e) / denom).clamp(0.0, 1.0);
+                        let t = ((b * s + f) / e).clamp(0.0, 1.0);
+                        let s2 = ((b * t - c) / a).clamp(0.0, 1.0);
+                        let d = dist2(p1 + d1 * s2, p2 + d2 * t);
+                        if d < best.0 {
+                            best = (d, s2, t);
+                        }
+                    }
+                }
+                let t0 = segment_param(p1, p2, q2);
+                let d0 = dist2(p1, p2 + d2 * t0);
+                if d0 < best.0 {
+                    best = (d0, 0.0, t0);
+                }
+                let t1 = segment_param(q1, p2, q2);
+                let dq = dist2(q1, p2 + d2 * t1);
+                if dq < best.0 {
+                    best = (dq, 1.0, t1);
+                }
+                let s0 = segment_param(p2, p1, q1);
+                let dp = dist2(p2, p1 + d1 * s0);
+                if dp < best.0 {
+                    best = (dp, s0, 0.0);
+                }
+                let s1 = segment_param(q2, p1, q1);
+                let dr = dist2(q2, p1 + d1 * s1);
+                if dr < best.0 {
+                    best = (dr, s1, 1.0);
+                }
+                best
+            }
+        }
+    };
+}
+
+distance_functions!(f32x, f32, glam::Vec3);
+distance_functions!(f64x, f64, glam::DVec3);
+
+/// Canonical edge–edge record: each edge (low, high), the lower edge first; s and t follow.
+pub fn canonical_ee(a0: u32, a1: u32, b0: u32, b1: u32, d2: f32, s: f32, t: f32) -> GpuEdgeEdge {
+    let mut ea = [a0.min(a1), a0.max(a1)];
+    let mut eb = [b0.min(b1), b0.max(b1)];
+    let mut s = if a0 > a1 { 1.0 - s } else { s };
+    let mut t = if b0 > b1 { 1.0 - t } else { t };
+    if eb < ea {
+        std::mem::swap(&mut ea, &mut eb);
+        std::mem::swap(&mut s, &mut t);
+    }
+    GpuEdgeEdge { a: ea, b: eb, dist: d2.sqrt(), s, t, _pad: 0 }
+}
+
+/// `main` over all pairs: the contacts of each pair, concatenated in pair order.
+pub fn narrow_phase(
+    positions: &[[f32; 3]],
+    triangles: &[[u32; 3]],
+    owned: &[u32],
+    pairs: &[[u32; 2]],
+    h2: f32,
+) -> (Vec<GpuVertexFace>, Vec<GpuEdgeEdge>) {
+    use f32x::{point_triangle, segment_segment};
+    let vertex = |i: u32| glam::Vec3::from_array(positions[i as usize]);
+    pairs
+        .par_iter()
+        .fold(
+            || (Vec::new(), Vec::new()),
+            |(mut vf, mut ee), pr| {
+                let (fa, fb) = (pr[0], pr[1] & !ADJACENT_BIT);
+                let (ia, ib) = (triangles[fa as usize], triangles[fb as usize]);
+                let (pa, pb) = (ia.map(vertex), ib.map(vertex));
+                let (ma, mb) = (owned[fa as usize], owned[fb as usize]);
+                for s in 0..3 {
+                    if ma & (1 << s) != 0 && !ib.contains(&ia[s]) {
+                        let (d2, w) = point_triangle(pa[s], pb[0], pb[1], pb[2]);
+                        if d2 <= h2 {
+                            vf.push(GpuVertexFace { v: ia[s], f: fb, dist: d2.sqrt(), bary: w });
+                        }
+                    }
+                    if mb & (1 << s) != 0 && !ia.contains(&ib[s]) {
+                        let (d2, w) = point_triangle(pb[s], pa[0], pa[1], pa[2]);
+                        if d2 <= h2 {
+                            vf.push(GpuVertexFace { v: ib[s], f: fa, dist: d2.sqrt(), bary: w });
+                        }
+                    }
+                }
+                for s in 0..3 {
+                    if ma & (8 << s) == 0 {
+                        continue;
+                    }
+                    let (a0, a1) = (ia[s], ia[(s + 1) % 3]);
+                    for u in 0..3 {
+                        if mb & (8 << u) == 0 {
+                            continue;
+                        }
+                        let (b0, b1) = (ib[u], ib[(u + 1) % 3]);
+                        if a0 == b0 || a0 == b1 || a1 == b0 || a1 == b1 {
+                            continue;
+                        }
+                        let (d2, ps, pt) = segment_segment(pa[s], pa[(s + 1) % 3], pb[u], pb[(u + 1) % 3]);
+                        if d2 <= h2 {
+                            ee.push(canonical_ee(a0, a1, b0, b1, d2, ps, pt));
+                        }
+                    }
+                }
+                (vf, ee)
+            },
+        )
+        .reduce(
+            || (Vec::new(), Vec::new()),
+            |(mut a, mut b), (mut c, mut d)| {
+                a.append(&mut c);
+                b.append(&mut d);
+                (a, b)
+            },
+        )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::f64x::*;
+    use glam::DVec3 as V;
+
+    #[test]
+    fn point_triangle_regions() {
+        let (a, b, c) = (V::ZERO, V::X, V::Y);
+        let (d2, w) = point_triangle(V::new(0.25, 0.25, 2.0), a, b, c);
+        assert!((d2 - 4.0).abs() < 1e-12 && (w[0] - 0.5).abs() < 1e-12);
+        let (d2, _) = point_triangle(V::new(-1.0, -1.0, 0.0), a, b, c);
+        assert!((d2 - 2.0).abs() < 1e-12);
+        let (d2, w) = point_triangle(V::new(1.0, 1.0, 0.0), a, b, c);
+        assert!((d2 - 0.5).abs() < 1e-12 && (w[1] - 0.5).abs() < 1e-12);
+        // degenerate (collinear) triangle: distance to the segment
+        let (d2, _) = point_triangle(V::new(0.5, 1.0, 0.0), a, V::X, V::new(2.0, 0.0, 0.0));
+        assert!((d2 - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn segment_segment_cases() {
+        let (d2, s, t) = segment_segment(V::ZERO, V::X, V::new(0.5, -1.0, 1.0), V::new(0.5, 1.0, 1.0));
+        assert!((d2 - 1.0).abs() < 1e-12 && (s - 0.5).abs() < 1e-12 && (t - 0.5).abs() < 1e-12);
+        // parallel, overlapping
+        let (d2, _, _) = segment_segment(V::ZERO, V::X, V::new(0.5, 0.0, 2.0), V::new(1.5, 0.0, 2.0));
+        assert!((d2 - 4.0).abs() < 1e-12);
+        // a point segment
+        let (d2, _, _) = segment_segment(V::ZERO, V::ZERO, V::new(-1.0, 1.0, 0.0), V::new(1.0, 1.0, 0.0));
+        assert!((d2 - 1.0).abs() < 1e-12);
+    }
+}

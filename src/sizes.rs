@@ -1,0 +1,303 @@
+//! Every size and workgroup count, computed up front from the triangle count alone (the tree is
+//! complete, so k fixes its shape). Testable without a GPU.
+
+use crate::types::{PassParams, PASS_SLOT};
+
+/// WebGPU's default `maxComputeWorkgroupsPerDimension`.
+pub const MAX_GROUPS_PER_DIM: u32 = 65_535;
+/// Slots sorted in workgroup memory by `bitonic_sort::sort_local` (keep in sync with WGSL TILE).
+pub const SORT_TILE: u32 = 2048;
+/// Workgroup sizes (keep in sync with the WGSL `@workgroup_size`s; checked by tests/shaders.rs).
+pub const WG_WIDE: u32 = 256;
+pub const WG_TRAVERSE: u32 = 64;
+pub const WG_NARROW: u32 = 64;
+/// Depth bound of the traversal stack (keep in sync with traverse.wgsl STACK).
+pub const TRAVERSE_STACK: u32 = 32;
+
+/// A dispatch: its slot in the pass-parameter table and its (possibly 2-D folded) grid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Dispatch {
+    pub slot: u32,
+    pub groups: [u32; 2],
+}
+
+impl Dispatch {
+    pub fn offset(&self) -> u32 {
+        self.slot * PASS_SLOT as u32
+    }
+}
+
+/// Workgroups for `threads` threads of `wg` each, folded into 2-D past 65535.
+pub fn fold_groups(threads: u32, wg: u32) -> [u32; 2] {
+    let total = threads.div_ceil(wg).max(1);
+    let x = total.min(MAX_GROUPS_PER_DIM);
+    [x, total.div_ceil(x)]
+}
+
+/// One step of a level's sort.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SortStep {
+    /// `sort_local` (mode 0: fresh keys, all stages up to min(B, TILE); mode 1: finish stage kk).
+    Local(Dispatch),
+    /// `merge_global` at (kk, j), j >= TILE.
+    Global(Dispatch),
+}
+
+/// The dispatches of one build level.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LevelPlan {
+    pub level: u32,
+    pub params: PassParams,
+    /// Slot of `params`: bounds, longest_axis, the first sort_local, subdivide and refit use it.
+    pub slot: u32,
+    pub slot_groups: [u32; 2],
+    pub node_groups: [u32; 2],
+    pub sort: Vec<SortStep>,
+}
+
+/// Shape of the complete tree over k triangles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TreeShape {
+    pub triangles: u32,
+    /// L = ceil(log2 k): the deepest level.
+    pub levels: u32,
+    /// 2^L slots in the padded per-level layout.
+    pub virtual_len: u32,
+    /// 2k - 1 nodes.
+    pub nodes: u32,
+}
+
+impl TreeShape {
+    pub fn new(triangles: u32) -> Self {
+        let levels = if triangles <= 1 { 0 } else { 32 - (triangles - 1).leading_zeros() };
+        Self {
+            triangles,
+            levels,
+            virtual_len: 1u32 << levels,
+            nodes: (2 * triangles).saturating_sub(1),
+        }
+    }
+
+    pub fn internal_nodes(&self) -> u32 {
+        self.triangles.saturating_sub(1)
+    }
+
+    /// First heap index of level l.
+    pub fn first_node(level: u32) -> u32 {
+        (1u32 << level) - 1
+    }
+
+    /// Nodes of level l that exist (the last level may be partial).
+    pub fn level_nodes(&self, level: u32) -> u32 {
+        let first = Self::first_node(level);
+        (1u32 << level).min(self.nodes.saturating_sub(first))
+    }
+
+    /// Depth of the tree (root alone: 0); the traversal stack must hold that many entries.
+    pub fn depth(&self) -> u32 {
+        self.levels
+    }
+}
+
+/// All per-dispatch parameters and grids of the build and of the per-frame refit.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Plan {
+    pub shape: TreeShape,
+    pub levels: Vec<LevelPlan>,
+    /// The pass-parameter table, one entry per slot.
+    pub table: Vec<PassParams>,
+}
+
+impl Plan {
+    pub fn new(shape: TreeShape) -> Self {
+        let mut table = Vec::new();
+        let mut levels = Vec::new();
+        let n = shape.virtual_len;
+        for level in 0..shape.levels {
+            let seg = 1u32 << (shape.levels - level);
+            let params = PassParams {
+                level,
+                seg,
+                first_node: TreeShape::first_node(level),
+                node_count: shape.level_nodes(level),
+                ..Default::default()
+            };
+            let slot = table.len() as u32;
+            table.push(params);
+            let sort_groups = fold_groups(n, SORT_TILE);
+            let mut sort = vec![SortStep::Local(Dispatch { slot, groups: sort_groups })];
+            let mut kk = SORT_TILE * 2;
+            while kk <= seg {
+                let mut j = kk / 2;
+                while j >= SORT_TILE {
+                    let s = table.len() as u32;
+                    table.push(PassParams { kk, j, ..params });
+                    sort.push(SortStep::Global(Dispatch { slot: s, groups: fold_groups(n / 2, WG_WIDE) }));
+                    j /= 2;
+                }
+                let s = table.len() as u32;
+                table.push(PassParams { kk, mode: 1, ..params });
+                sort.push(SortStep::Local(Dispatch { slot: s, groups: sort_groups }));
+                kk *= 2;
+            }
+            levels.push(LevelPlan {
+                level,
+                params,
+                slot,
+                slot_groups: fold_groups(n, WG_WIDE),
+                node_groups: fold_groups(params.node_count, WG_WIDE),
+                sort,
+            });
+        }
+        Self { shape, levels, table }
+    }
+
+    /// The table as bytes, one [`PASS_SLOT`]-aligned slot per entry.
+    pub fn table_bytes(&self) -> Vec<u8> {
+        let mut bytes = vec![0u8; self.table.len().max(1) * PASS_SLOT as usize];
+        for (i, p) in self.table.iter().enumerate() {
+            let o = i * PASS_SLOT as usize;
+            bytes[o..o + std::mem::size_of::<PassParams>()].copy_from_slice(bytemuck::bytes_of(p));
+        }
+        bytes
+    }
+
+    /// Dispatches the build records (for reports and tests).
+    pub fn build_dispatches(&self) -> usize {
+        1 + 2 + self.levels.iter().map(|l| 3 + l.sort.len()).sum::<usize>()
+    }
+}
+
+/// Byte sizes of every buffer, from the mesh and the output capacities.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BufferSizes {
+    pub positions: u64,
+    pub triangles: u64,
+    pub tri_edges: u64,
+    pub vertex_owner: u64,
+    pub edge_owner: u64,
+    pub owned: u64,
+    pub centroids: u64,
+    pub keys: u64,
+    pub node_bounds: u64,
+    pub node_axis: u64,
+    pub node_range: u64,
+    pub leaf_tri: u64,
+    pub nodes: u64,
+    pub pairs: u64,
+    pub vf: u64,
+    pub ee: u64,
+    pub counters: u64,
+    pub args: u64,
+    pub pass_table: u64,
+}
+
+/// Output capacities, in records.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Capacities {
+    pub pairs: u32,
+    pub vertex_face: u32,
+    pub edge_edge: u32,
+}
+
+impl Capacities {
+    /// A starting guess sized from the mesh: a few records per triangle.
+    pub fn for_triangles(k: u32) -> Self {
+        let base = k.max(64);
+        Self { pairs: base.saturating_mul(8), vertex_face: base.saturating_mul(2), edge_edge: base.saturating_mul(4) }
+    }
+}
+
+/// Never 0: wgpu bindings must not be empty.
+fn nz(bytes: u64) -> u64 {
+    bytes.max(16).next_multiple_of(4)
+}
+
+impl BufferSizes {
+    pub fn new(num_vertices: u32, num_edges: u32, shape: &TreeShape, caps: &Capacities, plan: &Plan) -> Self {
+        let k = shape.triangles as u64;
+        let v = num_vertices as u64;
+        Self {
+            positions: nz(12 * v),
+            triangles: nz(12 * k),
+            tri_edges: nz(12 * k),
+            vertex_owner: nz(4 * v),
+            edge_owner: nz(4 * num_edges as u64),
+            owned: nz(4 * k),
+            centroids: nz(16 * k),
+            keys: nz(8 * shape.virtual_len as u64),
+            node_bounds: nz(24 * shape.internal_nodes() as u64),
+            node_axis: nz(4 * shape.internal_nodes() as u64),
+            node_range: nz(8 * shape.nodes as u64),
+            leaf_tri: nz(4 * k),
+            nodes: nz(32 * shape.nodes as u64),
+            pairs: nz(8 * caps.pairs as u64),
+            vf: nz(24 * caps.vertex_face as u64),
+            ee: nz(32 * caps.edge_edge as u64),
+            counters: 16,
+            args: 16,
+            pass_table: (plan.table.len().max(1) as u64) * PASS_SLOT,
+        }
+    }
+
+    /// Bytes that depend on the mesh (everything but the contact outputs).
+    pub fn mesh_bytes(&self) -> u64 {
+        self.positions + self.triangles + self.tri_edges + self.vertex_owner + self.edge_owner
+            + self.owned + self.centroids + 2 * self.keys + self.node_bounds + self.node_axis
+            + self.node_range + self.leaf_tri + self.nodes + self.pass_table
+    }
+
+    pub fn output_bytes(&self) -> u64 {
+        self.pairs + self.vf + self.ee + self.counters + self.args
+    }
+
+    /// The largest single binding and its name, for the device-limit check.
+    pub fn largest(&self) -> (&'static str, u64) {
+        [
+            ("positions", self.positions),
+            ("keys", self.keys),
+            ("nodes", self.nodes),
+            ("centroids", self.centroids),
+            ("node_bounds", self.node_bounds),
+            ("pairs", self.pairs),
+            ("vertex_face", self.vf),
+            ("edge_edge", self.ee),
+        ]
+        .into_iter()
+        .max_by_key(|x| x.1)
+        .unwrap()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shapes() {
+        for (k, l) in [(0, 0), (1, 0), (2, 1), (3, 2), (4, 2), (5, 3), (8, 3), (9, 4), (36_000, 16)] {
+            let s = TreeShape::new(k);
+            assert_eq!(s.levels, l, "k={k}");
+            assert!(s.virtual_len >= k && s.virtual_len < 2 * k.max(1));
+        }
+        let s = TreeShape::new(5);
+        assert_eq!((s.level_nodes(0), s.level_nodes(1), s.level_nodes(2), s.level_nodes(3)), (1, 2, 4, 2));
+    }
+
+    #[test]
+    fn fold() {
+        assert_eq!(fold_groups(0, 256), [1, 1]);
+        assert_eq!(fold_groups(256 * 65_535, 256), [65_535, 1]);
+        assert_eq!(fold_groups(256 * 65_536, 256), [65_535, 2]);
+    }
+
+    #[test]
+    fn sort_plan_counts() {
+        // 2^16 slots: level 0 sorts blocks of 65536: local + (global 1..5 + local) per stage.
+        let p = Plan::new(TreeShape::new(36_000));
+        let l0 = &p.levels[0];
+        assert_eq!(l0.sort.len(), 1 + (1 + 1) + (2 + 1) + (3 + 1) + (4 + 1) + (5 + 1));
+        assert!(p.levels[5..].iter().all(|l| l.sort.len() == 1));
+        assert!(p.table.len() < 200);
+    }
+}

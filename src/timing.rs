@@ -1,0 +1,110 @@
+//! Timing the GPU pipeline and the CPU path the same way for the CLI and the benchmarks: warm-up
+//! runs first, then medians. GPU times come from timestamp queries (per compute pass) where the
+//! device has them; host wall time (record + submit + wait) is measured beside them.
+
+use std::collections::BTreeMap;
+use std::time::{Duration, Instant};
+
+use crate::error::Result;
+use crate::gpu::poll_wait;
+use crate::pipeline::{Detector, PassMode};
+use crate::profile::Profiler;
+
+/// Median of a list of durations (zero for an empty list).
+pub fn median(mut xs: Vec<Duration>) -> Duration {
+    if xs.is_empty() {
+        return Duration::ZERO;
+    }
+    xs.sort();
+    xs[xs.len() / 2]
+}
+
+/// Medians over the timed runs.
+#[derive(Clone, Debug, Default)]
+pub struct GpuTimes {
+    /// GPU time per pass label (summed over passes with the same label in one run).
+    pub passes: BTreeMap<&'static str, Duration>,
+    /// GPU time of the whole build / frame (sum of its passes).
+    pub build_gpu: Duration,
+    pub frame_gpu: Duration,
+    /// Host wall time: record + submit + wait.
+    pub build_wall: Duration,
+    pub frame_wall: Duration,
+    pub has_timestamps: bool,
+    pub runs: usize,
+}
+
+impl GpuTimes {
+    pub fn pass(&self, label: &str) -> Duration {
+        self.passes.get(label).copied().unwrap_or_default()
+    }
+}
+
+async fn timed(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    profiler: &mut Option<Profiler>,
+    record: impl FnOnce(&mut wgpu::CommandEncoder, Option<&mut Profiler>),
+) -> Result<(Duration, Vec<(&'static str, Duration)>)> {
+    let t0 = Instant::now();
+    let mut encoder = device.create_command_encoder(&Default::default());
+    record(&mut encoder, profiler.as_mut());
+    if let Some(p) = profiler.as_ref() {
+        p.resolve(&mut encoder);
+    }
+    queue.submit([encoder.finish()]);
+    poll_wait(device)?;
+    let wall = t0.elapsed();
+    let passes = match profiler.as_mut() {
+        Some(p) => p.read(device).await?,
+        None => Vec::new(),
+    };
+    Ok((wall, passes))
+}
+
+/// Times `runs` builds and `runs` frames (after `warmup` of each) of a detector.
+/// `build_mode`: `Fused` for the real cost, `PerStage` for the per-stage breakdown.
+///
+/// # Errors
+/// GPU errors from polling or mapping.
+pub async fn time_gpu(
+    det: &mut Detector,
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    build_mode: PassMode,
+    warmup: usize,
+    runs: usize,
+) -> Result<GpuTimes> {
+    let passes_needed = 8 + 4 * det.plan().levels.len() as u32;
+    let mut profiler = Profiler::new(device, queue, passes_needed);
+    let has_timestamps = profiler.is_some();
+    let mut per: BTreeMap<&'static str, Vec<Duration>> = BTreeMap::new();
+    let (mut bw, mut fw, mut bg, mut fg) = (vec![], vec![], vec![], vec![]);
+    for i in 0..warmup + runs {
+        let (wall, passes) = timed(device, queue, &mut profiler, |e, p| det.record_build(e, build_mode, p)).await?;
+        let (fwall, fpasses) = timed(device, queue, &mut profiler, |e, p| det.record_frame(e, p)).await?;
+        if i < warmup {
+            continue;
+        }
+        bw.push(wall);
+        fw.push(fwall);
+        bg.push(passes.iter().map(|p| p.1).sum());
+        fg.push(fpasses.iter().map(|p| p.1).sum());
+        let mut sums: BTreeMap<&'static str, Duration> = BTreeMap::new();
+        for (l, d) in passes.into_iter().chain(fpasses) {
+            *sums.entry(l).or_default() += d;
+        }
+        for (l, d) in sums {
+            per.entry(l).or_default().push(d);
+        }
+    }
+    Ok(GpuTimes {
+        passes: per.into_iter().map(|(l, v)| (l, median(v))).collect(),
+        build_gpu: median(bg),
+        frame_gpu: median(fg),
+        build_wall: median(bw),
+        frame_wall: median(fw),
+        has_timestamps,
+        runs,
+    })
+}

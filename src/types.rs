@@ -1,0 +1,129 @@
+//! Rust twins of the WGSL structs in `wgsl/shared/types.wgsl` (keep in sync; `tests/shaders.rs`
+//! checks the sizes against naga's layout).
+
+use bytemuck::{Pod, Zeroable};
+
+/// Frame-wide parameters (`Params` in WGSL).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Params {
+    pub num_tris: u32,
+    pub num_verts: u32,
+    pub levels: u32,
+    pub virtual_len: u32,
+    pub pos_offset: u32,
+    pub pos_stride: u32,
+    pub ownership: u32,
+    pub _pad0: u32,
+    pub half_h: f32,
+    pub h2: f32,
+    pub pad_rel: f32,
+    pub _pad1: f32,
+    pub cap_pairs: u32,
+    pub cap_vf: u32,
+    pub cap_ee: u32,
+    pub _pad2: u32,
+}
+const _: () = assert!(std::mem::size_of::<Params>() == 64);
+
+/// Per-dispatch values (`PassParams` in WGSL), one [`PASS_SLOT`]-byte slot each.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
+pub struct PassParams {
+    pub level: u32,
+    pub seg: u32,
+    pub kk: u32,
+    pub j: u32,
+    pub mode: u32,
+    pub first_node: u32,
+    pub node_count: u32,
+    pub _pad: u32,
+}
+const _: () = assert!(std::mem::size_of::<PassParams>() == 32);
+
+/// Distance between per-dispatch parameter slots: WebGPU's default
+/// `minUniformBufferOffsetAlignment`.
+pub const PASS_SLOT: u64 = 256;
+
+/// A BVH node (`Node` in WGSL): inflated box, largest leaf rank below, leaf triangle or [`NONE`].
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Node {
+    pub lo: [f32; 3],
+    pub rank: u32,
+    pub hi: [f32; 3],
+    pub tri: u32,
+}
+const _: () = assert!(std::mem::size_of::<Node>() == 32);
+
+/// A vertex–face contact as the GPU writes it (`VertexFace` in WGSL).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GpuVertexFace {
+    pub v: u32,
+    pub f: u32,
+    pub dist: f32,
+    pub bary: [f32; 3],
+}
+const _: () = assert!(std::mem::size_of::<GpuVertexFace>() == 24);
+
+/// An edge–edge contact as the GPU writes it (`EdgeEdge` in WGSL).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GpuEdgeEdge {
+    pub a: [u32; 2],
+    pub b: [u32; 2],
+    pub dist: f32,
+    pub s: f32,
+    pub t: f32,
+    pub _pad: u32,
+}
+const _: () = assert!(std::mem::size_of::<GpuEdgeEdge>() == 32);
+
+/// "No triangle" / sort sentinel.
+pub const NONE: u32 = u32::MAX;
+/// Bit of a pair's second index: the two triangles share a vertex.
+pub const ADJACENT_BIT: u32 = 0x8000_0000;
+/// Counter slots (`C_*` in WGSL).
+pub const C_PAIRS: usize = 0;
+pub const C_VF: usize = 1;
+pub const C_EE: usize = 2;
+pub const C_FLAGS: usize = 3;
+pub const NUM_COUNTERS: usize = 4;
+/// Bits of the flags counter.
+pub const FLAG_NONFINITE: u32 = 1;
+
+/// Box pad relative to |coordinate| + h/2: 16 f32 ulps, so rounding in the box and in the
+/// narrow phase's distances never drops a pair the exact test would keep.
+pub const PAD_REL: f32 = 1.0 / (1 << 19) as f32;
+
+/// f32 -> u32 preserving order (`ordered_bits` in WGSL).
+pub fn ordered_bits(x: f32) -> u32 {
+    let b = x.to_bits();
+    if b & 0x8000_0000 != 0 {
+        !b
+    } else {
+        b | 0x8000_0000
+    }
+}
+
+/// Inverse of [`ordered_bits`].
+pub fn from_ordered_bits(u: u32) -> f32 {
+    f32::from_bits(if u & 0x8000_0000 != 0 { u & 0x7fff_ffff } else { !u })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ordered_bits_preserve_order() {
+        let xs = [-f32::MAX, -1.5, -1e-30, -0.0, 0.0, 1e-30, 1.0, f32::MAX];
+        for w in xs.windows(2) {
+            assert!(ordered_bits(w[0]) < ordered_bits(w[1]), "{w:?}");
+        }
+        for x in xs {
+            assert_eq!(from_ordered_bits(ordered_bits(x)).to_bits(), x.to_bits());
+        }
+    }
+}

@@ -1,0 +1,98 @@
+//! Shared GPU test harness: one device for the whole test binary, on an explicitly chosen
+//! adapter (lavapipe unless SELVEDGE_TEST_ADAPTER names another), logged once. wgpu's default
+//! uncaptured-error handler panics, so any validation error fails the test that caused it.
+
+#![allow(dead_code)]
+
+use std::sync::{Arc, OnceLock};
+
+use selvedge::cpu::brute_force;
+use selvedge::{Config, Contacts, Detector, Mesh, Pipelines, RawContacts, Topology};
+
+pub struct Gpu {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub pipelines: Arc<Pipelines>,
+    pub info: wgpu::AdapterInfo,
+}
+
+pub fn gpu() -> &'static Gpu {
+    static GPU: OnceLock<Gpu> = OnceLock::new();
+    GPU.get_or_init(|| {
+        let filter = std::env::var("SELVEDGE_TEST_ADAPTER").unwrap_or_else(|_| "llvmpipe".into());
+        let adapter = pollster::block_on(selvedge::gpu::select_adapter(Some(&filter)))
+            .unwrap_or_else(|e| panic!("{e}"));
+        let info = adapter.get_info();
+        eprintln!("selvedge tests on {}", selvedge::gpu::describe(&info));
+        let (device, queue) =
+            pollster::block_on(selvedge::gpu::request_device(&adapter, selvedge::gpu::LimitsChoice::LargeBuffers)).unwrap();
+        let pipelines = Arc::new(pollster::block_on(Pipelines::new(&device)).unwrap());
+        Gpu { device, queue, pipelines, info }
+    })
+}
+
+pub fn detector(mesh: &Mesh, config: Config) -> Detector {
+    let g = gpu();
+    Detector::new(&g.device, &g.queue, g.pipelines.clone(), mesh, config).unwrap()
+}
+
+/// GPU contacts, raw (as written) and canonical.
+pub fn gpu_contacts(mesh: &Mesh, config: Config) -> (RawContacts, Contacts) {
+    let g = gpu();
+    let mut det = detector(mesh, config);
+    let raw = pollster::block_on(det.detect_raw(&g.device, &g.queue)).unwrap();
+    (raw.clone(), raw.into_contacts())
+}
+
+pub fn cpu_contacts(mesh: &Mesh, h: f32, ownership: bool) -> (RawContacts, Contacts) {
+    let topo = Topology::new(mesh.num_vertices(), &mesh.triangles).unwrap();
+    let mut cpu = selvedge::cpu::CpuPipeline::new(&topo, &mesh.positions, ownership);
+    let (raw, finite) = cpu.frame(&topo, &mesh.positions, h);
+    assert!(finite);
+    (raw.clone(), raw.into_contacts())
+}
+
+/// Copies a GPU buffer out as `T`s.
+pub fn read<T: bytemuck::Pod>(buffer: &wgpu::Buffer, count: usize) -> Vec<T> {
+    let g = gpu();
+    let size = (count * std::mem::size_of::<T>()) as u64;
+    if size == 0 {
+        return Vec::new();
+    }
+    let staging = g.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("test.readback"),
+        size,
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let mut encoder = g.device.create_command_encoder(&Default::default());
+    encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, size);
+    g.queue.submit([encoder.finish()]);
+    let bytes = pollster::block_on(selvedge::gpu::read_buffer(&g.device, &staging, size)).unwrap();
+    bytemuck::pod_collect_to_vec(&bytes)
+}
+
+/// GPU == CPU mirror (exact index sets outside the band) == f64 brute force (outside the band).
+pub fn check_against_oracle(name: &str, mesh: &Mesh, h: f32) {
+    let topo = Topology::new(mesh.num_vertices(), &mesh.triangles).unwrap();
+    let band = selvedge::validate::band(&mesh.positions, h);
+    let oracle = brute_force::contacts(mesh, &topo, h as f64, band);
+    let (graw, g) = gpu_contacts(mesh, Config::new(h));
+    let (_, c) = cpu_contacts(mesh, h, true);
+    selvedge::validate::contacts_unique(&graw).unwrap_or_else(|e| panic!("{name} h={h}: GPU {e}"));
+    for (who, found) in [("gpu", &g), ("cpu", &c)] {
+        let cmp = selvedge::validate::compare_with_oracle(found, &oracle, band);
+        assert!(
+            cmp.is_exact(),
+            "{name} h={h} {who}: {} missing, {} extra (first: {:?} {:?})",
+            cmp.missing.len(),
+            cmp.extra.len(),
+            cmp.missing.first(),
+            cmp.extra.first()
+        );
+        // The band is a few ulps wide: it must hold a small share of the contacts.
+        assert!(cmp.borderline <= 2 + cmp.sure / 100, "{name} h={h}: {} borderline of {}", cmp.borderline, cmp.sure);
+    }
+    // Pairs use identical f32 operations on both paths: exactly equal.
+    assert_eq!(g.triangle_pairs, c.triangle_pairs, "{name} h={h}: GPU and CPU pairs differ");
+}

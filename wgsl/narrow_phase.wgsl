@@ -1,0 +1,219 @@
+// narrow_phase: vertex-face and edge-edge distance tests on the candidate triangle pairs.
+// `prepare` (one thread): indirect dispatch size from the pair count (clamped to capacity),
+//   folded into 2-D so more than 65535 workgroups fit.
+// `main` (one thread per pair): tests the features each triangle owns (see r_triangle) against
+//   the other triangle: owned vertices against the other face, owned edges against the other's
+//   owned edges. A contact is kept when its squared distance is <= h^2; its record keeps the
+//   distance and the closest-point parameters. Counters keep counting past capacity.
+// Mirrored line by line in src/cpu/narrow_phase.rs (keep the two in sync).
+
+@group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(1) var<storage, read> positions: array<f32>;
+@group(0) @binding(2) var<storage, read> triangles: array<u32>;
+@group(0) @binding(3) var<storage, read> owned: array<u32>;
+@group(0) @binding(4) var<storage, read> pairs: array<vec2<u32>>;
+@group(0) @binding(5) var<storage, read_write> counters: array<atomic<u32>>;
+@group(0) @binding(6) var<storage, read_write> vf: array<VertexFace>;
+@group(0) @binding(7) var<storage, read_write> ee: array<EdgeEdge>;
+@group(0) @binding(8) var<storage, read_write> args: array<u32>;
+
+const WG: u32 = 64u;
+const MAX_X: u32 = 65535u;
+
+@compute @workgroup_size(1)
+fn prepare() {
+    let n = min(atomicLoad(&counters[C_PAIRS]), params.cap_pairs);
+    let groups = (n + WG - 1u) / WG;
+    let x = min(groups, MAX_X);
+    args[0] = x;
+    args[1] = select(0u, (groups + MAX_X - 1u) / MAX_X, groups > 0u);
+    args[2] = 1u;
+}
+
+fn vertex(i: u32) -> vec3<f32> {
+    let o = params.pos_offset + i * params.pos_stride;
+    return vec3<f32>(positions[o], positions[o + 1u], positions[o + 2u]);
+}
+
+// Parameter of the point of segment [a, b] closest to p.
+fn segment_param(p: vec3<f32>, a: vec3<f32>, b: vec3<f32>) -> f32 {
+    let ab = b - a;
+    let l2 = dot(ab, ab);
+    if (l2 <= 0.0) {
+        return 0.0;
+    }
+    return clamp(dot(p - a, ab) / l2, 0.0, 1.0);
+}
+
+fn dist2(a: vec3<f32>, b: vec3<f32>) -> f32 {
+    let d = a - b;
+    return dot(d, d);
+}
+
+// Squared distance from p to triangle (a, b, c) and the closest point's barycentric weights.
+// Inside the prism: distance to the plane; otherwise the nearest of the three edges. Degenerate
+// (zero-area) triangles take the edge branch, so no division by a zero area.
+fn point_triangle(p: vec3<f32>, a: vec3<f32>, b: vec3<f32>, c: vec3<f32>) -> vec4<f32> {
+    let n = cross(b - a, c - a);
+    let nn = dot(n, n);
+    if (nn > 0.0) {
+        let wa = dot(cross(b - p, c - p), n);
+        let wb = dot(cross(c - p, a - p), n);
+        let wc = dot(cross(a - p, b - p), n);
+        if (wa >= 0.0 && wb >= 0.0 && wc >= 0.0) {
+            let dn = dot(p - a, n);
+            return vec4<f32>(dn * dn / nn, wa / nn, wb / nn, wc / nn);
+        }
+    }
+    let tab = segment_param(p, a, b);
+    let tbc = segment_param(p, b, c);
+    let tca = segment_param(p, c, a);
+    let dab = dist2(p, a + (b - a) * tab);
+    let dbc = dist2(p, b + (c - b) * tbc);
+    let dca = dist2(p, c + (a - c) * tca);
+    var best = vec4<f32>(dab, 1.0 - tab, tab, 0.0);
+    if (dbc < best.x) {
+        best = vec4<f32>(dbc, 0.0, 1.0 - tbc, tbc);
+    }
+    if (dca < best.x) {
+        best = vec4<f32>(dca, tca, 0.0, 1.0 - tca);
+    }
+    return best;
+}
+
+// Squared distance between segments [p1, q1] and [p2, q2] and the parameters (s, t) of the
+// closest points. The interior critical point (Ericson, Real-Time Collision Detection 5.1.9)
+// competes with the four endpoint-to-segment distances, which keeps (near-)parallel and
+// degenerate segments exact to rounding.
+fn segment_segment(p1: vec3<f32>, q1: vec3<f32>, p2: vec3<f32>, q2: vec3<f32>) -> vec3<f32> {
+    let d1 = q1 - p1;
+    let d2 = q2 - p2;
+    let r = p1 - p2;
+    let a = dot(d1, d1);
+    let e = dot(d2, d2);
+    let f = dot(d2, r);
+    var best = vec3<f32>(dist2(p1, p2), 0.0, 0.0);
+    if (a > 0.0 && e > 0.0) {
+        let b = dot(d1, d2);
+        let c = dot(d1, r);
+        let denom = a * e - b * b;
+        if (denom > 0.0) {
+            let s = clamp((b * f - c * e) / denom, 0.0, 1.0);
+            let t = clamp((b * s + f) / e, 0.0, 1.0);
+            let s2 = clamp((b * t - c) / a, 0.0, 1.0);
+            let d = dist2(p1 + d1 * s2, p2 + d2 * t);
+            if (d < best.x) {
+                best = vec3<f32>(d, s2, t);
+            }
+        }
+    }
+    let t0 = segment_param(p1, p2, q2);
+    let d0 = dist2(p1, p2 + d2 * t0);
+    if (d0 < best.x) {
+        best = vec3<f32>(d0, 0.0, t0);
+    }
+    let t1 = segment_param(q1, p2, q2);
+    let dq = dist2(q1, p2 + d2 * t1);
+    if (dq < best.x) {
+        best = vec3<f32>(dq, 1.0, t1);
+    }
+    let s0 = segment_param(p2, p1, q1);
+    let dp = dist2(p2, p1 + d1 * s0);
+    if (dp < best.x) {
+        best = vec3<f32>(dp, s0, 0.0);
+    }
+    let s1 = segment_param(q2, p1, q1);
+    let dr = dist2(q2, p1 + d1 * s1);
+    if (dr < best.x) {
+        best = vec3<f32>(dr, s1, 1.0);
+    }
+    return best;
+}
+
+fn emit_vf(v: u32, f: u32, r: vec4<f32>) {
+    let slot = atomicAdd(&counters[C_VF], 1u);
+    if (slot < params.cap_vf) {
+        vf[slot] = VertexFace(v, f, sqrt(r.x), r.y, r.z, r.w);
+    }
+}
+
+// Edges are reported as (low, high) vertex pairs, the lower edge first; s and t follow.
+fn emit_ee(a0: u32, a1: u32, b0: u32, b1: u32, r: vec3<f32>) {
+    var ea = vec2<u32>(min(a0, a1), max(a0, a1));
+    var eb = vec2<u32>(min(b0, b1), max(b0, b1));
+    var s = select(r.y, 1.0 - r.y, a0 > a1);
+    var t = select(r.z, 1.0 - r.z, b0 > b1);
+    if (eb.x < ea.x || (eb.x == ea.x && eb.y < ea.y)) {
+        let e = ea;
+        ea = eb;
+        eb = e;
+        let x = s;
+        s = t;
+        t = x;
+    }
+    let slot = atomicAdd(&counters[C_EE], 1u);
+    if (slot < params.cap_ee) {
+        ee[slot] = EdgeEdge(ea.x, ea.y, eb.x, eb.y, sqrt(r.x), s, t, 0u);
+    }
+}
+
+fn contains(t: array<u32, 3>, v: u32) -> bool {
+    return t[0] == v || t[1] == v || t[2] == v;
+}
+
+@compute @workgroup_size(64)
+fn main(
+    @builtin(local_invocation_id) lid: vec3<u32>,
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+) {
+    let i = linear_workgroup(wid, nwg) * WG + lid.x;
+    if (i >= min(atomicLoad(&counters[C_PAIRS]), params.cap_pairs)) {
+        return;
+    }
+    let pr = pairs[i];
+    let fa = pr.x;
+    let fb = pr.y & ~ADJACENT_BIT;
+    var ia = array<u32, 3>(triangles[3u * fa], triangles[3u * fa + 1u], triangles[3u * fa + 2u]);
+    var ib = array<u32, 3>(triangles[3u * fb], triangles[3u * fb + 1u], triangles[3u * fb + 2u]);
+    var pa = array<vec3<f32>, 3>(vertex(ia[0]), vertex(ia[1]), vertex(ia[2]));
+    var pb = array<vec3<f32>, 3>(vertex(ib[0]), vertex(ib[1]), vertex(ib[2]));
+    let ma = owned[fa];
+    let mb = owned[fb];
+    let h2 = params.h2;
+    for (var s = 0u; s < 3u; s++) {
+        if ((ma & (1u << s)) != 0u && !contains(ib, ia[s])) {
+            let r = point_triangle(pa[s], pb[0], pb[1], pb[2]);
+            if (r.x <= h2) {
+                emit_vf(ia[s], fb, r);
+            }
+        }
+        if ((mb & (1u << s)) != 0u && !contains(ia, ib[s])) {
+            let r = point_triangle(pb[s], pa[0], pa[1], pa[2]);
+            if (r.x <= h2) {
+                emit_vf(ib[s], fa, r);
+            }
+        }
+    }
+    for (var s = 0u; s < 3u; s++) {
+        if ((ma & (8u << s)) == 0u) {
+            continue;
+        }
+        let a0 = ia[s];
+        let a1 = ia[(s + 1u) % 3u];
+        for (var u = 0u; u < 3u; u++) {
+            if ((mb & (8u << u)) == 0u) {
+                continue;
+            }
+            let b0 = ib[u];
+            let b1 = ib[(u + 1u) % 3u];
+            if (a0 == b0 || a0 == b1 || a1 == b0 || a1 == b1) {
+                continue;
+            }
+            let r = segment_segment(pa[s], pa[(s + 1u) % 3u], pb[u], pb[(u + 1u) % 3u]);
+            if (r.x <= h2) {
+                emit_ee(a0, a1, b0, b1, r);
+            }
+        }
+    }
+}

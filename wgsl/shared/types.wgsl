@@ -1,0 +1,93 @@
+// Shared declarations, prepended to every stage shader.
+// Keep in sync with src/types.rs (sizes are checked by tests/shaders.rs).
+
+// Frame-wide parameters: one uniform, written when the mesh or thickness changes.
+struct Params {
+    num_tris: u32,
+    num_verts: u32,
+    levels: u32,        // L = ceil(log2 k): depth of the complete tree
+    virtual_len: u32,   // 2^L: slots of the padded per-level sort layout
+    pos_offset: u32,    // first position, in f32 words, inside the position buffer
+    pos_stride: u32,    // words between consecutive positions (3 for packed [f32; 3])
+    ownership: u32,     // 1: R-triangle ownership; 0: every triangle tests all its features
+    _pad0: u32,
+    half_h: f32,        // box inflation h/2
+    h2: f32,            // h^2, the narrow-phase acceptance threshold
+    pad_rel: f32,       // extra outward rounding relative to |coordinate| (see refit)
+    _pad1: f32,
+    cap_pairs: u32,
+    cap_vf: u32,
+    cap_ee: u32,
+    _pad2: u32,
+}
+
+// Per-dispatch values, one 256-byte slot each in a prebuilt table, picked by dynamic offset.
+struct PassParams {
+    level: u32,      // tree level being built or refitted
+    seg: u32,        // B = 2^(L - level): virtual slots per node of this level
+    kk: u32,         // bitonic stage size
+    j: u32,          // bitonic step distance
+    mode: u32,       // sort_local: 0 = sort from fresh keys, 1 = finish a merge at stage kk
+    first_node: u32, // first heap index of the level (2^level - 1)
+    node_count: u32, // nodes of that level handled by this dispatch
+    _pad: u32,
+}
+
+// A BVH node: 32 bytes. `rank` is the largest left-to-right leaf rank under the node, so a
+// traversal from leaf r can skip subtrees holding only ranks <= r (each pair found once).
+struct Node {
+    lo: vec3<f32>,
+    rank: u32,
+    hi: vec3<f32>,
+    tri: u32,        // the leaf's triangle, NONE for internal nodes
+}
+
+struct VertexFace {
+    v: u32,
+    f: u32,
+    dist: f32,
+    b0: f32,
+    b1: f32,
+    b2: f32,
+}
+
+struct EdgeEdge {
+    a0: u32,
+    a1: u32,
+    b0: u32,
+    b1: u32,
+    dist: f32,
+    s: f32,
+    t: f32,
+    _pad: u32,
+}
+
+const NONE: u32 = 0xffffffffu;
+// counters[] slots
+const C_PAIRS: u32 = 0u;
+const C_VF: u32 = 1u;
+const C_EE: u32 = 2u;
+const C_FLAGS: u32 = 3u;
+// bits of counters[C_FLAGS]
+const FLAG_NONFINITE: u32 = 1u;
+// bit of a pair's second index: the two triangles share a vertex
+const ADJACENT_BIT: u32 = 0x80000000u;
+
+// f32 -> u32 with the same order (negative values flipped), for atomic min/max and sort keys.
+fn ordered_bits(x: f32) -> u32 {
+    let b = bitcast<u32>(x);
+    return select(b | 0x80000000u, ~b, (b & 0x80000000u) != 0u);
+}
+
+fn from_ordered_bits(u: u32) -> f32 {
+    return bitcast<f32>(select(~u, u & 0x7fffffffu, (u & 0x80000000u) != 0u));
+}
+
+fn is_finite_f32(x: f32) -> bool {
+    return (bitcast<u32>(x) & 0x7f800000u) != 0x7f800000u;
+}
+
+// Linear workgroup id for grids folded into 2-D (dispatches are limited to 65535 per dimension).
+fn linear_workgroup(wid: vec3<u32>, nwg: vec3<u32>) -> u32 {
+    return wid.y * nwg.x + wid.x;
+}

@@ -1,0 +1,64 @@
+// traverse: one thread per leaf, in heap order (spatially coherent), depth-first from the root
+// with a private stack (the complete tree's depth L <= 32 bounds it). A thread skips subtrees
+// whose largest leaf rank is <= its own, so each overlapping pair is emitted once, by the lower
+// rank. Writes pairs (min triangle, max triangle | ADJACENT_BIT if they share a vertex) and
+// keeps counting past cap_pairs so the host learns the exact size needed.
+
+@group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(1) var<storage, read> nodes: array<Node>;
+@group(0) @binding(2) var<storage, read> triangles: array<u32>;
+@group(0) @binding(3) var<storage, read_write> pairs: array<vec2<u32>>;
+@group(0) @binding(4) var<storage, read_write> counters: array<atomic<u32>>;
+
+const STACK: u32 = 32u;
+
+fn overlaps(a_lo: vec3<f32>, a_hi: vec3<f32>, b_lo: vec3<f32>, b_hi: vec3<f32>) -> bool {
+    return all(a_lo <= b_hi) && all(b_lo <= a_hi);
+}
+
+fn tri(t: u32) -> vec3<u32> {
+    return vec3<u32>(triangles[3u * t], triangles[3u * t + 1u], triangles[3u * t + 2u]);
+}
+
+fn shares_vertex(a: vec3<u32>, b: vec3<u32>) -> bool {
+    return any(a == b.xxx) || any(a == b.yyy) || any(a == b.zzz);
+}
+
+@compute @workgroup_size(64)
+fn main(
+    @builtin(local_invocation_id) lid: vec3<u32>,
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+) {
+    let i = linear_workgroup(wid, nwg) * 64u + lid.x;
+    let k = params.num_tris;
+    if (i >= k) {
+        return;
+    }
+    let me = nodes[k - 1u + i];
+    let my_tri = tri(me.tri);
+    var stack: array<u32, STACK>;
+    var sp = 0u;
+    var n = 0u;
+    loop {
+        let nd = nodes[n];
+        if (nd.rank > me.rank && overlaps(nd.lo, nd.hi, me.lo, me.hi)) {
+            if (n + 1u < k) {
+                stack[sp] = 2u * n + 2u;
+                sp += 1u;
+                n = 2u * n + 1u;
+                continue;
+            }
+            let slot = atomicAdd(&counters[C_PAIRS], 1u);
+            if (slot < params.cap_pairs) {
+                let adjacent = select(0u, ADJACENT_BIT, shares_vertex(my_tri, tri(nd.tri)));
+                pairs[slot] = vec2<u32>(min(me.tri, nd.tri), max(me.tri, nd.tri) | adjacent);
+            }
+        }
+        if (sp == 0u) {
+            break;
+        }
+        sp -= 1u;
+        n = stack[sp];
+    }
+}
