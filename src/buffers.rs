@@ -59,7 +59,11 @@ fn storage(device: &wgpu::Device, label: &str, size: u64) -> Buffer {
 fn init(device: &wgpu::Device, label: &str, data: &[u8], size: u64, usage: U) -> Buffer {
     let mut bytes = data.to_vec();
     bytes.resize(size as usize, 0);
-    device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents: &bytes, usage })
+    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some(label),
+        contents: &bytes,
+        usage,
+    })
 }
 
 impl Buffers {
@@ -87,7 +91,13 @@ impl Buffers {
                 usage: U::UNIFORM | U::COPY_DST,
                 mapped_at_creation: false,
             }),
-            pass_table: init(device, "selvedge.pass_table", pass_table, s.pass_table, U::UNIFORM | U::COPY_DST),
+            pass_table: init(
+                device,
+                "selvedge.pass_table",
+                pass_table,
+                s.pass_table,
+                U::UNIFORM | U::COPY_DST,
+            ),
             positions,
             triangles: init(device, "selvedge.triangles", triangles, s.triangles, st),
             tri_edges: init(device, "selvedge.tri_edges", tri_edges, s.tri_edges, st),
@@ -95,7 +105,10 @@ impl Buffers {
             edge_owner: storage(device, "selvedge.edge_owner", s.edge_owner),
             owned: storage(device, "selvedge.owned", s.owned),
             centroids: storage(device, "selvedge.centroids", s.centroids),
-            keys: [storage(device, "selvedge.keys_a", s.keys), storage(device, "selvedge.keys_b", s.keys)],
+            keys: [
+                storage(device, "selvedge.keys_a", s.keys),
+                storage(device, "selvedge.keys_b", s.keys),
+            ],
             node_bounds: storage(device, "selvedge.node_bounds", s.node_bounds),
             node_axis: storage(device, "selvedge.node_axis", s.node_axis),
             node_range: storage(device, "selvedge.node_range", s.node_range),
@@ -138,7 +151,11 @@ impl Buffers {
     /// The buffer a binding names; `parity` picks the ping-pong side for `Keys`/`NextKeys`.
     pub fn resolve(&self, res: Res, parity: usize) -> wgpu::BufferBinding<'_> {
         fn whole(buffer: &Buffer) -> wgpu::BufferBinding<'_> {
-            wgpu::BufferBinding { buffer, offset: 0, size: None }
+            wgpu::BufferBinding {
+                buffer,
+                offset: 0,
+                size: None,
+            }
         }
         match res {
             Res::Params => whole(&self.params),

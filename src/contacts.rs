@@ -63,25 +63,44 @@ impl RawContacts {
         let mut triangle_pairs: Vec<TrianglePair> = self
             .pairs
             .iter()
-            .map(|p| TrianglePair { a: p[0], b: p[1] & !ADJACENT_BIT, adjacent: p[1] & ADJACENT_BIT != 0 })
+            .map(|p| TrianglePair {
+                a: p[0],
+                b: p[1] & !ADJACENT_BIT,
+                adjacent: p[1] & ADJACENT_BIT != 0,
+            })
             .collect();
         triangle_pairs.sort_unstable();
         triangle_pairs.dedup_by_key(|p| (p.a, p.b));
         let mut vertex_face: Vec<VertexFace> = self
             .vertex_face
             .iter()
-            .map(|c| VertexFace { vertex: c.v, face: c.f, distance: c.dist, barycentric: c.bary })
+            .map(|c| VertexFace {
+                vertex: c.v,
+                face: c.f,
+                distance: c.dist,
+                barycentric: c.bary,
+            })
             .collect();
         vertex_face.sort_unstable_by_key(|c| (c.vertex, c.face));
         vertex_face.dedup_by_key(|c| (c.vertex, c.face));
         let mut edge_edge: Vec<EdgeEdge> = self
             .edge_edge
             .iter()
-            .map(|c| EdgeEdge { a: c.a, b: c.b, distance: c.dist, s: c.s, t: c.t })
+            .map(|c| EdgeEdge {
+                a: c.a,
+                b: c.b,
+                distance: c.dist,
+                s: c.s,
+                t: c.t,
+            })
             .collect();
         edge_edge.sort_unstable_by_key(|c| (c.a, c.b));
         edge_edge.dedup_by_key(|c| (c.a, c.b));
-        Contacts { triangle_pairs, vertex_face, edge_edge }
+        Contacts {
+            triangle_pairs,
+            vertex_face,
+            edge_edge,
+        }
     }
 }
 
@@ -90,13 +109,21 @@ impl Contacts {
         self.triangle_pairs.iter().map(|p| (p.a, p.b)).collect()
     }
     pub fn vf_keys(&self) -> Vec<(u32, u32)> {
-        self.vertex_face.iter().map(|c| (c.vertex, c.face)).collect()
+        self.vertex_face
+            .iter()
+            .map(|c| (c.vertex, c.face))
+            .collect()
     }
     pub fn ee_keys(&self) -> Vec<[u32; 4]> {
-        self.edge_edge.iter().map(|c| [c.a[0], c.a[1], c.b[0], c.b[1]]).collect()
+        self.edge_edge
+            .iter()
+            .map(|c| [c.a[0], c.a[1], c.b[0], c.b[1]])
+            .collect()
     }
     /// Same index sets (distances may differ in the last bits between GPU and CPU).
     pub fn same_sets(&self, other: &Contacts) -> bool {
-        self.triangle_pairs == other.triangle_pairs && self.vf_keys() == other.vf_keys() && self.ee_keys() == other.ee_keys()
+        self.triangle_pairs == other.triangle_pairs
+            && self.vf_keys() == other.vf_keys()
+            && self.ee_keys() == other.ee_keys()
     }
 }

@@ -4,9 +4,17 @@
 /// Everything selvedge can fail with.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    #[error("triangle {triangle} refers to vertex {index}, but the mesh has {num_vertices} vertices")]
-    IndexOutOfRange { triangle: usize, index: u32, num_vertices: usize },
-    #[error("triangle {triangle} repeats vertex {index} (a triangle needs three distinct vertices)")]
+    #[error(
+        "triangle {triangle} refers to vertex {index}, but the mesh has {num_vertices} vertices"
+    )]
+    IndexOutOfRange {
+        triangle: usize,
+        index: u32,
+        num_vertices: usize,
+    },
+    #[error(
+        "triangle {triangle} repeats vertex {index} (a triangle needs three distinct vertices)"
+    )]
     RepeatedIndex { triangle: usize, index: u32 },
     #[error("position of vertex {vertex} is not finite: {value:?}")]
     NonFinitePosition { vertex: usize, value: [f32; 3] },
@@ -19,11 +27,20 @@ pub enum Error {
     #[error("position layout: {0}")]
     BadPositionLayout(String),
     #[error("mesh too large for this device: {what} needs {needed} bytes but the device limit `{limit}` is {available}")]
-    DeviceLimit { what: &'static str, limit: &'static str, needed: u64, available: u64 },
+    DeviceLimit {
+        what: &'static str,
+        limit: &'static str,
+        needed: u64,
+        available: u64,
+    },
     #[error("mesh has {0} triangles; selvedge supports at most 2^31 - 1")]
     TooManyTriangles(usize),
     #[error("{what} overflowed: {needed} needed, capacity {capacity} (raise the capacity or enable OverflowPolicy::Regrow)")]
-    Overflow { what: &'static str, needed: u64, capacity: u64 },
+    Overflow {
+        what: &'static str,
+        needed: u64,
+        capacity: u64,
+    },
     #[error("no GPU adapter found{0}. On Debian/Ubuntu install the software Vulkan driver: apt-get install mesa-vulkan-drivers")]
     NoAdapter(String),
     #[error("requesting a device failed: {0}")]

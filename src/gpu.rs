@@ -4,7 +4,10 @@ use crate::error::{Error, Result};
 
 /// How an adapter is described in logs and reports.
 pub fn describe(info: &wgpu::AdapterInfo) -> String {
-    format!("{} ({:?}, {:?}, driver {} {})", info.name, info.backend, info.device_type, info.driver, info.driver_info)
+    format!(
+        "{} ({:?}, {:?}, driver {} {})",
+        info.name, info.backend, info.device_type, info.driver, info.driver_info
+    )
 }
 
 fn rank(t: wgpu::DeviceType) -> u32 {
@@ -19,7 +22,8 @@ fn rank(t: wgpu::DeviceType) -> u32 {
 
 /// All adapters of an instance over every backend compiled in.
 pub async fn adapters() -> Vec<wgpu::Adapter> {
-    let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+    let instance =
+        wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
     instance.enumerate_adapters(wgpu::Backends::all()).await
 }
 
@@ -35,13 +39,27 @@ pub async fn select_adapter(filter: Option<&str>) -> Result<wgpu::Adapter> {
         let f = f.to_lowercase();
         all.retain(|a| {
             let i = a.get_info();
-            format!("{} {} {:?}", i.name, i.driver, i.backend).to_lowercase().contains(&f)
+            format!("{} {} {:?}", i.name, i.driver, i.backend)
+                .to_lowercase()
+                .contains(&f)
         });
     }
-    all.sort_by_key(|a| (rank(a.get_info().device_type), a.get_info().backend != wgpu::Backend::Vulkan));
+    all.sort_by_key(|a| {
+        (
+            rank(a.get_info().device_type),
+            a.get_info().backend != wgpu::Backend::Vulkan,
+        )
+    });
     all.into_iter().next().ok_or_else(|| {
         Error::NoAdapter(match filter {
-            Some(f) => format!(" matching {f:?} (available: {})", if listed.is_empty() { "none".into() } else { listed.join("; ") }),
+            Some(f) => format!(
+                " matching {f:?} (available: {})",
+                if listed.is_empty() {
+                    "none".into()
+                } else {
+                    listed.join("; ")
+                }
+            ),
             None => String::new(),
         })
     })
@@ -61,7 +79,10 @@ pub enum LimitsChoice {
 ///
 /// # Errors
 /// [`Error::RequestDevice`].
-pub async fn request_device(adapter: &wgpu::Adapter, limits: LimitsChoice) -> Result<(wgpu::Device, wgpu::Queue)> {
+pub async fn request_device(
+    adapter: &wgpu::Adapter,
+    limits: LimitsChoice,
+) -> Result<(wgpu::Device, wgpu::Queue)> {
     let mut required_limits = wgpu::Limits::default();
     if limits == LimitsChoice::LargeBuffers {
         let a = adapter.limits();
@@ -77,31 +98,47 @@ pub async fn request_device(adapter: &wgpu::Adapter, limits: LimitsChoice) -> Re
             ..Default::default()
         })
         .await?;
-    device.set_device_lost_callback(|reason, msg| log::error!("selvedge: device lost ({reason:?}): {msg}"));
+    device.set_device_lost_callback(|reason, msg| {
+        log::error!("selvedge: device lost ({reason:?}): {msg}")
+    });
     Ok((device, queue))
 }
 
 /// Waits for submitted work and runs map callbacks (native); a no-op on the web, where the
 /// browser drives callbacks.
 pub fn poll_wait(device: &wgpu::Device) -> Result<()> {
-    device.poll(wgpu::PollType::wait_indefinitely()).map(|_| ()).map_err(|e| Error::Poll(e.to_string()))
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map(|_| ())
+        .map_err(|e| Error::Poll(e.to_string()))
 }
 
 /// Maps `buffer[..size]` for reading and copies it out.
 ///
 /// # Errors
 /// [`Error::Map`] if mapping fails (device lost), [`Error::Poll`].
-pub async fn read_buffer(device: &wgpu::Device, buffer: &wgpu::Buffer, size: u64) -> Result<Vec<u8>> {
+pub async fn read_buffer(
+    device: &wgpu::Device,
+    buffer: &wgpu::Buffer,
+    size: u64,
+) -> Result<Vec<u8>> {
     if size == 0 {
         return Ok(Vec::new());
     }
     let (tx, rx) = futures_channel::oneshot::channel();
-    buffer.slice(..size).map_async(wgpu::MapMode::Read, move |r| {
-        let _ = tx.send(r);
-    });
+    buffer
+        .slice(..size)
+        .map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
     poll_wait(device)?;
-    rx.await.map_err(|_| Error::Poll("map callback dropped".into()))??;
-    let bytes = buffer.slice(..size).get_mapped_range().map_err(|e| Error::Poll(e.to_string()))?.to_vec();
+    rx.await
+        .map_err(|_| Error::Poll("map callback dropped".into()))??;
+    let bytes = buffer
+        .slice(..size)
+        .get_mapped_range()
+        .map_err(|e| Error::Poll(e.to_string()))?
+        .to_vec();
     buffer.unmap();
     Ok(bytes)
 }

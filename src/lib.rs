@@ -40,6 +40,6 @@ pub mod validate;
 pub use contacts::{Contacts, EdgeEdge, RawContacts, TrianglePair, VertexFace};
 pub use error::{Error, Result};
 pub use mesh::Mesh;
-pub use pipeline::{Config, Counts, Detector, OverflowPolicy, PassMode, Pipelines};
+pub use pipeline::{Config, Counts, Detector, OverflowPolicy, PassMode, Pipelines, VertexBuffer};
 pub use sizes::Capacities;
 pub use topology::Topology;

@@ -10,7 +10,10 @@ pub struct Mesh {
 
 impl Mesh {
     pub fn new(positions: Vec<[f32; 3]>, triangles: Vec<[u32; 3]>) -> Self {
-        Self { positions, triangles }
+        Self {
+            positions,
+            triangles,
+        }
     }
 
     /// From glam vectors (engine-side types).

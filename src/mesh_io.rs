@@ -34,22 +34,35 @@ use crate::mesh::Mesh;
 #[derive(Debug, thiserror::Error)]
 pub enum LoadError {
     #[error("{path}: {source}")]
-    Io { path: String, source: std::io::Error },
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
 
     #[error("{path}: unsupported mesh file extension {extension:?} (expected .obj or .ply)")]
     UnsupportedExtension { path: String, extension: String },
 
     #[error("{path}: OBJ parse error: {source}")]
-    Obj { path: String, source: tobj::LoadError },
+    Obj {
+        path: String,
+        source: tobj::LoadError,
+    },
 
     #[error("{path}: PLY parse error in the {context}: {source}")]
-    Ply { path: String, context: String, source: ParseError },
+    Ply {
+        path: String,
+        context: String,
+        source: ParseError,
+    },
 
     #[error("{path}: the PLY file has no \"vertex\" element")]
     MissingVertexElement { path: String },
 
     #[error("{path}: the PLY element \"vertex\" has no property \"{property}\"")]
-    MissingVertexProperty { path: String, property: &'static str },
+    MissingVertexProperty {
+        path: String,
+        property: &'static str,
+    },
 
     #[error(
         "{path}: the PLY element \"face\" has no list property \"vertex_indices\" or \"vertex_index\""
@@ -71,27 +84,51 @@ pub enum LoadError {
         "{path}: face {face} (0-based, file order) refers to vertex {index}, but the file has \
          {vertex_count} vertices"
     )]
-    FaceIndexOutOfRange { path: String, face: usize, index: i64, vertex_count: usize },
+    FaceIndexOutOfRange {
+        path: String,
+        face: usize,
+        index: i64,
+        vertex_count: usize,
+    },
 
     #[error(
         "{path}: face {face} (0-based, file order) refers to vertex \"{written}\" (as written in \
          the file: 1-based, or negative = relative), but the file has {vertex_count} vertices"
     )]
-    ObjFaceIndexOutOfRange { path: String, face: usize, written: String, vertex_count: usize },
+    ObjFaceIndexOutOfRange {
+        path: String,
+        face: usize,
+        written: String,
+        vertex_count: usize,
+    },
 
     #[error("{path}: face {face} (0-based, file order) has a negative vertex index {index}")]
-    NegativeFaceIndex { path: String, face: usize, index: i64 },
+    NegativeFaceIndex {
+        path: String,
+        face: usize,
+        index: i64,
+    },
 
     #[error(
         "{path}: face {face} (0-based, file order) has {count} vertices; a face needs at least 3"
     )]
-    DegenerateFace { path: String, face: usize, count: usize },
+    DegenerateFace {
+        path: String,
+        face: usize,
+        count: usize,
+    },
 
     #[error(
         "{path}: vertex {vertex} (0-based, file order) has a coordinate that is not finite as f32: \
          ({x}, {y}, {z})"
     )]
-    NonFiniteCoordinate { path: String, vertex: usize, x: f64, y: f64, z: f64 },
+    NonFiniteCoordinate {
+        path: String,
+        vertex: usize,
+        x: f64,
+        y: f64,
+        z: f64,
+    },
 
     #[error("{path}: {count} vertices do not fit 32-bit indices")]
     TooManyVertices { path: String, count: usize },
@@ -115,11 +152,17 @@ pub struct LoadedMesh {
 
 /// Loads an `.obj` or `.ply` file, chosen by the extension (case-insensitive).
 pub fn load_mesh(path: &Path) -> Result<LoadedMesh, LoadError> {
-    let extension = path.extension().map(|e| e.to_string_lossy().into_owned()).unwrap_or_default();
+    let extension = path
+        .extension()
+        .map(|e| e.to_string_lossy().into_owned())
+        .unwrap_or_default();
     match extension.to_ascii_lowercase().as_str() {
         "obj" => load_obj(path),
         "ply" => load_ply(path),
-        _ => Err(LoadError::UnsupportedExtension { path: display_name(path), extension }),
+        _ => Err(LoadError::UnsupportedExtension {
+            path: display_name(path),
+            extension,
+        }),
     }
 }
 
@@ -164,7 +207,10 @@ fn finite_position(path: &str, vertex: usize, p: [f64; 3]) -> Result<[f32; 3], L
 }
 
 fn malformed(path: &str, message: impl Into<String>) -> LoadError {
-    LoadError::Malformed { path: path.to_owned(), message: message.into() }
+    LoadError::Malformed {
+        path: path.to_owned(),
+        message: message.into(),
+    }
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -327,10 +373,11 @@ fn tobj_options() -> tobj::LoadOptions {
 fn run_tobj(stream: &str) -> Result<Vec<tobj::Model>, tobj::LoadError> {
     let mut cursor = Cursor::new(stream.as_bytes());
     // The streams carry no `mtllib` lines, so the material loader is never called.
-    let (models, _materials) =
-        tobj::load_obj_buf(&mut cursor, &tobj_options(), |_: &Path| -> tobj::MTLLoadResult {
-            Err(tobj::LoadError::OpenFileFailed)
-        })?;
+    let (models, _materials) = tobj::load_obj_buf(
+        &mut cursor,
+        &tobj_options(),
+        |_: &Path| -> tobj::MTLLoadResult { Err(tobj::LoadError::OpenFileFailed) },
+    )?;
     Ok(models)
 }
 
@@ -355,8 +402,11 @@ fn find_obj_out_of_range(text: &str, faces: usize) -> Option<(usize, String)> {
         }
     }
     let face = hi - 1;
-    let line =
-        text.split('\n').map(strip_comment).filter(|l| classify(l) == ObjLine::Face).nth(face)?;
+    let line = text
+        .split('\n')
+        .map(strip_comment)
+        .filter(|l| classify(l) == ObjLine::Face)
+        .nth(face)?;
     line.split_whitespace()
         .skip(1)
         .find(|&token| tobj_fails(text, FaceFilter::Single { face, token }))
@@ -371,7 +421,10 @@ fn find_obj_out_of_range(text: &str, faces: usize) -> Option<(usize, String)> {
 /// are ignored; an `f` line with fewer than 3 corners is an error.
 pub fn load_obj_from_reader<R: BufRead>(r: &mut R, name: &str) -> Result<LoadedMesh, LoadError> {
     let mut bytes = Vec::new();
-    r.read_to_end(&mut bytes).map_err(|source| LoadError::Io { path: name.to_owned(), source })?;
+    r.read_to_end(&mut bytes).map_err(|source| LoadError::Io {
+        path: name.to_owned(),
+        source,
+    })?;
     let decoded: Cow<'_, str> = String::from_utf8_lossy(&bytes);
     let text: &str = &decoded[..];
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
@@ -379,12 +432,18 @@ pub fn load_obj_from_reader<R: BufRead>(r: &mut R, name: &str) -> Result<LoadedM
 }
 
 fn obj_from_text(text: &str, name: &str) -> Result<LoadedMesh, LoadError> {
-    let obj_error = |source: tobj::LoadError| LoadError::Obj { path: name.to_owned(), source };
+    let obj_error = |source: tobj::LoadError| LoadError::Obj {
+        path: name.to_owned(),
+        source,
+    };
 
     // Pass 1: positions in file order.
     let (stream, vertex_count) = obj_vertex_stream(text);
     if u32::try_from(vertex_count).is_err() {
-        return Err(LoadError::TooManyVertices { path: name.to_owned(), count: vertex_count });
+        return Err(LoadError::TooManyVertices {
+            path: name.to_owned(),
+            count: vertex_count,
+        });
     }
     let models = run_tobj(&stream).map_err(obj_error)?;
     drop(stream);
@@ -675,13 +734,13 @@ fn read_ply_element<E: PropertyAccess, R: BufRead>(
     header: &Header,
     name: &str,
 ) -> Result<Vec<E>, LoadError> {
-    Parser::<E>::new().read_payload_for_element(reader, def, header).map_err(|source| {
-        LoadError::Ply {
+    Parser::<E>::new()
+        .read_payload_for_element(reader, def, header)
+        .map_err(|source| LoadError::Ply {
             path: name.to_owned(),
             context: format!("element \"{}\"", def.name),
             source,
-        }
-    })
+        })
 }
 
 /// Loads a PLY (ascii, binary little- or big-endian) from a reader. `name` is used in error
@@ -697,7 +756,11 @@ pub fn load_ply_from_reader<R: BufRead>(r: &mut R, name: &str) -> Result<LoadedM
     let mut reader = Reader::new(r);
     let header = Parser::<SkipElement>::new()
         .read_header(&mut reader)
-        .map_err(|source| LoadError::Ply { path: path(), context: "header".to_owned(), source })?;
+        .map_err(|source| LoadError::Ply {
+            path: path(),
+            context: "header".to_owned(),
+            source,
+        })?;
 
     // Validate everything the header can tell before reading any payload.
     let vertex_def = header
@@ -706,7 +769,12 @@ pub fn load_ply_from_reader<R: BufRead>(r: &mut R, name: &str) -> Result<LoadedM
         .ok_or_else(|| LoadError::MissingVertexElement { path: path() })?;
     for axis in ["x", "y", "z"] {
         match vertex_def.properties.get(axis) {
-            None => return Err(LoadError::MissingVertexProperty { path: path(), property: axis }),
+            None => {
+                return Err(LoadError::MissingVertexProperty {
+                    path: path(),
+                    property: axis,
+                })
+            }
             Some(p) => {
                 if let PropertyType::List(..) = p.data_type {
                     return Err(LoadError::UnsupportedPropertyType {
@@ -722,7 +790,10 @@ pub fn load_ply_from_reader<R: BufRead>(r: &mut R, name: &str) -> Result<LoadedM
     }
     let vertex_count = vertex_def.count;
     if u32::try_from(vertex_count).is_err() {
-        return Err(LoadError::TooManyVertices { path: path(), count: vertex_count });
+        return Err(LoadError::TooManyVertices {
+            path: path(),
+            count: vertex_count,
+        });
     }
     let face_def = header.elements.get("face");
     if let Some(face_def) = face_def {
@@ -778,7 +849,10 @@ pub fn load_ply_from_reader<R: BufRead>(r: &mut R, name: &str) -> Result<LoadedM
     if vertices.len() != vertex_count {
         return Err(malformed(
             name,
-            format!("read {} vertices, the header declares {vertex_count}", vertices.len()),
+            format!(
+                "read {} vertices, the header declares {vertex_count}",
+                vertices.len()
+            ),
         ));
     }
 
@@ -796,12 +870,20 @@ pub fn load_ply_from_reader<R: BufRead>(r: &mut R, name: &str) -> Result<LoadedM
     for (face, f) in faces.iter().enumerate() {
         f.corners.copy_to(&mut raw);
         if raw.len() < 3 {
-            return Err(LoadError::DegenerateFace { path: path(), face, count: raw.len() });
+            return Err(LoadError::DegenerateFace {
+                path: path(),
+                face,
+                count: raw.len(),
+            });
         }
         corners.clear();
         for &index in &raw {
             if index < 0 {
-                return Err(LoadError::NegativeFaceIndex { path: path(), face, index });
+                return Err(LoadError::NegativeFaceIndex {
+                    path: path(),
+                    face,
+                    index,
+                });
             }
             match u32::try_from(index) {
                 Ok(i) if index < limit => corners.push(i),
@@ -828,6 +910,22 @@ pub fn load_ply_from_reader<R: BufRead>(r: &mut R, name: &str) -> Result<LoadedM
         fan_triangulated,
         format: "ply",
     })
+}
+
+/// Writes a mesh as OBJ (`v` lines in vertex order, then 1-based `f` lines): what
+/// `selvedge scene` exports so generated scenes can go through `selvedge contacts`.
+///
+/// # Errors
+/// I/O errors.
+pub fn write_obj(mesh: &Mesh, w: &mut impl std::io::Write) -> std::io::Result<()> {
+    // `{}` prints the shortest representation that parses back to the same f32.
+    for p in &mesh.positions {
+        writeln!(w, "v {} {} {}", p[0], p[1], p[2])?;
+    }
+    for t in &mesh.triangles {
+        writeln!(w, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1)?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -869,7 +967,12 @@ end_header\n\
         assert_eq!(m.format, "ply");
         assert_eq!(
             m.mesh.positions,
-            vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]]
+            vec![
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [1.0, 1.0, 0.0],
+                [0.0, 1.0, 0.0]
+            ]
         );
         assert_eq!(m.mesh.triangles, vec![[0, 1, 2], [0, 2, 3]]);
         assert_eq!(m.source_faces, 1);
@@ -899,7 +1002,12 @@ property uchar red\nelement face {faces}\nproperty list uchar int vertex_indices
     /// 4 vertices (doubles), a triangle and a quad.
     fn binary_le_doubles() -> Vec<u8> {
         let mut b = le_header(4, 2);
-        let verts = [[0.0f64, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.5, 0.25, 1.0e-3]];
+        let verts = [
+            [0.0f64, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.5, 0.25, 1.0e-3],
+        ];
         for v in verts {
             for c in v {
                 b.extend_from_slice(&c.to_le_bytes());
@@ -922,7 +1030,12 @@ property uchar red\nelement face {faces}\nproperty list uchar int vertex_indices
         let m = ply(&binary_le_doubles()).unwrap();
         assert_eq!(
             m.mesh.positions,
-            vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.5, 0.25, 1.0e-3_f64 as f32]]
+            vec![
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [0.0, 1.0, 0.0],
+                [0.5, 0.25, 1.0e-3_f64 as f32]
+            ]
         );
         assert_eq!(m.mesh.triangles, vec![[0, 1, 2], [0, 1, 3], [0, 3, 2]]);
         assert_eq!(m.source_faces, 2);
@@ -956,7 +1069,10 @@ property list uchar uint vertex_indices\nend_header\n"
     #[test]
     fn ply_non_finite_coordinate() {
         let err = ply(&be_floats(f32::NAN)).unwrap_err();
-        assert!(matches!(err, LoadError::NonFiniteCoordinate { vertex: 0, .. }), "{err}");
+        assert!(
+            matches!(err, LoadError::NonFiniteCoordinate { vertex: 0, .. }),
+            "{err}"
+        );
 
         // A double beyond f32's range becomes infinite.
         let mut b = le_header(3, 0);
@@ -967,7 +1083,10 @@ property list uchar uint vertex_indices\nend_header\n"
             b.push(0);
         }
         let err = ply(&b).unwrap_err();
-        assert!(matches!(err, LoadError::NonFiniteCoordinate { vertex: 0, .. }), "{err}");
+        assert!(
+            matches!(err, LoadError::NonFiniteCoordinate { vertex: 0, .. }),
+            "{err}"
+        );
     }
 
     #[test]
@@ -995,7 +1114,11 @@ property list uchar uint vertex_indices\nend_header\n"
                 .wrapping_add(1_442_695_040_888_963_407);
             (state >> 33) as usize
         };
-        for base in [binary_le_doubles(), be_floats(1.0), ASCII_QUAD.as_bytes().to_vec()] {
+        for base in [
+            binary_le_doubles(),
+            be_floats(1.0),
+            ASCII_QUAD.as_bytes().to_vec(),
+        ] {
             for _ in 0..400 {
                 let mut data = base.clone();
                 for _ in 0..1 + next() % 3 {
@@ -1021,17 +1144,42 @@ end_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n{faces}"
         assert!(
             matches!(
                 err,
-                LoadError::FaceIndexOutOfRange { face: 1, index: 5, vertex_count: 4, .. }
+                LoadError::FaceIndexOutOfRange {
+                    face: 1,
+                    index: 5,
+                    vertex_count: 4,
+                    ..
+                }
             ),
             "{err}"
         );
         assert!(err.to_string().contains("test.ply"), "{err}");
 
         let err = ply(ascii_ply("3 0 -1 2\n", 1).as_bytes()).unwrap_err();
-        assert!(matches!(err, LoadError::NegativeFaceIndex { face: 0, index: -1, .. }), "{err}");
+        assert!(
+            matches!(
+                err,
+                LoadError::NegativeFaceIndex {
+                    face: 0,
+                    index: -1,
+                    ..
+                }
+            ),
+            "{err}"
+        );
 
         let err = ply(ascii_ply("2 0 1\n", 1).as_bytes()).unwrap_err();
-        assert!(matches!(err, LoadError::DegenerateFace { face: 0, count: 2, .. }), "{err}");
+        assert!(
+            matches!(
+                err,
+                LoadError::DegenerateFace {
+                    face: 0,
+                    count: 2,
+                    ..
+                }
+            ),
+            "{err}"
+        );
 
         // Fewer face lines than declared.
         let err = ply(ascii_ply("3 0 1 2\n", 2).as_bytes()).unwrap_err();
@@ -1062,7 +1210,10 @@ property float z\nend_header\n0 0 0\n1 2 3\n";
     #[test]
     fn ply_bad_headers() {
         assert!(matches!(ply(b"").unwrap_err(), LoadError::Ply { .. }));
-        assert!(matches!(ply(b"\x00\x01garbage\xff\xfe").unwrap_err(), LoadError::Ply { .. }));
+        assert!(matches!(
+            ply(b"\x00\x01garbage\xff\xfe").unwrap_err(),
+            LoadError::Ply { .. }
+        ));
         assert!(matches!(
             ply(b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n").unwrap_err(),
             LoadError::Ply { .. }
@@ -1075,7 +1226,10 @@ property float z\nend_header\n0 0 0\n1 2 3\n";
         let no_z = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n\
 property float y\nend_header\n0 0\n";
         let err = ply(no_z.as_bytes()).unwrap_err();
-        assert!(matches!(err, LoadError::MissingVertexProperty { property: "z", .. }), "{err}");
+        assert!(
+            matches!(err, LoadError::MissingVertexProperty { property: "z", .. }),
+            "{err}"
+        );
 
         let no_vertex = "ply\nformat ascii 1.0\nelement point 1\nproperty float x\nend_header\n0\n";
         assert!(matches!(
@@ -1108,7 +1262,10 @@ property float y\nproperty float z\nelement face 0\nproperty int flags\nend_head
         // Counts that do not fit, or that the data does not back.
         let huge = "ply\nformat binary_little_endian 1.0\nelement vertex 99999999999\n\
 property float x\nproperty float y\nproperty float z\nend_header\n";
-        assert!(matches!(ply(huge.as_bytes()).unwrap_err(), LoadError::TooManyVertices { .. }));
+        assert!(matches!(
+            ply(huge.as_bytes()).unwrap_err(),
+            LoadError::TooManyVertices { .. }
+        ));
         let mut big = "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n\
 property float x\nproperty float y\nproperty float z\nend_header\n"
             .as_bytes()
@@ -1117,7 +1274,11 @@ property float x\nproperty float y\nproperty float z\nend_header\n"
         assert!(matches!(ply(&big).unwrap_err(), LoadError::Ply { .. }));
         let empty_elements = "ply\nformat binary_little_endian 1.0\nelement nothing 99999999999\n\
 element vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
-        assert!(ply(empty_elements.as_bytes()).unwrap().mesh.positions.is_empty());
+        assert!(ply(empty_elements.as_bytes())
+            .unwrap()
+            .mesh
+            .positions
+            .is_empty());
     }
 
     #[test]
@@ -1160,7 +1321,12 @@ l 1 2 3\n";
         let m = obj(src).unwrap();
         assert_eq!(
             m.mesh.positions,
-            vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+            vec![
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [0.0, 1.0, 0.0],
+                [0.0, 0.0, 1.0]
+            ]
         );
         assert_eq!(m.mesh.triangles, vec![[3, 2, 1], [3, 2, 1], [1, 2, 3]]);
         assert_eq!(m.source_faces, 3);
@@ -1175,7 +1341,10 @@ v 0 0 1\r\n\
 # caf\u{e9}\r\n\
 f 1 2 3\r\n";
         let m = obj(src).unwrap();
-        assert_eq!(m.mesh.positions, vec![[1.0, 2.0, 3.0], [1.0, 2.0, 3.0], [0.0, 0.0, 1.0]]);
+        assert_eq!(
+            m.mesh.positions,
+            vec![[1.0, 2.0, 3.0], [1.0, 2.0, 3.0], [0.0, 0.0, 1.0]]
+        );
         assert_eq!(m.mesh.triangles, vec![[0, 1, 2]]);
 
         // Invalid UTF-8 in a comment is tolerated.
@@ -1188,28 +1357,69 @@ f 1 2 3\r\n";
     fn obj_errors() {
         let err = obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 7\n").unwrap_err();
         match &err {
-            LoadError::ObjFaceIndexOutOfRange { face, written, vertex_count, .. } => {
-                assert_eq!((*face, written.as_str(), *vertex_count), (1, "7", 3), "{err}");
+            LoadError::ObjFaceIndexOutOfRange {
+                face,
+                written,
+                vertex_count,
+                ..
+            } => {
+                assert_eq!(
+                    (*face, written.as_str(), *vertex_count),
+                    (1, "7", 3),
+                    "{err}"
+                );
             }
             _ => panic!("unexpected error {err}"),
         }
         assert!(err.to_string().contains("test.obj"), "{err}");
 
         let err = obj("v 0 0 0\nv 1 0 0\nf 1 2 3 -9\n").unwrap_err();
-        assert!(matches!(err, LoadError::ObjFaceIndexOutOfRange { face: 0, .. }), "{err}");
+        assert!(
+            matches!(err, LoadError::ObjFaceIndexOutOfRange { face: 0, .. }),
+            "{err}"
+        );
 
         let err = obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2\n").unwrap_err();
-        assert!(matches!(err, LoadError::DegenerateFace { face: 1, count: 2, .. }), "{err}");
+        assert!(
+            matches!(
+                err,
+                LoadError::DegenerateFace {
+                    face: 1,
+                    count: 2,
+                    ..
+                }
+            ),
+            "{err}"
+        );
 
         let err = obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf\n").unwrap_err();
-        assert!(matches!(err, LoadError::DegenerateFace { face: 0, count: 0, .. }), "{err}");
+        assert!(
+            matches!(
+                err,
+                LoadError::DegenerateFace {
+                    face: 0,
+                    count: 0,
+                    ..
+                }
+            ),
+            "{err}"
+        );
 
         let err = obj("v 1e39 0 0\n").unwrap_err();
-        assert!(matches!(err, LoadError::NonFiniteCoordinate { vertex: 0, .. }), "{err}");
+        assert!(
+            matches!(err, LoadError::NonFiniteCoordinate { vertex: 0, .. }),
+            "{err}"
+        );
 
-        assert!(matches!(obj("v 1 2 banana\n").unwrap_err(), LoadError::Obj { .. }));
+        assert!(matches!(
+            obj("v 1 2 banana\n").unwrap_err(),
+            LoadError::Obj { .. }
+        ));
         assert!(matches!(obj("v 1 2\n").unwrap_err(), LoadError::Obj { .. }));
-        assert!(matches!(obj("v 0 0 0\nf 1 x 1\n").unwrap_err(), LoadError::Obj { .. }));
+        assert!(matches!(
+            obj("v 0 0 0\nf 1 x 1\n").unwrap_err(),
+            LoadError::Obj { .. }
+        ));
     }
 
     #[test]
@@ -1243,9 +1453,15 @@ f 1 2 3\r\n";
     #[test]
     fn load_mesh_dispatches_on_extension() {
         let err = load_mesh(Path::new("mesh.stl")).unwrap_err();
-        assert!(matches!(err, LoadError::UnsupportedExtension { .. }), "{err}");
+        assert!(
+            matches!(err, LoadError::UnsupportedExtension { .. }),
+            "{err}"
+        );
         let err = load_mesh(Path::new("no_extension")).unwrap_err();
-        assert!(matches!(err, LoadError::UnsupportedExtension { .. }), "{err}");
+        assert!(
+            matches!(err, LoadError::UnsupportedExtension { .. }),
+            "{err}"
+        );
         let err = load_mesh(Path::new("/definitely/not/here/mesh.PLY")).unwrap_err();
         assert!(matches!(err, LoadError::Io { .. }), "{err}");
         assert!(err.to_string().contains("mesh.PLY"), "{err}");
@@ -1269,7 +1485,12 @@ f 1 2 3\r\n";
         assert_eq!(m.mesh.triangles.len(), 5002);
         assert_eq!(m.source_faces, 5002);
         assert!(!m.fan_triangulated);
-        assert!(m.mesh.triangles.iter().flatten().all(|&i| (i as usize) < 2503));
+        assert!(m
+            .mesh
+            .triangles
+            .iter()
+            .flatten()
+            .all(|&i| (i as usize) < 2503));
     }
 
     #[test]
@@ -1285,6 +1506,11 @@ f 1 2 3\r\n";
         let m = load_mesh(path).unwrap();
         assert_eq!(m.mesh.positions.len(), 46598);
         assert_eq!(m.mesh.triangles.len(), 92230);
-        assert!(m.mesh.triangles.iter().flatten().all(|&i| (i as usize) < 46598));
+        assert!(m
+            .mesh
+            .triangles
+            .iter()
+            .flatten()
+            .all(|&i| (i as usize) < 46598));
     }
 }

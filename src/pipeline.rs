@@ -9,10 +9,16 @@ use crate::error::{Error, Result};
 use crate::gpu::read_buffer;
 use crate::mesh::Mesh;
 use crate::profile::Profiler;
-use crate::sizes::{fold_groups, BufferSizes, Capacities, Dispatch, Plan, SortStep, TreeShape, WG_NARROW, WG_TRAVERSE, WG_WIDE};
+use crate::sizes::{
+    fold_groups, BufferSizes, Capacities, Dispatch, Plan, SortStep, TreeShape, WG_NARROW,
+    WG_TRAVERSE, WG_WIDE,
+};
 use crate::stages::{self, Access, StageDesc};
 use crate::topology::{check_positions, check_thickness, Topology};
-use crate::types::{GpuEdgeEdge, GpuVertexFace, Params, C_EE, C_FLAGS, C_PAIRS, C_VF, FLAG_NONFINITE, NUM_COUNTERS, PAD_REL};
+use crate::types::{
+    GpuEdgeEdge, GpuVertexFace, Params, C_EE, C_FLAGS, C_PAIRS, C_VF, FLAG_NONFINITE, NUM_COUNTERS,
+    PAD_REL,
+};
 
 /// One stage's compiled entry points.
 pub struct CompiledStage {
@@ -66,32 +72,48 @@ impl Pipelines {
             for entry in desc.entries {
                 let label = format!("selvedge.{}.{}", desc.name, entry.name);
                 let entries: Vec<_> = entry.bindings.iter().map(layout_entry).collect();
-                let bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(&label), entries: &entries });
+                let bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                    label: Some(&label),
+                    entries: &entries,
+                });
                 let pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
                     label: Some(&label),
                     bind_group_layouts: &[Some(&bgl)],
                     immediate_size: 0,
                 });
-                pipelines.push(device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                    label: Some(&label),
-                    layout: Some(&pl),
-                    module: &module,
-                    entry_point: Some(entry.function),
-                    compilation_options: Default::default(),
-                    cache: None,
-                }));
+                pipelines.push(
+                    device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                        label: Some(&label),
+                        layout: Some(&pl),
+                        module: &module,
+                        entry_point: Some(entry.function),
+                        compilation_options: Default::default(),
+                        cache: None,
+                    }),
+                );
                 layouts.push(bgl);
             }
             if let Some(e) = scope.pop().await {
-                return Err(Error::Wgpu { context: format!("compiling {path}"), message: e.to_string() });
+                return Err(Error::Wgpu {
+                    context: format!("compiling {path}"),
+                    message: e.to_string(),
+                });
             }
-            stages.push(CompiledStage { desc, layouts, pipelines });
+            stages.push(CompiledStage {
+                desc,
+                layouts,
+                pipelines,
+            });
         }
         Ok(Self { stages })
     }
 
     fn stage(&self, name: &str) -> (usize, &CompiledStage) {
-        let i = self.stages.iter().position(|s| s.desc.name == name).expect("stage");
+        let i = self
+            .stages
+            .iter()
+            .position(|s| s.desc.name == name)
+            .expect("stage");
         (i, &self.stages[i])
     }
 }
@@ -127,7 +149,12 @@ pub struct Config {
 
 impl Config {
     pub fn new(thickness: f32) -> Self {
-        Self { thickness, capacities: None, overflow: OverflowPolicy::Regrow, ownership: true }
+        Self {
+            thickness,
+            capacities: None,
+            overflow: OverflowPolicy::Regrow,
+            ownership: true,
+        }
     }
 }
 
@@ -171,11 +198,16 @@ impl BindGroups {
                                     .iter()
                                     .map(|b| wgpu::BindGroupEntry {
                                         binding: b.binding,
-                                        resource: wgpu::BindingResource::Buffer(buffers.resolve(b.res, parity)),
+                                        resource: wgpu::BindingResource::Buffer(
+                                            buffers.resolve(b.res, parity),
+                                        ),
                                     })
                                     .collect();
                                 device.create_bind_group(&wgpu::BindGroupDescriptor {
-                                    label: Some(&format!("selvedge.{}.{}.{parity}", st.desc.name, entry.name)),
+                                    label: Some(&format!(
+                                        "selvedge.{}.{}.{parity}",
+                                        st.desc.name, entry.name
+                                    )),
                                     layout,
                                     entries: &entries,
                                 })
@@ -186,6 +218,15 @@ impl BindGroups {
                 .collect(),
         )
     }
+}
+
+/// Positions in an engine's vertex buffer: f32 triples at `offset_bytes + i * stride_bytes`.
+#[derive(Clone, Copy, Debug)]
+pub struct VertexBuffer<'a> {
+    pub buffer: &'a wgpu::Buffer,
+    pub offset_bytes: u64,
+    pub stride_bytes: u64,
+    pub num_vertices: usize,
 }
 
 /// A collision detector for one mesh topology on one device.
@@ -217,7 +258,13 @@ impl Detector {
     ///
     /// # Errors
     /// Bad indices, non-finite positions or thickness, or a mesh over the device's limits.
-    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, pipelines: Arc<Pipelines>, mesh: &Mesh, config: Config) -> Result<Self> {
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        pipelines: Arc<Pipelines>,
+        mesh: &Mesh,
+        config: Config,
+    ) -> Result<Self> {
         check_positions(&mesh.positions)?;
         let topology = Topology::new(mesh.num_vertices(), &mesh.triangles)?;
         let det = Self::with_topology(device, queue, pipelines, topology, None, config)?;
@@ -235,22 +282,36 @@ impl Detector {
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         pipelines: Arc<Pipelines>,
-        vertex_buffer: &wgpu::Buffer,
-        offset_bytes: u64,
-        stride_bytes: u64,
-        num_vertices: usize,
+        vertices: VertexBuffer<'_>,
         triangles: &[[u32; 3]],
         config: Config,
     ) -> Result<Self> {
-        if offset_bytes % 4 != 0 || stride_bytes % 4 != 0 || stride_bytes < 12 {
-            return Err(Error::BadPositionLayout(format!("offset {offset_bytes} and stride {stride_bytes} must be multiples of 4, stride >= 12")));
+        let VertexBuffer {
+            buffer: vertex_buffer,
+            offset_bytes,
+            stride_bytes,
+            num_vertices,
+        } = vertices;
+        if !offset_bytes.is_multiple_of(4) || !stride_bytes.is_multiple_of(4) || stride_bytes < 12 {
+            return Err(Error::BadPositionLayout(format!(
+                "offset {offset_bytes} and stride {stride_bytes} must be multiples of 4, stride >= 12"
+            )));
         }
         if !vertex_buffer.usage().contains(wgpu::BufferUsages::STORAGE) {
-            return Err(Error::BadPositionLayout("the vertex buffer needs BufferUsages::STORAGE".into()));
+            return Err(Error::BadPositionLayout(
+                "the vertex buffer needs BufferUsages::STORAGE".into(),
+            ));
         }
-        let needed = if num_vertices == 0 { 0 } else { offset_bytes + (num_vertices as u64 - 1) * stride_bytes + 12 };
+        let needed = if num_vertices == 0 {
+            0
+        } else {
+            offset_bytes + (num_vertices as u64 - 1) * stride_bytes + 12
+        };
         if needed > vertex_buffer.size() {
-            return Err(Error::BadPositionLayout(format!("{num_vertices} positions need {needed} bytes, the buffer has {}", vertex_buffer.size())));
+            return Err(Error::BadPositionLayout(format!(
+                "{num_vertices} positions need {needed} bytes, the buffer has {}",
+                vertex_buffer.size()
+            )));
         }
         let topology = Topology::new(num_vertices, triangles)?;
         let pos = PositionBuffer {
@@ -273,8 +334,16 @@ impl Detector {
         check_thickness(config.thickness)?;
         let shape = TreeShape::new(topology.num_triangles());
         let plan = Plan::new(shape);
-        let capacities = config.capacities.unwrap_or_else(|| Capacities::for_triangles(shape.triangles));
-        let sizes = BufferSizes::new(topology.num_vertices, topology.edges.len() as u32, &shape, &capacities, &plan);
+        let capacities = config
+            .capacities
+            .unwrap_or_else(|| Capacities::for_triangles(shape.triangles));
+        let sizes = BufferSizes::new(
+            topology.num_vertices,
+            topology.edges.len() as u32,
+            &shape,
+            &capacities,
+            &plan,
+        );
         check_limits(device, &sizes)?;
         let buffers = Buffers::new(
             device,
@@ -303,11 +372,25 @@ impl Detector {
             ..Default::default()
         };
         queue.write_buffer(&buffers.params, 0, bytemuck::bytes_of(&params));
-        Ok(Self { pipelines, topology, plan, params, config, capacities, buffers, bind_groups, built: false })
+        Ok(Self {
+            pipelines,
+            topology,
+            plan,
+            params,
+            config,
+            capacities,
+            buffers,
+            bind_groups,
+            built: false,
+        })
     }
 
     fn write_positions(&self, queue: &wgpu::Queue, positions: &[[f32; 3]]) {
-        queue.write_buffer(&self.buffers.positions.buffer, 0, bytemuck::cast_slice(positions));
+        queue.write_buffer(
+            &self.buffers.positions.buffer,
+            0,
+            bytemuck::cast_slice(positions),
+        );
     }
 
     /// New positions for the next frame (same topology). Not needed with a vertex buffer.
@@ -316,10 +399,15 @@ impl Detector {
     /// Wrong count, non-finite values, or a detector reading an engine's vertex buffer.
     pub fn set_positions(&self, queue: &wgpu::Queue, positions: &[[f32; 3]]) -> Result<()> {
         if positions.len() != self.topology.num_vertices as usize {
-            return Err(Error::PositionCount { expected: self.topology.num_vertices as usize, got: positions.len() });
+            return Err(Error::PositionCount {
+                expected: self.topology.num_vertices as usize,
+                got: positions.len(),
+            });
         }
         if !self.buffers.positions.owned {
-            return Err(Error::BadPositionLayout("positions come from the engine's vertex buffer; write that buffer instead".into()));
+            return Err(Error::BadPositionLayout(
+                "positions come from the engine's vertex buffer; write that buffer instead".into(),
+            ));
         }
         check_positions(positions)?;
         self.write_positions(queue, positions);
@@ -353,7 +441,12 @@ impl Detector {
     }
     /// Bytes of GPU memory this detector holds (excluding an engine's vertex buffer).
     pub fn gpu_bytes(&self) -> u64 {
-        self.buffers.total_bytes() - if self.buffers.positions.owned { 0 } else { self.buffers.sizes.positions }
+        self.buffers.total_bytes()
+            - if self.buffers.positions.owned {
+                0
+            } else {
+                self.buffers.sizes.positions
+            }
     }
     pub fn outputs(&self) -> OutputBuffers<'_> {
         OutputBuffers {
@@ -369,13 +462,26 @@ impl Detector {
         &self.buffers
     }
 
-    fn bind(&self, stage: &str, entry: &str, parity: usize) -> (&wgpu::ComputePipeline, &wgpu::BindGroup) {
+    fn bind(
+        &self,
+        stage: &str,
+        entry: &str,
+        parity: usize,
+    ) -> (&wgpu::ComputePipeline, &wgpu::BindGroup) {
         let (i, st) = self.pipelines.stage(stage);
         let e = st.desc.entry(entry);
         (&st.pipelines[e], &self.bind_groups.0[i][e][parity])
     }
 
-    fn dispatch(&self, pass: &mut wgpu::ComputePass<'_>, stage: &str, entry: &str, parity: usize, d: Dispatch, dynamic: bool) {
+    fn dispatch(
+        &self,
+        pass: &mut wgpu::ComputePass<'_>,
+        stage: &str,
+        entry: &str,
+        parity: usize,
+        d: Dispatch,
+        dynamic: bool,
+    ) {
         let (pipeline, bg) = self.bind(stage, entry, parity);
         pass.set_pipeline(pipeline);
         let offsets = [d.offset()];
@@ -386,13 +492,24 @@ impl Detector {
     /// Records the build (once per topology, or to rebuild a stale tree): centroids, ownership,
     /// then per level centroid bounds, longest axis, sort and subdivision. Call
     /// [`Detector::record_frame`] after it for contacts.
-    pub fn record_build(&mut self, encoder: &mut wgpu::CommandEncoder, mode: PassMode, mut profiler: Option<&mut Profiler>) {
-        self.record_build_until(encoder, mode, profiler.as_deref_mut(), None);
+    pub fn record_build(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        mode: PassMode,
+        profiler: Option<&mut Profiler>,
+    ) {
+        self.record_build_until(encoder, mode, profiler, None);
         self.built = true;
     }
 
     /// The build, stopped right after the sort of level `stop` (stage tests read the keys).
-    pub fn record_build_until(&self, encoder: &mut wgpu::CommandEncoder, mode: PassMode, mut profiler: Option<&mut Profiler>, stop: Option<u32>) {
+    pub fn record_build_until(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        mode: PassMode,
+        mut profiler: Option<&mut Profiler>,
+        stop: Option<u32>,
+    ) {
         let b = &self.buffers;
         let k = self.plan.shape.triangles;
         encoder.clear_buffer(&b.node_bounds, 0, None);
@@ -401,15 +518,32 @@ impl Detector {
         if k == 0 {
             return;
         }
-        let begin = |encoder: &mut wgpu::CommandEncoder, label: &'static str, profiler: &mut Option<&mut Profiler>| {
+        let begin = |encoder: &mut wgpu::CommandEncoder,
+                     label: &'static str,
+                     profiler: &mut Option<&mut Profiler>| {
             let timestamp_writes = profiler.as_deref_mut().and_then(|p| p.pass(label));
-            encoder.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some(label), timestamp_writes }).forget_lifetime()
+            encoder
+                .begin_compute_pass(&wgpu::ComputePassDescriptor {
+                    label: Some(label),
+                    timestamp_writes,
+                })
+                .forget_lifetime()
         };
-        let wide = |threads| Dispatch { slot: 0, groups: fold_groups(threads, WG_WIDE) };
+        let wide = |threads| Dispatch {
+            slot: 0,
+            groups: fold_groups(threads, WG_WIDE),
+        };
         {
             let mut pass = begin(encoder, "selvedge.centroid_aabb", &mut profiler);
             let groups = [fold_groups(self.plan.shape.virtual_len, WG_WIDE)[0], 1];
-            self.dispatch(&mut pass, "centroid_aabb", "centroids", 0, Dispatch { slot: 0, groups }, false);
+            self.dispatch(
+                &mut pass,
+                "centroid_aabb",
+                "centroids",
+                0,
+                Dispatch { slot: 0, groups },
+                false,
+            );
         }
         {
             let mut pass = begin(encoder, "selvedge.r_triangle", &mut profiler);
@@ -417,23 +551,63 @@ impl Detector {
             self.dispatch(&mut pass, "r_triangle", "mark", 0, wide(k), false);
         }
         // Per level: centroid_aabb.bounds -> longest_axis -> bitonic_sort -> subdivide.
-        let mut fused = (mode == PassMode::Fused).then(|| begin(encoder, "selvedge.build_levels", &mut profiler));
+        let mut fused = (mode == PassMode::Fused)
+            .then(|| begin(encoder, "selvedge.build_levels", &mut profiler));
         for lp in &self.plan.levels {
             let parity = (lp.level % 2) as usize;
-            let at = |groups| Dispatch { slot: lp.slot, groups };
-            let steps: [(&'static str, &'static str); 4] =
-                [("selvedge.centroid_aabb", "bounds"), ("selvedge.longest_axis", "main"), ("selvedge.bitonic_sort", ""), ("selvedge.subdivide", "main")];
+            let at = |groups| Dispatch {
+                slot: lp.slot,
+                groups,
+            };
+            let steps: [(&'static str, &'static str); 4] = [
+                ("selvedge.centroid_aabb", "bounds"),
+                ("selvedge.longest_axis", "main"),
+                ("selvedge.bitonic_sort", ""),
+                ("selvedge.subdivide", "main"),
+            ];
             for (label, entry) in steps {
-                let mut own = if fused.is_none() { Some(begin(encoder, label, &mut profiler)) } else { None };
+                let mut own = if fused.is_none() {
+                    Some(begin(encoder, label, &mut profiler))
+                } else {
+                    None
+                };
                 let pass = fused.as_mut().or(own.as_mut()).unwrap();
                 match label {
-                    "selvedge.centroid_aabb" => self.dispatch(pass, "centroid_aabb", entry, parity, at(lp.slot_groups), true),
-                    "selvedge.longest_axis" => self.dispatch(pass, "longest_axis", entry, parity, at(lp.node_groups), true),
+                    "selvedge.centroid_aabb" => self.dispatch(
+                        pass,
+                        "centroid_aabb",
+                        entry,
+                        parity,
+                        at(lp.slot_groups),
+                        true,
+                    ),
+                    "selvedge.longest_axis" => self.dispatch(
+                        pass,
+                        "longest_axis",
+                        entry,
+                        parity,
+                        at(lp.node_groups),
+                        true,
+                    ),
                     "selvedge.bitonic_sort" => {
                         for step in &lp.sort {
                             match *step {
-                                SortStep::Local(d) => self.dispatch(pass, "bitonic_sort", "sort_local", parity, d, true),
-                                SortStep::Global(d) => self.dispatch(pass, "bitonic_sort", "merge_global", parity, d, true),
+                                SortStep::Local(d) => self.dispatch(
+                                    pass,
+                                    "bitonic_sort",
+                                    "sort_local",
+                                    parity,
+                                    d,
+                                    true,
+                                ),
+                                SortStep::Global(d) => self.dispatch(
+                                    pass,
+                                    "bitonic_sort",
+                                    "merge_global",
+                                    parity,
+                                    d,
+                                    true,
+                                ),
                             }
                         }
                         if stop == Some(lp.level) {
@@ -452,30 +626,82 @@ impl Detector {
     ///
     /// # Panics
     /// If [`Detector::record_build`] was never recorded.
-    pub fn record_frame(&self, encoder: &mut wgpu::CommandEncoder, mut profiler: Option<&mut Profiler>) {
-        assert!(self.built, "record_build must be recorded before record_frame");
+    pub fn record_frame(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        mut profiler: Option<&mut Profiler>,
+    ) {
+        assert!(
+            self.built,
+            "record_build must be recorded before record_frame"
+        );
         let b = &self.buffers;
         let k = self.plan.shape.triangles;
         encoder.clear_buffer(&b.counters, 0, None);
         if k > 0 {
             let mut begin = |label: &'static str, encoder: &mut wgpu::CommandEncoder| {
                 let timestamp_writes = profiler.as_deref_mut().and_then(|p| p.pass(label));
-                encoder.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some(label), timestamp_writes }).forget_lifetime()
+                encoder
+                    .begin_compute_pass(&wgpu::ComputePassDescriptor {
+                        label: Some(label),
+                        timestamp_writes,
+                    })
+                    .forget_lifetime()
             };
             {
                 let mut pass = begin("selvedge.refit", encoder);
-                self.dispatch(&mut pass, "refit", "leaves", 0, Dispatch { slot: 0, groups: fold_groups(k, WG_WIDE) }, false);
+                self.dispatch(
+                    &mut pass,
+                    "refit",
+                    "leaves",
+                    0,
+                    Dispatch {
+                        slot: 0,
+                        groups: fold_groups(k, WG_WIDE),
+                    },
+                    false,
+                );
                 for lp in self.plan.levels.iter().rev() {
-                    self.dispatch(&mut pass, "refit", "internal", 0, Dispatch { slot: lp.slot, groups: lp.node_groups }, true);
+                    self.dispatch(
+                        &mut pass,
+                        "refit",
+                        "internal",
+                        0,
+                        Dispatch {
+                            slot: lp.slot,
+                            groups: lp.node_groups,
+                        },
+                        true,
+                    );
                 }
             }
             {
                 let mut pass = begin("selvedge.traverse", encoder);
-                self.dispatch(&mut pass, "traverse", "main", 0, Dispatch { slot: 0, groups: fold_groups(k, WG_TRAVERSE) }, false);
+                self.dispatch(
+                    &mut pass,
+                    "traverse",
+                    "main",
+                    0,
+                    Dispatch {
+                        slot: 0,
+                        groups: fold_groups(k, WG_TRAVERSE),
+                    },
+                    false,
+                );
             }
             {
                 let mut pass = begin("selvedge.narrow_phase", encoder);
-                self.dispatch(&mut pass, "narrow_phase", "prepare", 0, Dispatch { slot: 0, groups: [1, 1] }, false);
+                self.dispatch(
+                    &mut pass,
+                    "narrow_phase",
+                    "prepare",
+                    0,
+                    Dispatch {
+                        slot: 0,
+                        groups: [1, 1],
+                    },
+                    false,
+                );
                 let (pipeline, bg) = self.bind("narrow_phase", "main", 0);
                 pass.set_pipeline(pipeline);
                 pass.set_bind_group(0, bg, &[]);
@@ -483,7 +709,13 @@ impl Detector {
             }
         }
         let _ = WG_NARROW;
-        encoder.copy_buffer_to_buffer(&b.counters, 0, &b.counters_readback, 0, 4 * NUM_COUNTERS as u64);
+        encoder.copy_buffer_to_buffer(
+            &b.counters,
+            0,
+            &b.counters_readback,
+            0,
+            4 * NUM_COUNTERS as u64,
+        );
     }
 
     /// Counters of the last submitted frame.
@@ -491,9 +723,19 @@ impl Detector {
     /// # Errors
     /// Mapping errors (device lost).
     pub async fn counts(&self, device: &wgpu::Device) -> Result<Counts> {
-        let bytes = read_buffer(device, &self.buffers.counters_readback, 4 * NUM_COUNTERS as u64).await?;
+        let bytes = read_buffer(
+            device,
+            &self.buffers.counters_readback,
+            4 * NUM_COUNTERS as u64,
+        )
+        .await?;
         let c: &[u32] = bytemuck::cast_slice(&bytes);
-        Ok(Counts { pairs: c[C_PAIRS], vertex_face: c[C_VF], edge_edge: c[C_EE], flags: c[C_FLAGS] })
+        Ok(Counts {
+            pairs: c[C_PAIRS],
+            vertex_face: c[C_VF],
+            edge_edge: c[C_EE],
+            flags: c[C_FLAGS],
+        })
     }
 
     fn check(&self, c: &Counts) -> Result<()> {
@@ -501,11 +743,17 @@ impl Detector {
             return Err(Error::NonFiniteOnGpu);
         }
         let caps = &self.capacities;
-        for (what, needed, capacity) in
-            [("triangle pairs", c.pairs, caps.pairs), ("vertex-face contacts", c.vertex_face, caps.vertex_face), ("edge-edge contacts", c.edge_edge, caps.edge_edge)]
-        {
+        for (what, needed, capacity) in [
+            ("triangle pairs", c.pairs, caps.pairs),
+            ("vertex-face contacts", c.vertex_face, caps.vertex_face),
+            ("edge-edge contacts", c.edge_edge, caps.edge_edge),
+        ] {
             if needed > capacity {
-                return Err(Error::Overflow { what, needed: needed as u64, capacity: capacity as u64 });
+                return Err(Error::Overflow {
+                    what,
+                    needed: needed as u64,
+                    capacity: capacity as u64,
+                });
             }
         }
         Ok(())
@@ -513,13 +761,25 @@ impl Detector {
 
     /// Grows the outputs to hold `c` (with headroom) and rebuilds the bind groups that use them.
     fn regrow(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, c: &Counts) -> Result<()> {
-        let grow = |need: u32, cap: u32| if need > cap { need.saturating_add(need / 4).max(cap) } else { cap };
+        let grow = |need: u32, cap: u32| {
+            if need > cap {
+                need.saturating_add(need / 4).max(cap)
+            } else {
+                cap
+            }
+        };
         let caps = Capacities {
             pairs: grow(c.pairs, self.capacities.pairs),
             vertex_face: grow(c.vertex_face, self.capacities.vertex_face),
             edge_edge: grow(c.edge_edge, self.capacities.edge_edge),
         };
-        let sizes = BufferSizes::new(self.topology.num_vertices, self.topology.edges.len() as u32, &self.plan.shape, &caps, &self.plan);
+        let sizes = BufferSizes::new(
+            self.topology.num_vertices,
+            self.topology.edges.len() as u32,
+            &self.plan.shape,
+            &caps,
+            &self.plan,
+        );
         check_limits(device, &sizes)?;
         self.buffers.regrow_outputs(device, sizes);
         self.capacities = caps;
@@ -535,13 +795,23 @@ impl Detector {
     ///
     /// # Errors
     /// [`Error::Overflow`] (the exact count needed), [`Error::NonFiniteOnGpu`], mapping errors.
-    pub async fn read_raw(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<RawContacts> {
+    pub async fn read_raw(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+    ) -> Result<RawContacts> {
         let c = self.counts(device).await?;
         self.check(&c)?;
         let b = &self.buffers;
-        let parts = [(&b.pairs, 8 * c.pairs as u64), (&b.vertex_face, 24 * c.vertex_face as u64), (&b.edge_edge, 32 * c.edge_edge as u64)];
+        let parts = [
+            (&b.pairs, 8 * c.pairs as u64),
+            (&b.vertex_face, 24 * c.vertex_face as u64),
+            (&b.edge_edge, 32 * c.edge_edge as u64),
+        ];
         let stage = staging(device, parts.iter().map(|p| p.1).sum());
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("selvedge.readback") });
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("selvedge.readback"),
+        });
         let mut offset = 0;
         for (buf, size) in parts {
             if size > 0 {
@@ -573,9 +843,15 @@ impl Detector {
     ///
     /// # Errors
     /// As [`Detector::read_raw`].
-    pub async fn detect_raw(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<RawContacts> {
+    pub async fn detect_raw(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+    ) -> Result<RawContacts> {
         loop {
-            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("selvedge.detect") });
+            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("selvedge.detect"),
+            });
             if !self.built {
                 self.record_build(&mut encoder, PassMode::Fused, None);
             }
@@ -595,11 +871,21 @@ impl Detector {
 fn check_limits(device: &wgpu::Device, sizes: &BufferSizes) -> Result<()> {
     let limits = device.limits();
     let (what, needed) = sizes.largest();
-    if needed > limits.max_storage_buffer_binding_size as u64 {
-        return Err(Error::DeviceLimit { what, limit: "max_storage_buffer_binding_size", needed, available: limits.max_storage_buffer_binding_size as u64 });
+    if needed > limits.max_storage_buffer_binding_size {
+        return Err(Error::DeviceLimit {
+            what,
+            limit: "max_storage_buffer_binding_size",
+            needed,
+            available: limits.max_storage_buffer_binding_size,
+        });
     }
     if needed > limits.max_buffer_size {
-        return Err(Error::DeviceLimit { what, limit: "max_buffer_size", needed, available: limits.max_buffer_size });
+        return Err(Error::DeviceLimit {
+            what,
+            limit: "max_buffer_size",
+            needed,
+            available: limits.max_buffer_size,
+        });
     }
     Ok(())
 }

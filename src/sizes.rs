@@ -69,7 +69,11 @@ pub struct TreeShape {
 
 impl TreeShape {
     pub fn new(triangles: u32) -> Self {
-        let levels = if triangles <= 1 { 0 } else { 32 - (triangles - 1).leading_zeros() };
+        let levels = if triangles <= 1 {
+            0
+        } else {
+            32 - (triangles - 1).leading_zeros()
+        };
         Self {
             triangles,
             levels,
@@ -125,19 +129,32 @@ impl Plan {
             let slot = table.len() as u32;
             table.push(params);
             let sort_groups = fold_groups(n, SORT_TILE);
-            let mut sort = vec![SortStep::Local(Dispatch { slot, groups: sort_groups })];
+            let mut sort = vec![SortStep::Local(Dispatch {
+                slot,
+                groups: sort_groups,
+            })];
             let mut kk = SORT_TILE * 2;
             while kk <= seg {
                 let mut j = kk / 2;
                 while j >= SORT_TILE {
                     let s = table.len() as u32;
                     table.push(PassParams { kk, j, ..params });
-                    sort.push(SortStep::Global(Dispatch { slot: s, groups: fold_groups(n / 2, WG_WIDE) }));
+                    sort.push(SortStep::Global(Dispatch {
+                        slot: s,
+                        groups: fold_groups(n / 2, WG_WIDE),
+                    }));
                     j /= 2;
                 }
                 let s = table.len() as u32;
-                table.push(PassParams { kk, mode: 1, ..params });
-                sort.push(SortStep::Local(Dispatch { slot: s, groups: sort_groups }));
+                table.push(PassParams {
+                    kk,
+                    mode: 1,
+                    ..params
+                });
+                sort.push(SortStep::Local(Dispatch {
+                    slot: s,
+                    groups: sort_groups,
+                }));
                 kk *= 2;
             }
             levels.push(LevelPlan {
@@ -149,7 +166,11 @@ impl Plan {
                 sort,
             });
         }
-        Self { shape, levels, table }
+        Self {
+            shape,
+            levels,
+            table,
+        }
     }
 
     /// The table as bytes, one [`PASS_SLOT`]-aligned slot per entry.
@@ -204,7 +225,11 @@ impl Capacities {
     /// A starting guess sized from the mesh: a few records per triangle.
     pub fn for_triangles(k: u32) -> Self {
         let base = k.max(64);
-        Self { pairs: base.saturating_mul(8), vertex_face: base.saturating_mul(2), edge_edge: base.saturating_mul(4) }
+        Self {
+            pairs: base.saturating_mul(8),
+            vertex_face: base.saturating_mul(2),
+            edge_edge: base.saturating_mul(4),
+        }
     }
 }
 
@@ -214,7 +239,13 @@ fn nz(bytes: u64) -> u64 {
 }
 
 impl BufferSizes {
-    pub fn new(num_vertices: u32, num_edges: u32, shape: &TreeShape, caps: &Capacities, plan: &Plan) -> Self {
+    pub fn new(
+        num_vertices: u32,
+        num_edges: u32,
+        shape: &TreeShape,
+        caps: &Capacities,
+        plan: &Plan,
+    ) -> Self {
         let k = shape.triangles as u64;
         let v = num_vertices as u64;
         Self {
@@ -242,9 +273,20 @@ impl BufferSizes {
 
     /// Bytes that depend on the mesh (everything but the contact outputs).
     pub fn mesh_bytes(&self) -> u64 {
-        self.positions + self.triangles + self.tri_edges + self.vertex_owner + self.edge_owner
-            + self.owned + self.centroids + 2 * self.keys + self.node_bounds + self.node_axis
-            + self.node_range + self.leaf_tri + self.nodes + self.pass_table
+        self.positions
+            + self.triangles
+            + self.tri_edges
+            + self.vertex_owner
+            + self.edge_owner
+            + self.owned
+            + self.centroids
+            + 2 * self.keys
+            + self.node_bounds
+            + self.node_axis
+            + self.node_range
+            + self.leaf_tri
+            + self.nodes
+            + self.pass_table
     }
 
     pub fn output_bytes(&self) -> u64 {
@@ -275,13 +317,31 @@ mod tests {
 
     #[test]
     fn shapes() {
-        for (k, l) in [(0, 0), (1, 0), (2, 1), (3, 2), (4, 2), (5, 3), (8, 3), (9, 4), (36_000, 16)] {
+        for (k, l) in [
+            (0, 0),
+            (1, 0),
+            (2, 1),
+            (3, 2),
+            (4, 2),
+            (5, 3),
+            (8, 3),
+            (9, 4),
+            (36_000, 16),
+        ] {
             let s = TreeShape::new(k);
             assert_eq!(s.levels, l, "k={k}");
             assert!(s.virtual_len >= k && s.virtual_len < 2 * k.max(1));
         }
         let s = TreeShape::new(5);
-        assert_eq!((s.level_nodes(0), s.level_nodes(1), s.level_nodes(2), s.level_nodes(3)), (1, 2, 4, 2));
+        assert_eq!(
+            (
+                s.level_nodes(0),
+                s.level_nodes(1),
+                s.level_nodes(2),
+                s.level_nodes(3)
+            ),
+            (1, 2, 4, 2)
+        );
     }
 
     #[test]
@@ -296,7 +356,10 @@ mod tests {
         // 2^16 slots: level 0 sorts blocks of 65536: local + (global 1..5 + local) per stage.
         let p = Plan::new(TreeShape::new(36_000));
         let l0 = &p.levels[0];
-        assert_eq!(l0.sort.len(), 1 + (1 + 1) + (2 + 1) + (3 + 1) + (4 + 1) + (5 + 1));
+        assert_eq!(
+            l0.sort.len(),
+            1 + (1 + 1) + (2 + 1) + (3 + 1) + (4 + 1) + (5 + 1)
+        );
         assert!(p.levels[5..].iter().all(|l| l.sort.len() == 1));
         assert!(p.table.len() < 200);
     }

@@ -81,8 +81,12 @@ pub async fn time_gpu(
     let mut per: BTreeMap<&'static str, Vec<Duration>> = BTreeMap::new();
     let (mut bw, mut fw, mut bg, mut fg) = (vec![], vec![], vec![], vec![]);
     for i in 0..warmup + runs {
-        let (wall, passes) = timed(device, queue, &mut profiler, |e, p| det.record_build(e, build_mode, p)).await?;
-        let (fwall, fpasses) = timed(device, queue, &mut profiler, |e, p| det.record_frame(e, p)).await?;
+        let (wall, passes) = timed(device, queue, &mut profiler, |e, p| {
+            det.record_build(e, build_mode, p)
+        })
+        .await?;
+        let (fwall, fpasses) =
+            timed(device, queue, &mut profiler, |e, p| det.record_frame(e, p)).await?;
         if i < warmup {
             continue;
         }

@@ -29,14 +29,24 @@ impl Topology {
         for (t, tri) in triangles.iter().enumerate() {
             for &i in tri {
                 if i as usize >= num_vertices {
-                    return Err(Error::IndexOutOfRange { triangle: t, index: i, num_vertices });
+                    return Err(Error::IndexOutOfRange {
+                        triangle: t,
+                        index: i,
+                        num_vertices,
+                    });
                 }
             }
             if tri[0] == tri[1] || tri[0] == tri[2] {
-                return Err(Error::RepeatedIndex { triangle: t, index: tri[0] });
+                return Err(Error::RepeatedIndex {
+                    triangle: t,
+                    index: tri[0],
+                });
             }
             if tri[1] == tri[2] {
-                return Err(Error::RepeatedIndex { triangle: t, index: tri[1] });
+                return Err(Error::RepeatedIndex {
+                    triangle: t,
+                    index: tri[1],
+                });
             }
         }
         let mut ids: HashMap<(u32, u32), u32> = HashMap::with_capacity(triangles.len() * 3 / 2 + 1);
@@ -54,7 +64,12 @@ impl Topology {
                 })
             })
             .collect();
-        Ok(Self { num_vertices: num_vertices as u32, triangles: triangles.to_vec(), edges, tri_edges })
+        Ok(Self {
+            num_vertices: num_vertices as u32,
+            triangles: triangles.to_vec(),
+            edges,
+            tri_edges,
+        })
     }
 
     pub fn num_triangles(&self) -> u32 {
@@ -67,8 +82,14 @@ impl Topology {
 /// # Errors
 /// [`Error::NonFinitePosition`] naming the first bad vertex.
 pub fn check_positions(positions: &[[f32; 3]]) -> Result<()> {
-    match positions.iter().position(|p| !p.iter().all(|x| x.is_finite())) {
-        Some(v) => Err(Error::NonFinitePosition { vertex: v, value: positions[v] }),
+    match positions
+        .iter()
+        .position(|p| !p.iter().all(|x| x.is_finite()))
+    {
+        Some(v) => Err(Error::NonFinitePosition {
+            vertex: v,
+            value: positions[v],
+        }),
         None => Ok(()),
     }
 }
@@ -93,12 +114,18 @@ mod tests {
     fn two_triangles_share_an_edge() {
         let t = Topology::new(4, &[[0, 1, 2], [2, 1, 3]]).unwrap();
         assert_eq!(t.edges.len(), 5);
-        assert_eq!(t.tri_edges[0][0], t.tri_edges[1][0]); // edge (1, 2)
+        assert_eq!(t.tri_edges[0][1], t.tri_edges[1][0]); // edge (1, 2)
     }
 
     #[test]
     fn bad_indices() {
-        assert!(matches!(Topology::new(3, &[[0, 1, 3]]), Err(Error::IndexOutOfRange { index: 3, .. })));
-        assert!(matches!(Topology::new(3, &[[0, 1, 1]]), Err(Error::RepeatedIndex { .. })));
+        assert!(matches!(
+            Topology::new(3, &[[0, 1, 3]]),
+            Err(Error::IndexOutOfRange { index: 3, .. })
+        ));
+        assert!(matches!(
+            Topology::new(3, &[[0, 1, 1]]),
+            Err(Error::RepeatedIndex { .. })
+        ));
     }
 }

@@ -109,7 +109,11 @@ pub fn ordered_bits(x: f32) -> u32 {
 
 /// Inverse of [`ordered_bits`].
 pub fn from_ordered_bits(u: u32) -> f32 {
-    f32::from_bits(if u & 0x8000_0000 != 0 { u & 0x7fff_ffff } else { !u })
+    f32::from_bits(if u & 0x8000_0000 != 0 {
+        u & 0x7fff_ffff
+    } else {
+        !u
+    })
 }
 
 #[cfg(test)]

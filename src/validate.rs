@@ -15,7 +15,11 @@ use crate::types::{Node, NONE};
 ///
 /// # Errors
 /// The first violation found.
-pub fn tree_topology(shape: &TreeShape, node_range: &[[u32; 2]], leaf_tri: &[u32]) -> Result<(), String> {
+pub fn tree_topology(
+    shape: &TreeShape,
+    node_range: &[[u32; 2]],
+    leaf_tri: &[u32],
+) -> Result<(), String> {
     let k = shape.triangles as usize;
     if k == 0 {
         return Ok(());
@@ -27,16 +31,19 @@ pub fn tree_topology(shape: &TreeShape, node_range: &[[u32; 2]], leaf_tri: &[u32
         let [s, c] = node_range[n];
         let (l, r) = (node_range[2 * n + 1], node_range[2 * n + 2]);
         if l[0] != s || r[0] != s + l[1] || l[1] + r[1] != c || l[1] == 0 || r[1] == 0 {
-            return Err(format!("node {n} {:?} does not split into {l:?} + {r:?}", node_range[n]));
+            return Err(format!(
+                "node {n} {:?} does not split into {l:?} + {r:?}",
+                node_range[n]
+            ));
         }
         if l[1] < r[1] {
-            return Err(format!("node {n}: left child smaller than right ({l:?} < {r:?})"));
+            return Err(format!(
+                "node {n}: left child smaller than right ({l:?} < {r:?})"
+            ));
         }
     }
-    for n in k - 1..2 * k - 1 {
-        if node_range[n][1] != 1 {
-            return Err(format!("leaf {n} holds {} triangles", node_range[n][1]));
-        }
+    if let Some(n) = (k - 1..2 * k - 1).find(|&n| node_range[n][1] != 1) {
+        return Err(format!("leaf {n} holds {} triangles", node_range[n][1]));
     }
     let mut seen = vec![false; k];
     for (i, &t) in leaf_tri.iter().enumerate() {
@@ -45,7 +52,10 @@ pub fn tree_topology(shape: &TreeShape, node_range: &[[u32; 2]], leaf_tri: &[u32
         }
     }
     if shape.depth() > TRAVERSE_STACK {
-        return Err(format!("depth {} exceeds the traversal stack {TRAVERSE_STACK}", shape.depth()));
+        return Err(format!(
+            "depth {} exceeds the traversal stack {TRAVERSE_STACK}",
+            shape.depth()
+        ));
     }
     Ok(())
 }
@@ -55,7 +65,11 @@ pub fn tree_topology(shape: &TreeShape, node_range: &[[u32; 2]], leaf_tri: &[u32
 ///
 /// # Errors
 /// The first violation found.
-pub fn tree_boxes(nodes: &[Node], positions: &[[f32; 3]], triangles: &[[u32; 3]]) -> Result<(), String> {
+pub fn tree_boxes(
+    nodes: &[Node],
+    positions: &[[f32; 3]],
+    triangles: &[[u32; 3]],
+) -> Result<(), String> {
     let k = triangles.len();
     for n in 0..k.saturating_sub(1) {
         let nd = &nodes[n];
@@ -69,8 +83,7 @@ pub fn tree_boxes(nodes: &[Node], positions: &[[f32; 3]], triangles: &[[u32; 3]]
             return Err(format!("node {n}: rank/tri {nd:?}"));
         }
     }
-    for n in k.saturating_sub(1)..nodes.len() {
-        let nd = &nodes[n];
+    for (n, nd) in nodes.iter().enumerate().skip(k.saturating_sub(1)) {
         for &v in &triangles[nd.tri as usize] {
             let p = positions[v as usize];
             if (0..3).any(|i| p[i] < nd.lo[i] || p[i] > nd.hi[i]) {
@@ -113,7 +126,11 @@ impl Comparison {
 
 /// The borderline band for a mesh: a few f32 ulps of the scene scale (max |coordinate| + h).
 pub fn band(positions: &[[f32; 3]], h: f32) -> f64 {
-    let scale = positions.iter().flatten().fold(0.0f32, |m, x| m.max(x.abs())) as f64 + h as f64;
+    let scale = positions
+        .iter()
+        .flatten()
+        .fold(0.0f32, |m, x| m.max(x.abs())) as f64
+        + h as f64;
     64.0 * f32::EPSILON as f64 * scale
 }
 
@@ -142,7 +159,8 @@ fn compare_set<K: std::hash::Hash + Eq + Copy + std::fmt::Debug>(
         }
     }
     for k in found.iter().filter(|k| !known.contains(*k)) {
-        out.extra.push(format!("{what} {k:?} (not within h + band)"));
+        out.extra
+            .push(format!("{what} {k:?} (not within h + band)"));
     }
 }
 
@@ -151,8 +169,29 @@ fn compare_set<K: std::hash::Hash + Eq + Copy + std::fmt::Debug>(
 pub fn compare_with_oracle(found: &Contacts, oracle: &Oracle, band: f64) -> Comparison {
     let h = oracle.h;
     let mut out = Comparison::default();
-    compare_set(&found.pair_keys(), &oracle.pairs, h, h + band, "pair", &mut out);
-    compare_set(&found.vf_keys(), &oracle.vertex_face, h - band, h + band, "vertex-face", &mut out);
-    compare_set(&found.ee_keys(), &oracle.edge_edge, h - band, h + band, "edge-edge", &mut out);
+    compare_set(
+        &found.pair_keys(),
+        &oracle.pairs,
+        h,
+        h + band,
+        "pair",
+        &mut out,
+    );
+    compare_set(
+        &found.vf_keys(),
+        &oracle.vertex_face,
+        h - band,
+        h + band,
+        "vertex-face",
+        &mut out,
+    );
+    compare_set(
+        &found.ee_keys(),
+        &oracle.edge_edge,
+        h - band,
+        h + band,
+        "edge-edge",
+        &mut out,
+    );
     out
 }

@@ -24,7 +24,10 @@ fn build(mesh: &Mesh, h: f32) -> selvedge::Detector {
 fn meshes() -> Vec<(String, Mesh)> {
     let mut out = vec![];
     for k in [2usize, 3, 7, 8, 9, 100, 255, 256, 257, 1000] {
-        out.push((format!("random {k}"), scene::random_triangles(k, 0.2, k as u64)));
+        out.push((
+            format!("random {k}"),
+            scene::random_triangles(k, 0.2, k as u64),
+        ));
     }
     out.push(("folded 3000".into(), scene::folded_cloth(3000, 1)));
     out.push(("crumpled 2000".into(), scene::crumpled_cloth(2000, 2)));
@@ -43,7 +46,10 @@ fn sort_matches_cpu_at_every_level() {
             g.queue.submit([encoder.finish()]);
             let n = det.plan().shape.virtual_len as usize;
             let keys: Vec<[u32; 2]> = read(&det.buffers().keys[(level % 2) as usize], n);
-            assert_eq!(keys, tree.sorted_levels[level as usize], "{name}: level {level}");
+            assert_eq!(
+                keys, tree.sorted_levels[level as usize],
+                "{name}: level {level}"
+            );
         }
     }
 }
@@ -63,16 +69,24 @@ fn tree_matches_cpu_and_validates() {
         assert_eq!(node_axis, tree.node_axis, "{name}: axes");
         assert_eq!(node_range, tree.node_range, "{name}: ranges");
         assert_eq!(leaf_tri, tree.leaf_tri, "{name}: leaves");
-        validate::tree_topology(&shape, &node_range, &leaf_tri).unwrap_or_else(|e| panic!("{name}: {e}"));
+        validate::tree_topology(&shape, &node_range, &leaf_tri)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
 
         let nodes: Vec<Node> = read(&b.nodes, shape.nodes as usize);
         let (cpu_nodes, _) = cpu::refit(&mesh.positions, &mesh.triangles, &tree, det.plan(), 0.01);
         assert_eq!(nodes, cpu_nodes, "{name}: refit boxes");
-        validate::tree_boxes(&nodes, &mesh.positions, &mesh.triangles).unwrap_or_else(|e| panic!("{name}: {e}"));
+        validate::tree_boxes(&nodes, &mesh.positions, &mesh.triangles)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
 
         let topo = Topology::new(mesh.num_vertices(), &mesh.triangles).unwrap();
         let owned: Vec<u32> = read(&b.owned, shape.triangles as usize);
-        let cpu_owned = cpu::r_triangle::owned(topo.num_vertices, topo.edges.len(), &topo.triangles, &topo.tri_edges, true);
+        let cpu_owned = cpu::r_triangle::owned(
+            topo.num_vertices,
+            topo.edges.len(),
+            &topo.triangles,
+            &topo.tri_edges,
+            true,
+        );
         assert_eq!(owned, cpu_owned, "{name}: ownership");
     }
 }
@@ -109,19 +123,41 @@ fn end_to_end_cloth_sizes() {
         check_against_oracle(&format!("folded {k}"), &mesh, 0.5 * e);
     }
     let mesh = scene::crumpled_cloth(4000, 3);
-    check_against_oracle("crumpled 4000", &mesh, 0.3 * scene::median_edge_length(&mesh));
+    check_against_oracle(
+        "crumpled 4000",
+        &mesh,
+        0.3 * scene::median_edge_length(&mesh),
+    );
 }
 
 #[test]
 fn ownership_tests_each_feature_pair_once() {
-    for (name, mesh) in [("folded", scene::folded_cloth(2000, 4)), ("crumpled", scene::crumpled_cloth(1500, 5))] {
+    for (name, mesh) in [
+        ("folded", scene::folded_cloth(2000, 4)),
+        ("crumpled", scene::crumpled_cloth(1500, 5)),
+    ] {
         let h = scene::median_edge_length(&mesh) * 0.5;
         let (owned_raw, owned) = gpu_contacts(&mesh, Config::new(h));
-        let (all_raw, all) = gpu_contacts(&mesh, Config { ownership: false, ..Config::new(h) });
+        let (all_raw, all) = gpu_contacts(
+            &mesh,
+            Config {
+                ownership: false,
+                ..Config::new(h)
+            },
+        );
         validate::contacts_unique(&owned_raw).unwrap();
-        assert!(all_raw.duplicates() > 0, "{name}: without ownership features repeat");
-        assert!(owned.same_sets(&all), "{name}: ownership changed the contact set");
-        assert!(!owned.vertex_face.is_empty() && !owned.edge_edge.is_empty(), "{name}: scene has contacts");
+        assert!(
+            all_raw.duplicates() > 0,
+            "{name}: without ownership features repeat"
+        );
+        assert!(
+            owned.same_sets(&all),
+            "{name}: ownership changed the contact set"
+        );
+        assert!(
+            !owned.vertex_face.is_empty() && !owned.edge_edge.is_empty(),
+            "{name}: scene has contacts"
+        );
     }
 }
 
@@ -130,17 +166,36 @@ fn overflow_reports_exact_count_or_regrows() {
     let g = gpu();
     let mesh = scene::crumpled_cloth(1500, 9);
     let h = scene::median_edge_length(&mesh);
-    let small = Capacities { pairs: 64, vertex_face: 16, edge_edge: 16 };
+    let small = Capacities {
+        pairs: 64,
+        vertex_face: 16,
+        edge_edge: 16,
+    };
     let (_, want) = gpu_contacts(&mesh, Config::new(h));
-    let mut det = detector(&mesh, Config { capacities: Some(small), overflow: OverflowPolicy::Error, ..Config::new(h) });
+    let mut det = detector(
+        &mesh,
+        Config {
+            capacities: Some(small),
+            overflow: OverflowPolicy::Error,
+            ..Config::new(h)
+        },
+    );
     match pollster::block_on(det.detect(&g.device, &g.queue)) {
-        Err(Error::Overflow { needed, capacity, .. }) => {
+        Err(Error::Overflow {
+            needed, capacity, ..
+        }) => {
             assert_eq!(capacity, 64);
             assert_eq!(needed, want.triangle_pairs.len() as u64);
         }
         other => panic!("expected overflow, got {other:?}"),
     }
-    let mut det = detector(&mesh, Config { capacities: Some(small), ..Config::new(h) });
+    let mut det = detector(
+        &mesh,
+        Config {
+            capacities: Some(small),
+            ..Config::new(h)
+        },
+    );
     let got = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
     assert!(got.same_sets(&want));
     assert!(det.capacities().pairs >= want.triangle_pairs.len() as u32);
@@ -153,14 +208,30 @@ fn engine_vertex_buffer_with_stride() {
     let mesh = scene::folded_cloth(1000, 6);
     let h = scene::median_edge_length(&mesh) * 0.5;
     // An interleaved vertex: 2 floats of something else, the position, 3 floats of normal.
-    let words: Vec<f32> = mesh.positions.iter().flat_map(|p| [9.0, 9.0, p[0], p[1], p[2], 0.0, 0.0, 1.0]).collect();
-    let buffer = g.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some("engine vertices"),
-        contents: bytemuck::cast_slice(&words),
-        usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::STORAGE,
-    });
+    let words: Vec<f32> = mesh
+        .positions
+        .iter()
+        .flat_map(|p| [9.0, 9.0, p[0], p[1], p[2], 0.0, 0.0, 1.0])
+        .collect();
+    let buffer = g
+        .device
+        .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("engine vertices"),
+            contents: bytemuck::cast_slice(&words),
+            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::STORAGE,
+        });
     let mut det = selvedge::Detector::with_vertex_buffer(
-        &g.device, &g.queue, g.pipelines.clone(), &buffer, 8, 32, mesh.num_vertices(), &mesh.triangles, Config::new(h),
+        &g.device,
+        &g.queue,
+        g.pipelines.clone(),
+        selvedge::VertexBuffer {
+            buffer: &buffer,
+            offset_bytes: 8,
+            stride_bytes: 32,
+            num_vertices: mesh.num_vertices(),
+        },
+        &mesh.triangles,
+        Config::new(h),
     )
     .unwrap();
     let got = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
@@ -172,15 +243,26 @@ fn engine_vertex_buffer_with_stride() {
 fn bad_input_is_a_typed_error() {
     let g = gpu();
     let ok = scene::folded_cloth(200, 1);
-    let new = |m: &Mesh, c: Config| selvedge::Detector::new(&g.device, &g.queue, g.pipelines.clone(), m, c);
+    let new = |m: &Mesh, c: Config| {
+        selvedge::Detector::new(&g.device, &g.queue, g.pipelines.clone(), m, c)
+    };
     let mut bad = ok.clone();
     bad.triangles[5][1] = 10_000;
-    assert!(matches!(new(&bad, Config::new(0.1)), Err(Error::IndexOutOfRange { triangle: 5, .. })));
+    assert!(matches!(
+        new(&bad, Config::new(0.1)),
+        Err(Error::IndexOutOfRange { triangle: 5, .. })
+    ));
     let mut bad = ok.clone();
     bad.positions[3][2] = f32::NAN;
-    assert!(matches!(new(&bad, Config::new(0.1)), Err(Error::NonFinitePosition { vertex: 3, .. })));
+    assert!(matches!(
+        new(&bad, Config::new(0.1)),
+        Err(Error::NonFinitePosition { vertex: 3, .. })
+    ));
     for h in [-1.0, f32::NAN, f32::INFINITY] {
-        assert!(matches!(new(&ok, Config::new(h)), Err(Error::BadThickness(_))));
+        assert!(matches!(
+            new(&ok, Config::new(h)),
+            Err(Error::BadThickness(_))
+        ));
     }
 }
 
@@ -190,16 +272,31 @@ fn nonfinite_in_engine_buffer_is_reported() {
     let g = gpu();
     let mut mesh = scene::folded_cloth(300, 2);
     mesh.positions[7][0] = f32::INFINITY;
-    let buffer = g.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some("engine vertices"),
-        contents: bytemuck::cast_slice(&mesh.positions),
-        usage: wgpu::BufferUsages::STORAGE,
-    });
+    let buffer = g
+        .device
+        .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("engine vertices"),
+            contents: bytemuck::cast_slice(&mesh.positions),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
     let mut det = selvedge::Detector::with_vertex_buffer(
-        &g.device, &g.queue, g.pipelines.clone(), &buffer, 0, 12, mesh.num_vertices(), &mesh.triangles, Config::new(0.01),
+        &g.device,
+        &g.queue,
+        g.pipelines.clone(),
+        selvedge::VertexBuffer {
+            buffer: &buffer,
+            offset_bytes: 0,
+            stride_bytes: 12,
+            num_vertices: mesh.num_vertices(),
+        },
+        &mesh.triangles,
+        Config::new(0.01),
     )
     .unwrap();
-    assert!(matches!(pollster::block_on(det.detect(&g.device, &g.queue)), Err(Error::NonFiniteOnGpu)));
+    assert!(matches!(
+        pollster::block_on(det.detect(&g.device, &g.queue)),
+        Err(Error::NonFiniteOnGpu)
+    ));
 }
 
 #[test]
@@ -213,8 +310,13 @@ fn snapshot_tree_of_8_triangles() {
     let nodes: Vec<Node> = read(&det.buffers().nodes, shape.nodes as usize);
     let mut dump = String::new();
     for (n, (r, nd)) in node_range.iter().zip(&nodes).enumerate() {
-        let tri = if nd.tri == NONE { "-".to_string() } else { nd.tri.to_string() };
-        dump += &format!(
+        let tri = if nd.tri == NONE {
+            "-".to_string()
+        } else {
+            nd.tri.to_string()
+        };
+        dump +=
+            &format!(
             "node {n:2} ranks {:?}..{} tri {tri:>2} box [{:.2} {:.2} {:.2}]..[{:.2} {:.2} {:.2}]\n",
             r[0], r[0] + r[1], nd.lo[0], nd.lo[1], nd.lo[2], nd.hi[0], nd.hi[1], nd.hi[2]
         );
@@ -236,7 +338,11 @@ fn snapshot_contacts_of_a_4x4_fold() {
     let (_, c) = gpu_contacts(&mesh, Config::new(0.35));
     let (_, cc) = cpu_contacts(&mesh, 0.35, true);
     assert!(c.same_sets(&cc));
-    let mut dump = format!("{} pairs ({} adjacent)\n", c.triangle_pairs.len(), c.triangle_pairs.iter().filter(|p| p.adjacent).count());
+    let mut dump = format!(
+        "{} pairs ({} adjacent)\n",
+        c.triangle_pairs.len(),
+        c.triangle_pairs.iter().filter(|p| p.adjacent).count()
+    );
     for v in &c.vertex_face {
         dump += &format!("vf v{} f{} d={:.3}\n", v.vertex, v.face, v.distance);
     }
@@ -247,7 +353,9 @@ fn snapshot_contacts_of_a_4x4_fold() {
 }
 
 fn external(path: &str) -> Option<Mesh> {
-    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/external").join(path);
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data/external")
+        .join(path);
     if !p.exists() {
         eprintln!("skipping: {} not found", p.display());
         return None;
@@ -257,7 +365,11 @@ fn external(path: &str) -> Option<Mesh> {
 
 #[test]
 fn real_frames_small() {
-    for (path, rel_h) in [("ipc-toolkit-tests-data/thick-cloth/t0.ply", 0.5), ("ipc-toolkit-tests-data/bunny.ply", 0.3), ("ipc-toolkit-tests-data/two-cubes-close.ply", 0.5)] {
+    for (path, rel_h) in [
+        ("ipc-toolkit-tests-data/thick-cloth/t0.ply", 0.5),
+        ("ipc-toolkit-tests-data/bunny.ply", 0.3),
+        ("ipc-toolkit-tests-data/two-cubes-close.ply", 0.5),
+    ] {
         let Some(mesh) = external(path) else { continue };
         let h = scene::median_edge_length(&mesh) * rel_h;
         check_against_oracle(path, &mesh, h);
@@ -270,7 +382,10 @@ fn real_frames_large() {
     for (path, rel_h) in [
         ("scalable-ccd-sample/cloth-funnel/frames/227.ply", 0.5),
         ("scalable-ccd-sample/rod-twist/frames/3036.ply", 0.5),
-        ("scalable-ccd-sample/cloth-ball/frames/cloth_ball92.ply", 0.1),
+        (
+            "scalable-ccd-sample/cloth-ball/frames/cloth_ball92.ply",
+            0.1,
+        ),
     ] {
         let Some(mesh) = external(path) else { continue };
         let h = scene::median_edge_length(&mesh) * rel_h;
@@ -282,7 +397,14 @@ fn real_frames_large() {
 fn brute_force_agrees_with_itself_on_a_tiny_case() {
     // Two parallel triangles 0.5 apart: with h = 0.6 every vertex is within h of the other face.
     let mesh = Mesh::new(
-        vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.5], [1.0, 0.0, 0.5], [0.0, 1.0, 0.5]],
+        vec![
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.5],
+            [1.0, 0.0, 0.5],
+            [0.0, 1.0, 0.5],
+        ],
         vec![[0, 1, 2], [3, 4, 5]],
     );
     let topo = Topology::new(6, &mesh.triangles).unwrap();

@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 use naga::valid::GlobalUse;
 use naga::{AddressSpace, StorageAccess};
 use selvedge::stages::{self, Access};
-use selvedge::types::{GpuEdgeEdge, GpuVertexFace, Node, PassParams, Params};
+use selvedge::types::{GpuEdgeEdge, GpuVertexFace, Node, Params, PassParams};
 
 // WebGPU default limits.
 const MAX_STORAGE_BUFFERS_PER_STAGE: usize = 8;
@@ -37,14 +37,27 @@ fn struct_sizes_match_rust() {
     let (module, _) = selvedge::shaders::validate("narrow_phase").unwrap();
     let gctx = module.to_ctx();
     let size_of = |name: &str| {
-        let (_, ty) = module.types.iter().find(|(_, t)| t.name.as_deref() == Some(name)).unwrap_or_else(|| panic!("no {name}"));
+        let (_, ty) = module
+            .types
+            .iter()
+            .find(|(_, t)| t.name.as_deref() == Some(name))
+            .unwrap_or_else(|| panic!("no {name}"));
         ty.inner.size(gctx)
     };
     assert_eq!(size_of("Params") as usize, std::mem::size_of::<Params>());
-    assert_eq!(size_of("PassParams") as usize, std::mem::size_of::<PassParams>());
+    assert_eq!(
+        size_of("PassParams") as usize,
+        std::mem::size_of::<PassParams>()
+    );
     assert_eq!(size_of("Node") as usize, std::mem::size_of::<Node>());
-    assert_eq!(size_of("VertexFace") as usize, std::mem::size_of::<GpuVertexFace>());
-    assert_eq!(size_of("EdgeEdge") as usize, std::mem::size_of::<GpuEdgeEdge>());
+    assert_eq!(
+        size_of("VertexFace") as usize,
+        std::mem::size_of::<GpuVertexFace>()
+    );
+    assert_eq!(
+        size_of("EdgeEdge") as usize,
+        std::mem::size_of::<GpuEdgeEdge>()
+    );
 }
 
 #[test]
@@ -59,8 +72,15 @@ fn bindings_workgroups_and_limits_match() {
                 .find(|(_, e)| e.name == entry.function)
                 .unwrap_or_else(|| panic!("{}: no entry point {}", desc.name, entry.function));
             let where_ = format!("{}::{}", desc.name, entry.function);
-            assert_eq!(ep.workgroup_size, [entry.workgroup_size, 1, 1], "{where_}: workgroup size");
-            assert!(ep.workgroup_size.iter().product::<u32>() <= MAX_INVOCATIONS, "{where_}: invocations");
+            assert_eq!(
+                ep.workgroup_size,
+                [entry.workgroup_size, 1, 1],
+                "{where_}: workgroup size"
+            );
+            assert!(
+                ep.workgroup_size.iter().product::<u32>() <= MAX_INVOCATIONS,
+                "{where_}: invocations"
+            );
 
             let ep_info = info.get_entry_point(ep_index);
             let mut used = BTreeMap::new();
@@ -70,12 +90,15 @@ fn bindings_workgroups_and_limits_match() {
                     continue;
                 }
                 match var.space {
-                    AddressSpace::WorkGroup => wg_bytes += module.types[var.ty].inner.size(module.to_ctx()),
+                    AddressSpace::WorkGroup => {
+                        wg_bytes += module.types[var.ty].inner.size(module.to_ctx())
+                    }
                     AddressSpace::Uniform => {
                         used.insert(var.binding.as_ref().unwrap().binding, (true, false));
                     }
                     AddressSpace::Storage { access } => {
-                        let writes = access.contains(StorageAccess::STORE) || ep_info[handle].contains(GlobalUse::WRITE);
+                        let writes = access.contains(StorageAccess::STORE)
+                            || ep_info[handle].contains(GlobalUse::WRITE);
                         used.insert(var.binding.as_ref().unwrap().binding, (false, writes));
                     }
                     _ => {}
@@ -84,18 +107,46 @@ fn bindings_workgroups_and_limits_match() {
                     assert_eq!(rb.group, 0, "{where_}: everything lives in group 0");
                 }
             }
-            assert!(wg_bytes <= MAX_WORKGROUP_STORAGE, "{where_}: {wg_bytes} bytes of workgroup memory");
+            assert!(
+                wg_bytes <= MAX_WORKGROUP_STORAGE,
+                "{where_}: {wg_bytes} bytes of workgroup memory"
+            );
             let declared: BTreeMap<u32, (bool, bool)> = entry
                 .bindings
                 .iter()
-                .map(|b| (b.binding, (matches!(b.access, Access::Uniform | Access::UniformDynamic), b.access == Access::ReadWrite)))
+                .map(|b| {
+                    (
+                        b.binding,
+                        (
+                            matches!(b.access, Access::Uniform | Access::UniformDynamic),
+                            b.access == Access::ReadWrite,
+                        ),
+                    )
+                })
                 .collect();
-            assert_eq!(used, declared, "{where_}: bindings used by the shader vs the stage's list");
-            let storage = entry.bindings.iter().filter(|b| matches!(b.access, Access::Read | Access::ReadWrite)).count();
+            assert_eq!(
+                used, declared,
+                "{where_}: bindings used by the shader vs the stage's list"
+            );
+            let storage = entry
+                .bindings
+                .iter()
+                .filter(|b| matches!(b.access, Access::Read | Access::ReadWrite))
+                .count();
             let uniform = entry.bindings.len() - storage;
-            let dynamic = entry.bindings.iter().filter(|b| b.access == Access::UniformDynamic).count();
-            assert!(storage <= MAX_STORAGE_BUFFERS_PER_STAGE, "{where_}: {storage} storage buffers");
-            assert!(uniform <= MAX_UNIFORM_BUFFERS_PER_STAGE && dynamic <= MAX_DYNAMIC_UNIFORM_BUFFERS, "{where_}: uniforms");
+            let dynamic = entry
+                .bindings
+                .iter()
+                .filter(|b| b.access == Access::UniformDynamic)
+                .count();
+            assert!(
+                storage <= MAX_STORAGE_BUFFERS_PER_STAGE,
+                "{where_}: {storage} storage buffers"
+            );
+            assert!(
+                uniform <= MAX_UNIFORM_BUFFERS_PER_STAGE && dynamic <= MAX_DYNAMIC_UNIFORM_BUFFERS,
+                "{where_}: uniforms"
+            );
         }
     }
 }
@@ -103,9 +154,22 @@ fn bindings_workgroups_and_limits_match() {
 #[test]
 fn shader_constants_match_rust() {
     let (_, _, sort) = selvedge::shaders::STAGES[2];
-    assert!(sort.contains(&format!("const TILE: u32 = {}u;", selvedge::sizes::SORT_TILE)));
+    assert!(sort.contains(&format!(
+        "const TILE: u32 = {}u;",
+        selvedge::sizes::SORT_TILE
+    )));
     let (_, _, traverse) = selvedge::shaders::STAGES[6];
-    assert!(traverse.contains(&format!("const STACK: u32 = {}u;", selvedge::sizes::TRAVERSE_STACK)));
-    let shared = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/wgsl/shared/types.wgsl")).unwrap();
-    assert!(shared.contains(&format!("const ADJACENT_BIT: u32 = 0x{:08x}u;", selvedge::types::ADJACENT_BIT)));
+    assert!(traverse.contains(&format!(
+        "const STACK: u32 = {}u;",
+        selvedge::sizes::TRAVERSE_STACK
+    )));
+    let shared = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/wgsl/shared/types.wgsl"
+    ))
+    .unwrap();
+    assert!(shared.contains(&format!(
+        "const ADJACENT_BIT: u32 = 0x{:08x}u;",
+        selvedge::types::ADJACENT_BIT
+    )));
 }

@@ -71,30 +71,25 @@ fn bounds(
             ~ordered_bits(c.x), ~ordered_bits(c.y), ~ordered_bits(c.z),
             ordered_bits(c.x), ordered_bits(c.y), ordered_bits(c.z));
     }
-    if (seg >= 256u) {
-        // The whole workgroup lies in one node: reduce here, one atomic per component.
-        wg_bounds[lid.x] = enc;
-        workgroupBarrier();
-        for (var s = 128u; s > 0u; s >>= 1u) {
-            if (lid.x < s) {
-                for (var i = 0u; i < 6u; i++) {
-                    wg_bounds[lid.x][i] = max(wg_bounds[lid.x][i], wg_bounds[lid.x + s][i]);
-                }
-            }
-            workgroupBarrier();
-        }
-        let node = pass_params.first_node + v / seg;
-        if (lid.x == 0u && v < params.virtual_len && node + 1u < params.num_tris) {
+    // Nodes are aligned blocks of `seg` slots, so a workgroup holds one node (seg >= 256) or
+    // whole nodes: a segmented tree reduction, then one atomic per node per component.
+    wg_bounds[lid.x] = enc;
+    workgroupBarrier();
+    let span = min(seg, 256u);
+    for (var s = 1u; s < span; s <<= 1u) {
+        if ((lid.x & (2u * s - 1u)) == 0u) {
             for (var i = 0u; i < 6u; i++) {
-                if (wg_bounds[0][i] != 0u) {
-                    atomicMax(&node_bounds[6u * node + i], wg_bounds[0][i]);
-                }
+                wg_bounds[lid.x][i] = max(wg_bounds[lid.x][i], wg_bounds[lid.x + s][i]);
             }
         }
-    } else if (e.y != NONE && pass_params.first_node + v / seg + 1u < params.num_tris) {
-        let node = pass_params.first_node + v / seg;
+        workgroupBarrier();
+    }
+    let node = pass_params.first_node + v / seg;
+    if ((lid.x & (span - 1u)) == 0u && v < params.virtual_len && node + 1u < params.num_tris) {
         for (var i = 0u; i < 6u; i++) {
-            atomicMax(&node_bounds[6u * node + i], enc[i]);
+            if (wg_bounds[lid.x][i] != 0u) {
+                atomicMax(&node_bounds[6u * node + i], wg_bounds[lid.x][i]);
+            }
         }
     }
 }

@@ -12,7 +12,11 @@ use selvedge::timing::{self, GpuTimes};
 use selvedge::{scene, Config, Contacts, Detector, Mesh, PassMode, Pipelines, Topology};
 
 #[derive(Parser)]
-#[command(name = "selvedge", version, about = "Cloth self-collision on any GPU (wgpu compute shaders)")]
+#[command(
+    name = "selvedge",
+    version,
+    about = "Cloth self-collision on any GPU (wgpu compute shaders)"
+)]
 struct Cli {
     /// Adapter for the default job (substring of name, driver or backend).
     #[arg(long, global = true)]
@@ -39,6 +43,17 @@ enum Command {
         #[arg(long)]
         check: bool,
     },
+    /// Write a generated scene as OBJ (to feed `contacts`, or another tool).
+    Scene {
+        /// folded, crumpled or random.
+        kind: String,
+        #[arg(long, default_value_t = 36_000)]
+        triangles: usize,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// List the adapters wgpu sees.
     Adapters,
 }
@@ -48,9 +63,26 @@ fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         None => pollster::block_on(default_job(cli.adapter.as_deref())),
-        Some(Command::Contacts { mesh, thickness, json, cpu, check }) => {
-            pollster::block_on(contacts(&mesh, thickness, json, cpu, check, cli.adapter.as_deref()))
-        }
+        Some(Command::Contacts {
+            mesh,
+            thickness,
+            json,
+            cpu,
+            check,
+        }) => pollster::block_on(contacts(
+            &mesh,
+            thickness,
+            json,
+            cpu,
+            check,
+            cli.adapter.as_deref(),
+        )),
+        Some(Command::Scene {
+            kind,
+            triangles,
+            seed,
+            out,
+        }) => write_scene(&kind, triangles, seed, &out),
         Some(Command::Adapters) => pollster::block_on(async {
             for a in gpu::adapters().await {
                 println!("{}", gpu::describe(&a.get_info()));
@@ -80,7 +112,9 @@ fn counts(c: &Contacts) -> String {
     )
 }
 
-async fn open_gpu(filter: Option<&str>) -> Res<(wgpu::Adapter, wgpu::Device, wgpu::Queue, Arc<Pipelines>)> {
+async fn open_gpu(
+    filter: Option<&str>,
+) -> Res<(wgpu::Adapter, wgpu::Device, wgpu::Queue, Arc<Pipelines>)> {
     let adapter = gpu::select_adapter(filter).await?;
     let (device, queue) = gpu::request_device(&adapter, LimitsChoice::LargeBuffers).await?;
     let pipelines = Arc::new(Pipelines::new(&device).await?);
@@ -123,7 +157,12 @@ async fn default_job(filter: Option<&str>) -> Res<()> {
         ms(fused.build_wall),
         ms(timing::median(cpu_build))
     );
-    println!("{:<34}{}   {}", "frame (host wall / CPU)", ms(fused.frame_wall), ms(timing::median(cpu_frame)));
+    println!(
+        "{:<34}{}   {}",
+        "frame (host wall / CPU)",
+        ms(fused.frame_wall),
+        ms(timing::median(cpu_frame))
+    );
     println!("GPU: {}", counts(&gpu_contacts));
     println!("CPU: {}", counts(&cpu_contacts));
     if gpu_contacts.same_sets(&cpu_contacts) {
@@ -135,28 +174,67 @@ async fn default_job(filter: Option<&str>) -> Res<()> {
 }
 
 fn print_table(fused: &GpuTimes, split: &GpuTimes, cpu: &CpuPipeline) {
-    let src = if fused.has_timestamps { "GPU timestamps" } else { "no timestamps on this adapter" };
-    println!("\nmedians of {} runs after warm-up ({src}; build stages from a pass-per-stage run)", fused.runs);
+    let src = if fused.has_timestamps {
+        "GPU timestamps"
+    } else {
+        "no timestamps on this adapter"
+    };
+    println!(
+        "\nmedians of {} runs after warm-up ({src}; build stages from a pass-per-stage run)",
+        fused.runs
+    );
     println!("{:<34}{:>12}   {:>12}", "stage", "GPU", "CPU path");
     let c = &cpu.times;
     let rows: [(&str, Duration, Option<Duration>); 9] = [
-        ("  centroid_aabb", split.pass("selvedge.centroid_aabb"), None),
+        (
+            "  centroid_aabb",
+            split.pass("selvedge.centroid_aabb"),
+            None,
+        ),
         ("  longest_axis", split.pass("selvedge.longest_axis"), None),
         ("  bitonic_sort", split.pass("selvedge.bitonic_sort"), None),
         ("  subdivide", split.pass("selvedge.subdivide"), None),
-        ("  r_triangle", fused.pass("selvedge.r_triangle"), Some(c.r_triangle)),
-        ("build (one fused pass for levels)", fused.build_gpu, Some(c.build + c.r_triangle)),
+        (
+            "  r_triangle",
+            fused.pass("selvedge.r_triangle"),
+            Some(c.r_triangle),
+        ),
+        (
+            "build (one fused pass for levels)",
+            fused.build_gpu,
+            Some(c.build + c.r_triangle),
+        ),
         ("refit", fused.pass("selvedge.refit"), Some(c.refit)),
-        ("traverse", fused.pass("selvedge.traverse"), Some(c.traverse)),
-        ("narrow_phase", fused.pass("selvedge.narrow_phase"), Some(c.narrow_phase)),
+        (
+            "traverse",
+            fused.pass("selvedge.traverse"),
+            Some(c.traverse),
+        ),
+        (
+            "narrow_phase",
+            fused.pass("selvedge.narrow_phase"),
+            Some(c.narrow_phase),
+        ),
     ];
     for (name, g, cpu) in rows {
         println!("{name:<34}{}   {}", ms(g), cpu.map(ms).unwrap_or_default());
     }
-    println!("{:<34}{}   {}", "frame (refit+traverse+narrow)", ms(fused.frame_gpu), ms(c.refit + c.traverse + c.narrow_phase));
+    println!(
+        "{:<34}{}   {}",
+        "frame (refit+traverse+narrow)",
+        ms(fused.frame_gpu),
+        ms(c.refit + c.traverse + c.narrow_phase)
+    );
 }
 
-async fn contacts(path: &std::path::Path, h: f32, json: Option<PathBuf>, use_cpu: bool, check: bool, filter: Option<&str>) -> Res<()> {
+async fn contacts(
+    path: &std::path::Path,
+    h: f32,
+    json: Option<PathBuf>,
+    use_cpu: bool,
+    check: bool,
+    filter: Option<&str>,
+) -> Res<()> {
     let loaded = selvedge::mesh_io::load_mesh(path)?;
     let mesh: &Mesh = &loaded.mesh;
     selvedge::topology::check_thickness(h)?;
@@ -167,13 +245,21 @@ async fn contacts(path: &std::path::Path, h: f32, json: Option<PathBuf>, use_cpu
         path.display(),
         mesh.num_vertices(),
         mesh.num_triangles(),
-        if loaded.fan_triangulated { format!(" (from {} faces, fan-triangulated)", loaded.source_faces) } else { String::new() }
+        if loaded.fan_triangulated {
+            format!(" (from {} faces, fan-triangulated)", loaded.source_faces)
+        } else {
+            String::new()
+        }
     );
     let t0 = Instant::now();
     let (adapter_name, found) = if use_cpu {
         let mut cpu = CpuPipeline::new(&topo, &mesh.positions, true);
         let (raw, _) = cpu.frame(&topo, &mesh.positions, h);
-        println!("CPU path: build {} frame {}", ms(cpu.times.build + cpu.times.r_triangle), ms(cpu.times.refit + cpu.times.traverse + cpu.times.narrow_phase));
+        println!(
+            "CPU path: build {} frame {}",
+            ms(cpu.times.build + cpu.times.r_triangle),
+            ms(cpu.times.refit + cpu.times.traverse + cpu.times.narrow_phase)
+        );
         ("cpu".to_string(), raw.into_contacts())
     } else {
         let (adapter, device, queue, pipelines) = open_gpu(filter).await?;
@@ -207,7 +293,12 @@ async fn contacts(path: &std::path::Path, h: f32, json: Option<PathBuf>, use_cpu
             cmp.borderline_found
         );
         if !cmp.is_exact() {
-            return Err(format!("differs from brute force: {:?} {:?}", cmp.missing.first(), cmp.extra.first()).into());
+            return Err(format!(
+                "differs from brute force: {:?} {:?}",
+                cmp.missing.first(),
+                cmp.extra.first()
+            )
+            .into());
         }
     }
     if let Some(out) = json {
@@ -225,5 +316,24 @@ async fn contacts(path: &std::path::Path, h: f32, json: Option<PathBuf>, use_cpu
         std::fs::write(&out, serde_json::to_string(&doc)?)?;
         println!("wrote {}", out.display());
     }
+    Ok(())
+}
+
+fn write_scene(kind: &str, triangles: usize, seed: u64, out: &std::path::Path) -> Res<()> {
+    let mesh = match kind {
+        "folded" => scene::folded_cloth(triangles, seed),
+        "crumpled" => scene::crumpled_cloth(triangles, seed),
+        "random" => scene::random_triangles(triangles, 0.02, seed),
+        other => return Err(format!("unknown scene {other:?} (folded, crumpled, random)").into()),
+    };
+    let mut w = std::io::BufWriter::new(std::fs::File::create(out)?);
+    selvedge::mesh_io::write_obj(&mesh, &mut w)?;
+    println!(
+        "wrote {}: {kind}, {} triangles, {} vertices, median edge {}",
+        out.display(),
+        mesh.num_triangles(),
+        mesh.num_vertices(),
+        scene::median_edge_length(&mesh)
+    );
     Ok(())
 }

@@ -71,11 +71,17 @@ where
 
 /// All contacts within `h + band`.
 pub fn contacts(mesh: &Mesh, topo: &Topology, h: f64, band: f64) -> Oracle {
-    let p: Vec<DVec3> = mesh.positions.iter().map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)).collect();
+    let p: Vec<DVec3> = mesh
+        .positions
+        .iter()
+        .map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64))
+        .collect();
     let reach = h + band;
     let tris = &topo.triangles;
     let tri_items = boxes(tris.iter().map(|t| t.map(|v| p[v as usize])));
-    let mut pairs = sweep(&tri_items, reach, |a, b, g| Some(((a.id.min(b.id), a.id.max(b.id)), g)));
+    let mut pairs = sweep(&tri_items, reach, |a, b, g| {
+        Some(((a.id.min(b.id), a.id.max(b.id)), g))
+    });
     pairs.par_sort_by_key(|x| x.0);
 
     // Vertex–face: points are degenerate boxes in the same sweep.
@@ -84,7 +90,16 @@ pub fn contacts(mesh: &Mesh, topo: &Topology, h: f64, band: f64) -> Oracle {
     tris.iter().flatten().for_each(|&v| used[v as usize] = true);
     let mut items: Vec<Item> = tri_items.clone();
     let nt = tris.len() as u32;
-    items.extend(p.iter().enumerate().filter(|(v, _)| used[*v]).map(|(v, &q)| Item { lo: q, hi: q, id: nt + v as u32 }));
+    items.extend(
+        p.iter()
+            .enumerate()
+            .filter(|(v, _)| used[*v])
+            .map(|(v, &q)| Item {
+                lo: q,
+                hi: q,
+                id: nt + v as u32,
+            }),
+    );
     items.sort_by(|a, b| a.lo.x.total_cmp(&b.lo.x).then(a.id.cmp(&b.id)));
     let mut vertex_face = sweep(&items, reach, |a, b, _| {
         let (f, v) = match (a.id < nt, b.id < nt) {
@@ -96,24 +111,43 @@ pub fn contacts(mesh: &Mesh, topo: &Topology, h: f64, band: f64) -> Oracle {
         if t.contains(&v) {
             return None;
         }
-        let (d2, _) = point_triangle(p[v as usize], p[t[0] as usize], p[t[1] as usize], p[t[2] as usize]);
+        let (d2, _) = point_triangle(
+            p[v as usize],
+            p[t[0] as usize],
+            p[t[1] as usize],
+            p[t[2] as usize],
+        );
         let d = d2.sqrt();
         (d <= reach).then_some(((v, f), d))
     });
     vertex_face.par_sort_by_key(|x| x.0);
 
-    let edge_items = boxes(topo.edges.iter().map(|e| [p[e[0] as usize], p[e[1] as usize]]));
+    let edge_items = boxes(
+        topo.edges
+            .iter()
+            .map(|e| [p[e[0] as usize], p[e[1] as usize]]),
+    );
     let edges = &topo.edges;
     let mut edge_edge = sweep(&edge_items, reach, |a, b, _| {
         let (ea, eb) = (edges[a.id as usize], edges[b.id as usize]);
         if ea.iter().any(|v| eb.contains(v)) {
             return None;
         }
-        let (d2, _, _) = segment_segment(p[ea[0] as usize], p[ea[1] as usize], p[eb[0] as usize], p[eb[1] as usize]);
+        let (d2, _, _) = segment_segment(
+            p[ea[0] as usize],
+            p[ea[1] as usize],
+            p[eb[0] as usize],
+            p[eb[1] as usize],
+        );
         let d = d2.sqrt();
         let (lo, hi) = if ea < eb { (ea, eb) } else { (eb, ea) };
         (d <= reach).then_some(([lo[0], lo[1], hi[0], hi[1]], d))
     });
     edge_edge.par_sort_by_key(|x| x.0);
-    Oracle { h, pairs, vertex_face, edge_edge }
+    Oracle {
+        h,
+        pairs,
+        vertex_face,
+        edge_edge,
+    }
 }

@@ -9,16 +9,31 @@ fn vertex(positions: &[[f32; 3]], i: u32) -> [f32; 3] {
 }
 
 /// `centroids_main`: 3x centroids and the level-0 layout (triangle ids, then sentinels).
-pub fn centroids(positions: &[[f32; 3]], triangles: &[[u32; 3]], virtual_len: u32) -> (Vec<[f32; 4]>, Vec<[u32; 2]>) {
+pub fn centroids(
+    positions: &[[f32; 3]],
+    triangles: &[[u32; 3]],
+    virtual_len: u32,
+) -> (Vec<[f32; 4]>, Vec<[u32; 2]>) {
     let centroids = triangles
         .par_iter()
         .map(|t| {
-            let (a, b, c) = (vertex(positions, t[0]), vertex(positions, t[1]), vertex(positions, t[2]));
-            [(a[0] + b[0]) + c[0], (a[1] + b[1]) + c[1], (a[2] + b[2]) + c[2], 0.0]
+            let (a, b, c) = (
+                vertex(positions, t[0]),
+                vertex(positions, t[1]),
+                vertex(positions, t[2]),
+            );
+            [
+                (a[0] + b[0]) + c[0],
+                (a[1] + b[1]) + c[1],
+                (a[2] + b[2]) + c[2],
+                0.0,
+            ]
         })
         .collect();
     let k = triangles.len() as u32;
-    let keys = (0..virtual_len).map(|v| if v < k { [0, v] } else { [NONE, NONE] }).collect();
+    let keys = (0..virtual_len)
+        .map(|v| if v < k { [0, v] } else { [NONE, NONE] })
+        .collect();
     (centroids, keys)
 }
 
@@ -35,7 +50,12 @@ pub fn encode(c: &[f32; 4]) -> [u32; 6] {
 }
 
 /// `bounds`: widens node_bounds[6 * node ..] for every node of the level.
-pub fn bounds(pass: &PassParams, centroids: &[[f32; 4]], keys: &[[u32; 2]], node_bounds: &mut [u32]) {
+pub fn bounds(
+    pass: &PassParams,
+    centroids: &[[f32; 4]],
+    keys: &[[u32; 2]],
+    node_bounds: &mut [u32],
+) {
     let seg = pass.seg as usize;
     let first = pass.first_node as usize;
     keys.par_chunks(seg)

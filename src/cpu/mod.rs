@@ -58,7 +58,15 @@ pub fn build(positions: &[[f32; 3]], triangles: &[[u32; 3]], plan: &Plan) -> Tre
         longest_axis::longest_axis(k, pass, &tree.node_bounds, &mut tree.node_axis);
         bitonic_sort::sort_level(k, pass, &centroids, &tree.node_axis, &mut keys);
         tree.sorted_levels.push(keys.clone());
-        subdivide::subdivide(k, shape.levels, pass, &keys, &mut next, &mut tree.node_range, &mut tree.leaf_tri);
+        subdivide::subdivide(
+            k,
+            shape.levels,
+            pass,
+            &keys,
+            &mut next,
+            &mut tree.node_range,
+            &mut tree.leaf_tri,
+        );
         std::mem::swap(&mut keys, &mut next);
     }
     tree.centroids = centroids;
@@ -67,9 +75,23 @@ pub fn build(positions: &[[f32; 3]], triangles: &[[u32; 3]], plan: &Plan) -> Tre
 
 /// Refits every node box: leaves, then each level deepest first. Returns the nodes and whether
 /// every position was finite.
-pub fn refit(positions: &[[f32; 3]], triangles: &[[u32; 3]], tree: &Tree, plan: &Plan, h: f32) -> (Vec<Node>, bool) {
+pub fn refit(
+    positions: &[[f32; 3]],
+    triangles: &[[u32; 3]],
+    tree: &Tree,
+    plan: &Plan,
+    h: f32,
+) -> (Vec<Node>, bool) {
     let mut nodes = vec![Node::default(); plan.shape.nodes as usize];
-    let finite = refit::leaves(positions, triangles, &tree.leaf_tri, &tree.node_range, h * 0.5, PAD_REL, &mut nodes);
+    let finite = refit::leaves(
+        positions,
+        triangles,
+        &tree.leaf_tri,
+        &tree.node_range,
+        h * 0.5,
+        PAD_REL,
+        &mut nodes,
+    );
     for level in plan.levels.iter().rev() {
         refit::internal(plan.shape.triangles, &level.params, &mut nodes);
     }
@@ -101,24 +123,52 @@ impl CpuPipeline {
         let t0 = Instant::now();
         let tree = build(positions, &topo.triangles, &plan);
         let t1 = Instant::now();
-        let owned = r_triangle::owned(topo.num_vertices, topo.edges.len(), &topo.triangles, &topo.tri_edges, ownership);
-        let times = CpuTimes { build: t1 - t0, r_triangle: t1.elapsed(), ..Default::default() };
-        Self { plan, tree, owned, times }
+        let owned = r_triangle::owned(
+            topo.num_vertices,
+            topo.edges.len(),
+            &topo.triangles,
+            &topo.tri_edges,
+            ownership,
+        );
+        let times = CpuTimes {
+            build: t1 - t0,
+            r_triangle: t1.elapsed(),
+            ..Default::default()
+        };
+        Self {
+            plan,
+            tree,
+            owned,
+            times,
+        }
     }
 
     /// Refit, traverse and narrow phase at `positions` (the per-frame part).
-    pub fn frame(&mut self, topo: &Topology, positions: &[[f32; 3]], h: f32) -> (RawContacts, bool) {
+    pub fn frame(
+        &mut self,
+        topo: &Topology,
+        positions: &[[f32; 3]],
+        h: f32,
+    ) -> (RawContacts, bool) {
         let t0 = Instant::now();
         let (nodes, finite) = refit(positions, &topo.triangles, &self.tree, &self.plan, h);
         let t1 = Instant::now();
         let pairs = traverse::traverse(&nodes, &topo.triangles);
         let t2 = Instant::now();
-        let (vertex_face, edge_edge) = narrow_phase::narrow_phase(positions, &topo.triangles, &self.owned, &pairs, h * h);
+        let (vertex_face, edge_edge) =
+            narrow_phase::narrow_phase(positions, &topo.triangles, &self.owned, &pairs, h * h);
         let t3 = Instant::now();
         self.times.refit = t1 - t0;
         self.times.traverse = t2 - t1;
         self.times.narrow_phase = t3 - t2;
-        (RawContacts { pairs, vertex_face, edge_edge }, finite)
+        (
+            RawContacts {
+                pairs,
+                vertex_face,
+                edge_edge,
+            },
+            finite,
+        )
     }
 }
 

@@ -119,7 +119,14 @@ pub fn canonical_ee(a0: u32, a1: u32, b0: u32, b1: u32, d2: f32, s: f32, t: f32)
         std::mem::swap(&mut ea, &mut eb);
         std::mem::swap(&mut s, &mut t);
     }
-    GpuEdgeEdge { a: ea, b: eb, dist: d2.sqrt(), s, t, _pad: 0 }
+    GpuEdgeEdge {
+        a: ea,
+        b: eb,
+        dist: d2.sqrt(),
+        s,
+        t,
+        _pad: 0,
+    }
 }
 
 /// `main` over all pairs: the contacts of each pair, concatenated in pair order.
@@ -145,13 +152,23 @@ pub fn narrow_phase(
                     if ma & (1 << s) != 0 && !ib.contains(&ia[s]) {
                         let (d2, w) = point_triangle(pa[s], pb[0], pb[1], pb[2]);
                         if d2 <= h2 {
-                            vf.push(GpuVertexFace { v: ia[s], f: fb, dist: d2.sqrt(), bary: w });
+                            vf.push(GpuVertexFace {
+                                v: ia[s],
+                                f: fb,
+                                dist: d2.sqrt(),
+                                bary: w,
+                            });
                         }
                     }
                     if mb & (1 << s) != 0 && !ia.contains(&ib[s]) {
                         let (d2, w) = point_triangle(pb[s], pa[0], pa[1], pa[2]);
                         if d2 <= h2 {
-                            vf.push(GpuVertexFace { v: ib[s], f: fa, dist: d2.sqrt(), bary: w });
+                            vf.push(GpuVertexFace {
+                                v: ib[s],
+                                f: fa,
+                                dist: d2.sqrt(),
+                                bary: w,
+                            });
                         }
                     }
                 }
@@ -168,7 +185,8 @@ pub fn narrow_phase(
                         if a0 == b0 || a0 == b1 || a1 == b0 || a1 == b1 {
                             continue;
                         }
-                        let (d2, ps, pt) = segment_segment(pa[s], pa[(s + 1) % 3], pb[u], pb[(u + 1) % 3]);
+                        let (d2, ps, pt) =
+                            segment_segment(pa[s], pa[(s + 1) % 3], pb[u], pb[(u + 1) % 3]);
                         if d2 <= h2 {
                             ee.push(canonical_ee(a0, a1, b0, b1, d2, ps, pt));
                         }
@@ -208,13 +226,20 @@ mod tests {
 
     #[test]
     fn segment_segment_cases() {
-        let (d2, s, t) = segment_segment(V::ZERO, V::X, V::new(0.5, -1.0, 1.0), V::new(0.5, 1.0, 1.0));
+        let (d2, s, t) =
+            segment_segment(V::ZERO, V::X, V::new(0.5, -1.0, 1.0), V::new(0.5, 1.0, 1.0));
         assert!((d2 - 1.0).abs() < 1e-12 && (s - 0.5).abs() < 1e-12 && (t - 0.5).abs() < 1e-12);
         // parallel, overlapping
-        let (d2, _, _) = segment_segment(V::ZERO, V::X, V::new(0.5, 0.0, 2.0), V::new(1.5, 0.0, 2.0));
+        let (d2, _, _) =
+            segment_segment(V::ZERO, V::X, V::new(0.5, 0.0, 2.0), V::new(1.5, 0.0, 2.0));
         assert!((d2 - 4.0).abs() < 1e-12);
         // a point segment
-        let (d2, _, _) = segment_segment(V::ZERO, V::ZERO, V::new(-1.0, 1.0, 0.0), V::new(1.0, 1.0, 0.0));
+        let (d2, _, _) = segment_segment(
+            V::ZERO,
+            V::ZERO,
+            V::new(-1.0, 1.0, 0.0),
+            V::new(1.0, 1.0, 0.0),
+        );
         assert!((d2 - 1.0).abs() < 1e-12);
     }
 }

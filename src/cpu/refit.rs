@@ -38,7 +38,12 @@ pub fn leaves(
             let t = leaf_tri[i];
             let p = triangles[t as usize].map(|v| positions[v as usize]);
             let (lo, hi) = triangle_box(p, half_h, pad_rel);
-            *node = Node { lo, rank: node_range[k - 1 + i][0], hi, tri: t };
+            *node = Node {
+                lo,
+                rank: node_range[k - 1 + i][0],
+                hi,
+                tri: t,
+            };
             p.iter().flatten().all(|x| x.is_finite())
         })
         .reduce(|| true, |a, b| a && b)
@@ -54,15 +59,26 @@ pub fn internal(num_tris: u32, pass: &PassParams, nodes: &mut [Node]) {
     // Children of this level live strictly after `end`, so the level can be split off.
     let (head, tail) = nodes.split_at_mut(end);
     let tail_base = end;
-    head[first..].par_iter_mut().enumerate().for_each(|(i, node)| {
-        let n = first + i;
-        let l = &tail[2 * n + 1 - tail_base];
-        let r = &tail[2 * n + 2 - tail_base];
-        *node = Node {
-            lo: [l.lo[0].min(r.lo[0]), l.lo[1].min(r.lo[1]), l.lo[2].min(r.lo[2])],
-            rank: r.rank,
-            hi: [l.hi[0].max(r.hi[0]), l.hi[1].max(r.hi[1]), l.hi[2].max(r.hi[2])],
-            tri: NONE,
-        };
-    });
+    head[first..]
+        .par_iter_mut()
+        .enumerate()
+        .for_each(|(i, node)| {
+            let n = first + i;
+            let l = &tail[2 * n + 1 - tail_base];
+            let r = &tail[2 * n + 2 - tail_base];
+            *node = Node {
+                lo: [
+                    l.lo[0].min(r.lo[0]),
+                    l.lo[1].min(r.lo[1]),
+                    l.lo[2].min(r.lo[2]),
+                ],
+                rank: r.rank,
+                hi: [
+                    l.hi[0].max(r.hi[0]),
+                    l.hi[1].max(r.hi[1]),
+                    l.hi[2].max(r.hi[2]),
+                ],
+                tri: NONE,
+            };
+        });
 }

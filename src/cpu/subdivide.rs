@@ -26,20 +26,23 @@ pub fn subdivide(
     let seg = pass.seg as usize;
     let half = seg / 2;
     let lp = levels - pass.level;
-    next_keys.par_chunks_mut(seg).enumerate().for_each(|(s, out)| {
-        let node = pass.first_node + s as u32;
-        out.fill([NONE, NONE]);
-        if node + 1 >= num_tris {
-            return;
-        }
-        let range = node_range[node as usize];
-        let lc = left_count(range[1], lp) as usize;
-        let src = &keys[s * seg..s * seg + range[1] as usize];
-        for (q, e) in src.iter().enumerate() {
-            let dst = if q < lc { q } else { half + q - lc };
-            out[dst] = [0, e[1]];
-        }
-    });
+    next_keys
+        .par_chunks_mut(seg)
+        .enumerate()
+        .for_each(|(s, out)| {
+            let node = pass.first_node + s as u32;
+            out.fill([NONE, NONE]);
+            if node + 1 >= num_tris {
+                return;
+            }
+            let range = node_range[node as usize];
+            let lc = left_count(range[1], lp) as usize;
+            let src = &keys[s * seg..s * seg + range[1] as usize];
+            for (q, e) in src.iter().enumerate() {
+                let dst = if q < lc { q } else { half + q - lc };
+                out[dst] = [0, e[1]];
+            }
+        });
     for s in 0..pass.node_count {
         let node = pass.first_node + s;
         if node + 1 >= num_tris {
@@ -49,7 +52,12 @@ pub fn subdivide(
         let lc = left_count(range[1], lp);
         for (child, start, count, first) in [
             (2 * node + 1, range[0], lc, s as usize * seg),
-            (2 * node + 2, range[0] + lc, range[1] - lc, s as usize * seg + half),
+            (
+                2 * node + 2,
+                range[0] + lc,
+                range[1] - lc,
+                s as usize * seg + half,
+            ),
         ] {
             node_range[child as usize] = [start, count];
             if count == 1 {

@@ -35,7 +35,11 @@ pub fn traverse(nodes: &[Node], triangles: &[[u32; 3]]) -> Vec<[u32; 2]> {
                         n = 2 * n + 1;
                         continue;
                     }
-                    let adjacent = if shares_vertex(my_tri, &triangles[nd.tri as usize]) { ADJACENT_BIT } else { 0 };
+                    let adjacent = if shares_vertex(my_tri, &triangles[nd.tri as usize]) {
+                        ADJACENT_BIT
+                    } else {
+                        0
+                    };
                     out.push([me.tri.min(nd.tri), me.tri.max(nd.tri) | adjacent]);
                 }
                 if sp == 0 {

@@ -15,12 +15,21 @@ const BINDINGS: &[Binding] = &[
 pub const DESC: StageDesc = StageDesc {
     name: "bitonic_sort",
     entries: &[
-        Entry { name: "sort_local", function: "sort_local", workgroup_size: WG_WIDE, bindings: BINDINGS },
+        Entry {
+            name: "sort_local",
+            function: "sort_local",
+            workgroup_size: WG_WIDE,
+            bindings: BINDINGS,
+        },
         Entry {
             name: "merge_global",
             function: "merge_global",
             workgroup_size: WG_WIDE,
-            bindings: &[b(0, Params, Uniform), b(1, PassTable, UniformDynamic), b(4, Keys, ReadWrite)],
+            bindings: &[
+                b(0, Params, Uniform),
+                b(1, PassTable, UniformDynamic),
+                b(4, Keys, ReadWrite),
+            ],
         },
     ],
 };

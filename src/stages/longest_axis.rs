@@ -9,6 +9,11 @@ pub const DESC: StageDesc = StageDesc {
         name: "main",
         function: "main",
         workgroup_size: WG_WIDE,
-        bindings: &[b(0, Params, Uniform), b(1, PassTable, UniformDynamic), b(2, NodeBounds, Read), b(3, NodeAxis, ReadWrite)],
+        bindings: &[
+            b(0, Params, Uniform),
+            b(1, PassTable, UniformDynamic),
+            b(2, NodeBounds, Read),
+            b(3, NodeAxis, ReadWrite),
+        ],
     }],
 };

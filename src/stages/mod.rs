@@ -57,7 +57,11 @@ pub struct Binding {
 }
 
 pub const fn b(binding: u32, res: Res, access: Access) -> Binding {
-    Binding { binding, res, access }
+    Binding {
+        binding,
+        res,
+        access,
+    }
 }
 
 /// One entry point and what it binds (group 0).
@@ -78,7 +82,10 @@ pub struct StageDesc {
 
 impl StageDesc {
     pub fn entry(&self, name: &str) -> usize {
-        self.entries.iter().position(|e| e.name == name).unwrap_or_else(|| panic!("{}: no entry {name}", self.name))
+        self.entries
+            .iter()
+            .position(|e| e.name == name)
+            .unwrap_or_else(|| panic!("{}: no entry {name}", self.name))
     }
 }
 

@@ -10,7 +10,11 @@ pub const DESC: StageDesc = StageDesc {
             name: "prepare",
             function: "prepare",
             workgroup_size: 1,
-            bindings: &[b(0, Params, Uniform), b(5, Counters, ReadWrite), b(8, Args, ReadWrite)],
+            bindings: &[
+                b(0, Params, Uniform),
+                b(5, Counters, ReadWrite),
+                b(8, Args, ReadWrite),
+            ],
         },
         Entry {
             name: "main",

@@ -15,7 +15,17 @@ const BINDINGS: &[Binding] = &[
 pub const DESC: StageDesc = StageDesc {
     name: "r_triangle",
     entries: &[
-        Entry { name: "claim", function: "claim", workgroup_size: WG_WIDE, bindings: BINDINGS.split_at(5).0 },
-        Entry { name: "mark", function: "mark", workgroup_size: WG_WIDE, bindings: BINDINGS },
+        Entry {
+            name: "claim",
+            function: "claim",
+            workgroup_size: WG_WIDE,
+            bindings: BINDINGS.split_at(5).0,
+        },
+        Entry {
+            name: "mark",
+            function: "mark",
+            workgroup_size: WG_WIDE,
+            bindings: BINDINGS,
+        },
     ],
 };

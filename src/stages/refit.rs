@@ -24,7 +24,11 @@ pub const DESC: StageDesc = StageDesc {
             name: "internal",
             function: "internal",
             workgroup_size: WG_WIDE,
-            bindings: &[b(0, Params, Uniform), b(1, PassTable, UniformDynamic), b(6, Nodes, ReadWrite)],
+            bindings: &[
+                b(0, Params, Uniform),
+                b(1, PassTable, UniformDynamic),
+                b(6, Nodes, ReadWrite),
+            ],
         },
     ],
 };

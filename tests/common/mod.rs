@@ -24,10 +24,18 @@ pub fn gpu() -> &'static Gpu {
             .unwrap_or_else(|e| panic!("{e}"));
         let info = adapter.get_info();
         eprintln!("selvedge tests on {}", selvedge::gpu::describe(&info));
-        let (device, queue) =
-            pollster::block_on(selvedge::gpu::request_device(&adapter, selvedge::gpu::LimitsChoice::LargeBuffers)).unwrap();
+        let (device, queue) = pollster::block_on(selvedge::gpu::request_device(
+            &adapter,
+            selvedge::gpu::LimitsChoice::LargeBuffers,
+        ))
+        .unwrap();
         let pipelines = Arc::new(pollster::block_on(Pipelines::new(&device)).unwrap());
-        Gpu { device, queue, pipelines, info }
+        Gpu {
+            device,
+            queue,
+            pipelines,
+            info,
+        }
     })
 }
 
@@ -91,8 +99,16 @@ pub fn check_against_oracle(name: &str, mesh: &Mesh, h: f32) {
             cmp.extra.first()
         );
         // The band is a few ulps wide: it must hold a small share of the contacts.
-        assert!(cmp.borderline <= 2 + cmp.sure / 100, "{name} h={h}: {} borderline of {}", cmp.borderline, cmp.sure);
+        assert!(
+            cmp.borderline <= 2 + cmp.sure / 100,
+            "{name} h={h}: {} borderline of {}",
+            cmp.borderline,
+            cmp.sure
+        );
     }
     // Pairs use identical f32 operations on both paths: exactly equal.
-    assert_eq!(g.triangle_pairs, c.triangle_pairs, "{name} h={h}: GPU and CPU pairs differ");
+    assert_eq!(
+        g.triangle_pairs, c.triangle_pairs,
+        "{name} h={h}: GPU and CPU pairs differ"
+    );
 }
