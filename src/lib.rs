@@ -19,6 +19,7 @@
 //! # });
 //! ```
 
+pub mod bench;
 pub mod buffers;
 pub mod contacts;
 pub mod cpu;
@@ -31,6 +32,7 @@ pub mod profile;
 pub mod scene;
 pub mod shaders;
 pub mod sizes;
+pub mod soak;
 pub mod stages;
 pub mod timing;
 pub mod topology;

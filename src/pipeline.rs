@@ -16,8 +16,8 @@ use crate::sizes::{
 use crate::stages::{self, Access, StageDesc};
 use crate::topology::{check_positions, check_thickness, Topology};
 use crate::types::{
-    GpuEdgeEdge, GpuVertexFace, Params, C_EE, C_FLAGS, C_PAIRS, C_VF, FLAG_NONFINITE, NUM_COUNTERS,
-    PAD_REL,
+    GpuEdgeEdge, GpuVertexFace, Params, C_EE, C_FLAGS, C_PAIRS, C_VF, C_VISITS, FLAG_NONFINITE,
+    NUM_COUNTERS, PAD_REL,
 };
 
 /// One stage's compiled entry points.
@@ -145,6 +145,10 @@ pub struct Config {
     pub overflow: OverflowPolicy,
     /// R-triangle ownership (on by default; off tests every feature of every pair, for A/B checks).
     pub ownership: bool,
+    /// Rebuild policy: [`Detector::detect`] rebuilds the tree once a refitted tree's traversal
+    /// tests more than this factor times the nodes it tested right after the last build (a tree
+    /// gone stale after large motion stays exact, only slower). None: never rebuild.
+    pub rebuild_factor: Option<f32>,
 }
 
 impl Config {
@@ -154,6 +158,7 @@ impl Config {
             capacities: None,
             overflow: OverflowPolicy::Regrow,
             ownership: true,
+            rebuild_factor: Some(2.0),
         }
     }
 }
@@ -165,6 +170,8 @@ pub struct Counts {
     pub vertex_face: u32,
     pub edge_edge: u32,
     pub flags: u32,
+    /// Nodes the traversal tested (its cost; grows as a refitted tree goes stale).
+    pub visits: u32,
 }
 
 /// The GPU outputs, for callers who keep results on the GPU. Record counts are in `counters`
@@ -240,6 +247,13 @@ pub struct Detector {
     buffers: Buffers,
     bind_groups: BindGroups,
     built: bool,
+    /// Staging for [`Detector::read_raw`], grown on demand.
+    readback: Option<wgpu::Buffer>,
+    /// Traversal cost of the first frame after the last build (None until measured).
+    visits_at_build: Option<u32>,
+    /// Frames since the last build.
+    frames_since_build: u32,
+    rebuilds: usize,
 }
 
 /// Staging for [`Detector::read`], grown on demand.
@@ -382,6 +396,10 @@ impl Detector {
             buffers,
             bind_groups,
             built: false,
+            readback: None,
+            visits_at_build: None,
+            frames_since_build: 0,
+            rebuilds: 0,
         })
     }
 
@@ -735,6 +753,7 @@ impl Detector {
             vertex_face: c[C_VF],
             edge_edge: c[C_EE],
             flags: c[C_FLAGS],
+            visits: c[C_VISITS],
         })
     }
 
@@ -796,7 +815,7 @@ impl Detector {
     /// # Errors
     /// [`Error::Overflow`] (the exact count needed), [`Error::NonFiniteOnGpu`], mapping errors.
     pub async fn read_raw(
-        &self,
+        &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
     ) -> Result<RawContacts> {
@@ -808,19 +827,24 @@ impl Detector {
             (&b.vertex_face, 24 * c.vertex_face as u64),
             (&b.edge_edge, 32 * c.edge_edge as u64),
         ];
-        let stage = staging(device, parts.iter().map(|p| p.1).sum());
+        let total: u64 = parts.iter().map(|p| p.1).sum();
+        // Grow-only staging, so steady-state readback allocates nothing either.
+        if self.readback.as_ref().is_none_or(|r| r.size() < total) {
+            self.readback = Some(staging(device, total.next_power_of_two()));
+        }
+        let stage = self.readback.as_ref().expect("staging");
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("selvedge.readback"),
         });
         let mut offset = 0;
         for (buf, size) in parts {
             if size > 0 {
-                encoder.copy_buffer_to_buffer(buf, 0, &stage, offset, size);
+                encoder.copy_buffer_to_buffer(buf, 0, stage, offset, size);
             }
             offset += size;
         }
         queue.submit([encoder.finish()]);
-        let bytes = read_buffer(device, &stage, offset).await?;
+        let bytes = read_buffer(device, stage, offset).await?;
         let (p, rest) = bytes.split_at(parts[0].1 as usize);
         let (vf, ee) = rest.split_at(parts[1].1 as usize);
         Ok(RawContacts {
@@ -849,22 +873,66 @@ impl Detector {
         queue: &wgpu::Queue,
     ) -> Result<RawContacts> {
         loop {
+            // wgpu errors of this call (a lost device, say) come back as errors, not panics.
+            let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
             let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("selvedge.detect"),
             });
-            if !self.built {
+            let rebuilt = !self.built;
+            if rebuilt {
                 self.record_build(&mut encoder, PassMode::Fused, None);
             }
             self.record_frame(&mut encoder, None);
             queue.submit([encoder.finish()]);
-            match self.read_raw(device, queue).await {
+            if let Some(e) = scope.pop().await {
+                return Err(Error::Wgpu {
+                    context: "recording a frame".into(),
+                    message: e.to_string(),
+                });
+            }
+            let result = self.read_raw(device, queue).await;
+            match result {
                 Err(Error::Overflow { .. }) if self.config.overflow == OverflowPolicy::Regrow => {
                     let c = self.counts(device).await?;
                     self.regrow(device, queue, &c)?;
                 }
-                r => return r,
+                r => {
+                    if r.is_ok() {
+                        let visits = self.counts(device).await?.visits;
+                        self.observe_cost(rebuilt, visits);
+                    }
+                    return r;
+                }
             }
         }
+    }
+
+    /// Feeds the rebuild policy one frame's traversal cost.
+    fn observe_cost(&mut self, rebuilt: bool, visits: u32) {
+        if rebuilt || self.visits_at_build.is_none() {
+            self.visits_at_build = Some(visits.max(1));
+            self.frames_since_build = 0;
+            return;
+        }
+        self.frames_since_build += 1;
+        if self.needs_rebuild(visits) {
+            self.built = false;
+            self.rebuilds += 1;
+        }
+    }
+
+    /// Whether a frame that tested `visits` nodes (see [`Counts::visits`]) calls for a rebuild
+    /// under the policy, for callers who record frames themselves.
+    pub fn needs_rebuild(&self, visits: u32) -> bool {
+        match (self.config.rebuild_factor, self.visits_at_build) {
+            (Some(f), Some(base)) => visits as f64 > f as f64 * base as f64,
+            _ => false,
+        }
+    }
+
+    /// How many rebuilds the policy has asked for so far.
+    pub fn rebuilds_requested(&self) -> usize {
+        self.rebuilds
     }
 }
 

@@ -265,7 +265,7 @@ impl BufferSizes {
             pairs: nz(8 * caps.pairs as u64),
             vf: nz(24 * caps.vertex_face as u64),
             ee: nz(32 * caps.edge_edge as u64),
-            counters: 16,
+            counters: 32,
             args: 16,
             pass_table: (plan.table.len().max(1) as u64) * PASS_SLOT,
         }

@@ -89,7 +89,8 @@ pub const C_PAIRS: usize = 0;
 pub const C_VF: usize = 1;
 pub const C_EE: usize = 2;
 pub const C_FLAGS: usize = 3;
-pub const NUM_COUNTERS: usize = 4;
+pub const C_VISITS: usize = 4;
+pub const NUM_COUNTERS: usize = 5;
 /// Bits of the flags counter.
 pub const FLAG_NONFINITE: u32 = 1;
 

@@ -2,7 +2,8 @@
 // with a private stack (the complete tree's depth L <= 32 bounds it). A thread skips subtrees
 // whose largest leaf rank is <= its own, so each overlapping pair is emitted once, by the lower
 // rank. Writes pairs (min triangle, max triangle | ADJACENT_BIT if they share a vertex) and
-// keeps counting past cap_pairs so the host learns the exact size needed.
+// keeps counting past cap_pairs so the host learns the exact size needed. Adds the nodes it
+// tested to counters[C_VISITS] (one atomic per thread): the tree's cost, for the rebuild policy.
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> nodes: array<Node>;
@@ -40,8 +41,10 @@ fn main(
     var stack: array<u32, STACK>;
     var sp = 0u;
     var n = 0u;
+    var visits = 0u;
     loop {
         let nd = nodes[n];
+        visits += 1u;
         if (nd.rank > me.rank && overlaps(nd.lo, nd.hi, me.lo, me.hi)) {
             if (n + 1u < k) {
                 stack[sp] = 2u * n + 2u;
@@ -61,4 +64,5 @@ fn main(
         sp -= 1u;
         n = stack[sp];
     }
+    atomicAdd(&counters[C_VISITS], visits);
 }

@@ -54,6 +54,33 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// The benchmark suite: Markdown report, JSON and SVG charts into --out.
+    Bench {
+        /// Scaling sizes in triangles (default: from the adapter).
+        #[arg(long, value_delimiter = ',')]
+        sizes: Vec<usize>,
+        #[arg(long, default_value = "bench-out")]
+        out: PathBuf,
+        /// Timed runs per measurement.
+        #[arg(long, default_value_t = 20)]
+        runs: usize,
+        /// Largest mesh checked against the f64 brute force.
+        #[arg(long, default_value_t = 300_000)]
+        max_oracle: usize,
+        /// Smoke mode: smallest sizes, few runs.
+        #[arg(long)]
+        quick: bool,
+    },
+    /// Soak: many frames of refit + detect on a moving scene; memory must stay flat and every
+    /// checked frame equal the CPU path.
+    Soak {
+        #[arg(long, default_value_t = 10_000)]
+        frames: u32,
+        #[arg(long, default_value_t = 4_000)]
+        triangles: usize,
+        #[arg(long, default_value_t = 100)]
+        check_every: u32,
+    },
     /// List the adapters wgpu sees.
     Adapters,
 }
@@ -83,6 +110,44 @@ fn main() {
             seed,
             out,
         }) => write_scene(&kind, triangles, seed, &out),
+        Some(Command::Bench {
+            sizes,
+            out,
+            runs,
+            max_oracle,
+            quick,
+        }) => {
+            let opts = selvedge::bench::Options {
+                adapter: cli.adapter.clone(),
+                sizes,
+                out: out.clone(),
+                runs,
+                max_oracle,
+                quick,
+                ..Default::default()
+            };
+            selvedge::bench::run(opts)
+                .map(|_| println!("report written to {}", out.join("report.md").display()))
+                .map_err(|e| e.into())
+        }
+        Some(Command::Soak {
+            frames,
+            triangles,
+            check_every,
+        }) => pollster::block_on(async {
+            let (adapter, device, queue, pipelines) = open_gpu(cli.adapter.as_deref()).await?;
+            println!("adapter: {}", gpu::describe(&adapter.get_info()));
+            let r =
+                selvedge::soak::soak(&device, &queue, pipelines, triangles, frames, check_every)?;
+            println!("{}", serde_json::to_string_pretty(&r)?);
+            if r.mismatches > 0
+                || r.gpu_buffers_last > r.gpu_buffers_first
+                || r.gpu_bytes_last > r.gpu_bytes_first
+            {
+                return Err("soak failed: mismatching frames or GPU memory growth".into());
+            }
+            Ok(())
+        }),
         Some(Command::Adapters) => pollster::block_on(async {
             for a in gpu::adapters().await {
                 println!("{}", gpu::describe(&a.get_info()));

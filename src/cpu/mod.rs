@@ -114,6 +114,8 @@ pub struct CpuPipeline {
     pub tree: Tree,
     pub owned: Vec<u32>,
     pub times: CpuTimes,
+    /// Node tests of the last traversal.
+    pub visits: u64,
 }
 
 impl CpuPipeline {
@@ -140,6 +142,7 @@ impl CpuPipeline {
             tree,
             owned,
             times,
+            visits: 0,
         }
     }
 
@@ -153,7 +156,8 @@ impl CpuPipeline {
         let t0 = Instant::now();
         let (nodes, finite) = refit(positions, &topo.triangles, &self.tree, &self.plan, h);
         let t1 = Instant::now();
-        let pairs = traverse::traverse(&nodes, &topo.triangles);
+        let (pairs, visits) = traverse::traverse(&nodes, &topo.triangles);
+        self.visits = visits;
         let t2 = Instant::now();
         let (vertex_face, edge_edge) =
             narrow_phase::narrow_phase(positions, &topo.triangles, &self.owned, &pairs, h * h);

@@ -68,6 +68,7 @@ const C_PAIRS: u32 = 0u;
 const C_VF: u32 = 1u;
 const C_EE: u32 = 2u;
 const C_FLAGS: u32 = 3u;
+const C_VISITS: u32 = 4u;  // nodes the traversal tested: the tree's cost, for the rebuild policy
 // bits of counters[C_FLAGS]
 const FLAG_NONFINITE: u32 = 1u;
 // bit of a pair's second index: the two triangles share a vertex

@@ -1,0 +1,95 @@
+//! Soak: many frames of refit + detect on a procedurally moving scene, checking that GPU and
+//! host memory stay flat and that every `check_every`-th frame equals the CPU path.
+
+use std::time::Instant;
+
+use crate::cpu::CpuPipeline;
+use crate::error::Result;
+use crate::scene::{self, Animation, Crumpling};
+use crate::{Config, Detector, Pipelines, Topology};
+
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct SoakReport {
+    pub frames: u32,
+    pub triangles: usize,
+    pub checked_frames: u32,
+    pub mismatches: u32,
+    pub first_mismatch: Option<u32>,
+    pub rebuilds: usize,
+    /// Device buffer memory (wgpu's internal counters) at the second checked frame and at the end.
+    pub gpu_bytes_first: i64,
+    pub gpu_bytes_last: i64,
+    /// Live buffers (wgpu's internal counters) after the first frame and at the end.
+    pub gpu_buffers_first: i64,
+    pub gpu_buffers_last: i64,
+    /// Resident host memory at the second checked frame and at the end.
+    pub host_bytes_first: u64,
+    pub host_bytes_last: u64,
+    pub seconds: f64,
+}
+
+/// Runs `frames` frames of a crumpling sheet (period 200 frames, back and forth).
+///
+/// # Errors
+/// Any detector error; [`Error::Poll`] naming the first frame that differs from the CPU path.
+pub fn soak(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    pipelines: std::sync::Arc<Pipelines>,
+    triangles: usize,
+    frames: u32,
+    check_every: u32,
+) -> Result<SoakReport> {
+    let period = 100;
+    let anim = Crumpling::new(triangles, period, 7);
+    let rest = anim.mesh().clone();
+    let h = 0.5 * scene::median_edge_length(&rest);
+    let topo = Topology::new(rest.num_vertices(), &rest.triangles)?;
+    let mut det = Detector::new(device, queue, pipelines, &rest, Config::new(h))?;
+    let mut positions = Vec::new();
+    let mut report = SoakReport {
+        frames,
+        triangles: rest.num_triangles(),
+        ..Default::default()
+    };
+    let t0 = Instant::now();
+    for f in 0..frames {
+        // Back and forth so the motion never stops.
+        let phase = f % (2 * period);
+        anim.positions(
+            if phase <= period {
+                phase
+            } else {
+                2 * period - phase
+            },
+            &mut positions,
+        );
+        det.set_positions(queue, &positions)?;
+        let got = pollster::block_on(det.detect(device, queue))?;
+        // Steady state from the second checked frame on (the first frames free upload staging).
+        if f == check_every.min(frames - 1) {
+            let c = device.get_internal_counters().hal;
+            report.gpu_bytes_first = c.buffer_memory.read() as i64;
+            report.gpu_buffers_first = c.buffers.read() as i64;
+        }
+        if f % check_every == 0 {
+            let mut cpu = CpuPipeline::new(&topo, &positions, true);
+            let (raw, _) = cpu.frame(&topo, &positions, h);
+            report.checked_frames += 1;
+            if !raw.into_contacts().same_sets(&got) {
+                report.mismatches += 1;
+                report.first_mismatch.get_or_insert(f);
+            }
+            if f == check_every {
+                report.host_bytes_first = crate::timing::resident_bytes();
+            }
+        }
+    }
+    let c = device.get_internal_counters().hal;
+    report.gpu_bytes_last = c.buffer_memory.read() as i64;
+    report.gpu_buffers_last = c.buffers.read() as i64;
+    report.host_bytes_last = crate::timing::resident_bytes();
+    report.rebuilds = det.rebuilds_requested();
+    report.seconds = t0.elapsed().as_secs_f64();
+    Ok(report)
+}
