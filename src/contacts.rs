@@ -120,6 +120,17 @@ impl Contacts {
             .map(|c| [c.a[0], c.a[1], c.b[0], c.b[1]])
             .collect()
     }
+    /// A hash of the index sets (pairs with their adjacency, VF, EE), for comparing runs and
+    /// adapters: equal sets give equal fingerprints.
+    pub fn fingerprint(&self) -> String {
+        use std::hash::{Hash, Hasher};
+        let mut h = std::hash::DefaultHasher::new();
+        self.triangle_pairs.hash(&mut h);
+        self.vf_keys().hash(&mut h);
+        self.ee_keys().hash(&mut h);
+        format!("{:016x}", h.finish())
+    }
+
     /// Same index sets (distances may differ in the last bits between GPU and CPU).
     pub fn same_sets(&self, other: &Contacts) -> bool {
         self.triangle_pairs == other.triangle_pairs

@@ -92,6 +92,10 @@ pub struct PaperRow {
     pub paper_ms: [f64; 6],
     pub contacts: usize,
     pub accuracy: Accuracy,
+    /// [`Contacts::fingerprint`] of the GPU and of the CPU path's results (determinism across
+    /// runs and adapters: compare reports).
+    pub fingerprint_gpu: String,
+    pub fingerprint_cpu: String,
 }
 
 /// Per-pass GPU time and host wall time at one size.
@@ -402,6 +406,8 @@ pub fn run(opts: Options) -> Result<Report> {
             paper_ms,
             contacts: total_contacts(&found),
             accuracy: ctx.accuracy(&mesh, h, &found, &cpu),
+            fingerprint_gpu: found.fingerprint(),
+            fingerprint_cpu: cpu.fingerprint(),
         });
         ctx.bar.inc(1);
     }
@@ -628,10 +634,10 @@ fn speed_accuracy(ctx: &Ctx, anim: &dyn Animation, report: &mut Report) -> Resul
         // CPU path, rebuild every frame
         let mut times = vec![];
         let mut found = vec![];
-        for f in 1..=frames as usize {
+        for p in &positions[1..] {
             let t0 = Instant::now();
-            let mut cpu = CpuPipeline::new(&topo, &positions[f], true);
-            let (raw, _) = cpu.frame(&topo, &positions[f], h);
+            let mut cpu = CpuPipeline::new(&topo, p, true);
+            let (raw, _) = cpu.frame(&topo, p, h);
             let c = raw.into_contacts();
             times.push(t0.elapsed());
             found.push(keys(&c));
@@ -647,8 +653,8 @@ fn speed_accuracy(ctx: &Ctx, anim: &dyn Animation, report: &mut Report) -> Resul
             ctx.gpu_contacts(&mut det)?;
             let mut times = vec![];
             let mut found = vec![];
-            for f in 1..=frames as usize {
-                det.set_positions(&ctx.queue, &positions[f])?;
+            for (f, p) in positions.iter().enumerate().skip(1) {
+                det.set_positions(&ctx.queue, p)?;
                 let t0 = Instant::now();
                 let mut encoder = ctx.device.create_command_encoder(&Default::default());
                 if rebuild {

@@ -80,8 +80,15 @@ pub fn read<T: bytemuck::Pod>(buffer: &wgpu::Buffer, count: usize) -> Vec<T> {
     bytemuck::pod_collect_to_vec(&bytes)
 }
 
-/// GPU == CPU mirror (exact index sets outside the band) == f64 brute force (outside the band).
+/// GPU == CPU mirror (exact index sets outside the band) == f64 brute force (outside the band),
+/// and the band holds at most 1% of the contacts.
 pub fn check_against_oracle(name: &str, mesh: &Mesh, h: f32) {
+    check_against_oracle_with(name, mesh, h, true)
+}
+
+/// As [`check_against_oracle`]; `band_share` off for degenerate inputs built to touch exactly
+/// (quantized coordinates at h = 0 put most contacts at d = h exactly).
+pub fn check_against_oracle_with(name: &str, mesh: &Mesh, h: f32, band_share: bool) {
     let topo = Topology::new(mesh.num_vertices(), &mesh.triangles).unwrap();
     let band = selvedge::validate::band(&mesh.positions, h);
     let oracle = brute_force::contacts(mesh, &topo, h as f64, band);
@@ -99,12 +106,14 @@ pub fn check_against_oracle(name: &str, mesh: &Mesh, h: f32) {
             cmp.extra.first()
         );
         // The band is a few ulps wide: it must hold a small share of the contacts.
-        assert!(
-            cmp.borderline <= 2 + cmp.sure / 100,
-            "{name} h={h}: {} borderline of {}",
-            cmp.borderline,
-            cmp.sure
-        );
+        if band_share {
+            assert!(
+                cmp.borderline <= 2 + cmp.sure / 100,
+                "{name} h={h}: {} borderline of {}",
+                cmp.borderline,
+                cmp.sure
+            );
+        }
     }
     // Pairs use identical f32 operations on both paths: exactly equal.
     assert_eq!(
