@@ -1,0 +1,10 @@
+//! Any bytes as a PLY file: an error or a mesh whose indices are in range, never a panic.
+#![no_main]
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    if let Ok(m) = selvedge::mesh_io::load_ply_from_reader(&mut std::io::Cursor::new(data), "fuzz.ply") {
+        let n = m.mesh.num_vertices() as u32;
+        assert!(m.mesh.triangles.iter().flatten().all(|&i| i < n));
+    }
+});

@@ -1,0 +1,36 @@
+//! Soak: its own test binary, so no other test's allocations show in the host-memory figure.
+
+mod common;
+
+use common::*;
+
+fn soak(frames: u32) {
+    let g = gpu();
+    let r =
+        selvedge::soak::soak(&g.device, &g.queue, g.pipelines.clone(), 1500, frames, 50).unwrap();
+    eprintln!("soak: {r:?}");
+    assert_eq!(r.mismatches, 0);
+    assert!(
+        r.gpu_buffers_last <= r.gpu_buffers_first,
+        "buffers allocated during the soak: {r:?}"
+    );
+    assert!(
+        r.gpu_bytes_last <= r.gpu_bytes_first,
+        "GPU memory grew during the soak: {r:?}"
+    );
+    assert!(
+        r.host_bytes_last < r.host_bytes_first + (64 << 20),
+        "host memory grew: {r:?}"
+    );
+}
+
+#[test]
+fn soak_short() {
+    soak(300);
+}
+
+#[test]
+#[ignore = "10,000 frames: run with --ignored (or `selvedge soak`)"]
+fn soak_10k_frames() {
+    soak(10_000);
+}
