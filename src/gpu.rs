@@ -142,3 +142,29 @@ pub async fn read_buffer(
     buffer.unmap();
     Ok(bytes)
 }
+
+/// Copies `buffer[..size]` (COPY_SRC) into a fresh staging buffer and reads it: for tests,
+/// validators and reports, not the per-frame path.
+///
+/// # Errors
+/// As [`read_buffer`].
+pub async fn copy_and_read(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    buffer: &wgpu::Buffer,
+    size: u64,
+) -> Result<Vec<u8>> {
+    if size == 0 {
+        return Ok(Vec::new());
+    }
+    let staging = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("selvedge.copy_and_read"),
+        size,
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, size);
+    queue.submit([encoder.finish()]);
+    read_buffer(device, &staging, size).await
+}

@@ -411,6 +411,8 @@ pub fn run(opts: Options) -> Result<Report> {
         });
         ctx.bar.inc(1);
     }
+    // Written after every section, so a run cut short still leaves its figures.
+    report::write(&report, &opts.out)?;
 
     for &k in &opts.sizes {
         ctx.bar.set_message(format!("scaling, {k} triangles"));
@@ -476,6 +478,7 @@ pub fn run(opts: Options) -> Result<Report> {
     let fold = FoldClosing::new(sa_triangles, 12);
     speed_accuracy(&ctx, &fold, &mut report)?;
     ctx.bar.inc(1);
+    report::write(&report, &opts.out)?;
     ctx.bar.set_message("speed vs accuracy (fast flap)");
     let flap = FastFlap::new(sa_triangles);
     speed_accuracy(&ctx, &flap, &mut report)?;
@@ -736,17 +739,13 @@ fn box_area(det: &Detector, ctx: &Ctx) -> f64 {
         return 0.0;
     }
     let size = (n * 32) as u64;
-    let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("bench.nodes"),
+    let bytes = pollster::block_on(gpu::copy_and_read(
+        &ctx.device,
+        &ctx.queue,
+        &det.buffers().nodes,
         size,
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    let mut encoder = ctx.device.create_command_encoder(&Default::default());
-    encoder.copy_buffer_to_buffer(&det.buffers().nodes, 0, &staging, 0, size);
-    ctx.queue.submit([encoder.finish()]);
-    let bytes =
-        pollster::block_on(gpu::read_buffer(&ctx.device, &staging, size)).unwrap_or_default();
+    ))
+    .unwrap_or_default();
     let nodes: Vec<crate::types::Node> = bytemuck::pod_collect_to_vec(&bytes);
     nodes
         .iter()

@@ -64,19 +64,10 @@ pub fn cpu_contacts(mesh: &Mesh, h: f32, ownership: bool) -> (RawContacts, Conta
 pub fn read<T: bytemuck::Pod>(buffer: &wgpu::Buffer, count: usize) -> Vec<T> {
     let g = gpu();
     let size = (count * std::mem::size_of::<T>()) as u64;
-    if size == 0 {
-        return Vec::new();
-    }
-    let staging = g.device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("test.readback"),
-        size,
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    let mut encoder = g.device.create_command_encoder(&Default::default());
-    encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, size);
-    g.queue.submit([encoder.finish()]);
-    let bytes = pollster::block_on(selvedge::gpu::read_buffer(&g.device, &staging, size)).unwrap();
+    let bytes = pollster::block_on(selvedge::gpu::copy_and_read(
+        &g.device, &g.queue, buffer, size,
+    ))
+    .unwrap();
     bytemuck::pod_collect_to_vec(&bytes)
 }
 
