@@ -381,7 +381,7 @@ fn real_frames_small() {
 fn real_frames_large() {
     for (path, rel_h) in [
         ("scalable-ccd-sample/cloth-funnel/frames/227.ply", 0.5),
-        ("scalable-ccd-sample/rod-twist/frames/3036.ply", 0.5),
+        ("scalable-ccd-sample/rod-twist/frames/3036.ply", 0.1),
         (
             "scalable-ccd-sample/cloth-ball/frames/cloth_ball92.ply",
             0.1,

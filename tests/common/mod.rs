@@ -106,6 +106,13 @@ pub fn check_against_oracle_with(name: &str, mesh: &Mesh, h: f32, band_share: bo
             );
         }
     }
+    eprintln!(
+        "{name}: {} triangles, h = {h}: {} pairs, {} VF, {} EE; exact vs brute force (band {band:.1e})",
+        mesh.num_triangles(),
+        g.triangle_pairs.len(),
+        g.vertex_face.len(),
+        g.edge_edge.len()
+    );
     // Pairs use identical f32 operations on both paths: exactly equal.
     assert_eq!(
         g.triangle_pairs, c.triangle_pairs,
