@@ -8,6 +8,9 @@ fn main() {
         adapter: std::env::var("SELVEDGE_BENCH_ADAPTER").ok(),
         out: out.clone(),
         quick,
+        data: Some(
+            std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data/external"),
+        ),
         ..Default::default()
     };
     match selvedge::bench::run(opts) {

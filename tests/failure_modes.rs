@@ -475,3 +475,41 @@ fn device_lost_during_a_frame_is_an_error_not_a_hang() {
     assert!(r.is_err(), "a frame on a lost device must fail: {r:?}");
     eprintln!("device lost: {}", r.unwrap_err());
 }
+
+/// Found by `cargo fuzz run api_validation` (fuzz/regressions/api_validation-underflow-1e-28.bin):
+/// squared distances underflow f32 below ~1e-19, so such distances count as touching, as the
+/// README states; the same scene scaled into f32's range is exact.
+#[test]
+fn regression_fuzz_squared_distance_underflow() {
+    // Triangle 1 hovers 0.3 s above triangle 0; its vertex 3 is 1.44 s away from it, h = 0.5 s.
+    let scene = |s: f32| {
+        let p = |x: f32, y: f32, z: f32| [x * s, y * s, z * s];
+        Mesh::new(
+            vec![
+                p(0.0, 0.0, 0.0),
+                p(1.0, 0.0, 0.0),
+                p(0.0, 1.0, 0.0),
+                p(1.5, 1.5, 0.3),
+                p(0.2, 0.2, 0.3),
+                p(0.3, 0.2, 0.3),
+            ],
+            vec![[0, 1, 2], [3, 4, 5]],
+        )
+    };
+    let tiny = cpu_contacts(&scene(1e-28), 0.5e-28, true).1;
+    assert!(
+        tiny.vf_keys().contains(&(3, 0)),
+        "documented limit: at 1e-28 every squared distance underflows to 0"
+    );
+    for s in [1e-6f32, 1.0, 1e3] {
+        let mesh = scene(s);
+        check_against_oracle(&format!("scale {s}"), &mesh, 0.5 * s);
+        assert!(
+            !cpu_contacts(&mesh, 0.5 * s, true)
+                .1
+                .vf_keys()
+                .contains(&(3, 0)),
+            "scale {s}"
+        );
+    }
+}

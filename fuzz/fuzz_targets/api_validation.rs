@@ -21,8 +21,10 @@ fuzz_target!(|data: &[u8]| {
     let Ok(()) = selvedge::topology::check_thickness(h) else { return };
     let Ok(()) = selvedge::topology::check_positions(&positions) else { return };
     let Ok(topo) = Topology::new(positions.len(), &triangles) else { return };
-    // Keep magnitudes where f32 is meaningful for the oracle comparison.
-    if h > 1e6 || positions.iter().flatten().any(|x| x.abs() > 1e6) {
+    // Keep magnitudes where f32 is meaningful for the oracle comparison: squared distances
+    // underflow below ~1e-19 (the README's resolution limit), and the band is unit-scaled.
+    let tiny = |x: f32| x != 0.0 && x.abs() < 1e-15;
+    if h > 1e6 || tiny(h) || positions.iter().flatten().any(|&x| x.abs() > 1e6 || tiny(x)) {
         return;
     }
     let mesh = Mesh::new(positions.clone(), triangles);

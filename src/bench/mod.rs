@@ -34,6 +34,8 @@ pub struct Options {
     pub max_oracle: usize,
     /// Smoke mode: smallest sizes, few runs (CI).
     pub quick: bool,
+    /// Folder with the real frames (`*.ply`, searched recursively); None skips them.
+    pub data: Option<PathBuf>,
 }
 
 impl Default for Options {
@@ -46,6 +48,7 @@ impl Default for Options {
             warmup: 3,
             max_oracle: 300_000,
             quick: false,
+            data: None,
         }
     }
 }
@@ -172,6 +175,22 @@ pub struct PeerRow {
     pub pairs: usize,
 }
 
+/// A real frame from a public test suite (static proximity at its own h).
+#[derive(Clone, Debug, Serialize)]
+pub struct RealRow {
+    pub name: String,
+    pub triangles: usize,
+    pub h: f64,
+    pub gpu_build_ms: f64,
+    pub gpu_frame_ms: f64,
+    pub gpu_frame_wall_ms: f64,
+    pub cpu_build_ms: f64,
+    pub cpu_frame_ms: f64,
+    pub pairs: usize,
+    pub contacts: usize,
+    pub accuracy: Accuracy,
+}
+
 #[derive(Clone, Debug, Serialize)]
 pub struct Report {
     pub date: String,
@@ -185,6 +204,7 @@ pub struct Report {
     pub speed_accuracy: Vec<AccuracyPoint>,
     pub stale: Vec<StaleRow>,
     pub peers: Vec<PeerRow>,
+    pub real: Vec<RealRow>,
     pub notes: Vec<String>,
 }
 
@@ -360,6 +380,7 @@ pub fn run(opts: Options) -> Result<Report> {
         speed_accuracy: vec![],
         stale: vec![],
         peers: vec![],
+        real: vec![],
         notes: vec![],
     };
     if !timestamps {
@@ -474,6 +495,11 @@ pub fn run(opts: Options) -> Result<Report> {
         ctx.bar.inc(1);
     }
 
+    if let Some(dir) = &opts.data {
+        real_frames(&ctx, dir, &mut report)?;
+        report::write(&report, &opts.out)?;
+    }
+
     ctx.bar.set_message("speed vs accuracy (fold closing)");
     let fold = FoldClosing::new(sa_triangles, 12);
     speed_accuracy(&ctx, &fold, &mut report)?;
@@ -486,6 +512,77 @@ pub fn run(opts: Options) -> Result<Report> {
     ctx.bar.finish_with_message("writing report");
     report::write(&report, &opts.out)?;
     Ok(report)
+}
+
+/// Real frames with h = a tenth of their median edge (their contacts are dense already).
+fn real_frames(ctx: &Ctx, dir: &std::path::Path, report: &mut Report) -> Result<()> {
+    let mut files = vec![];
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        let Ok(rd) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        for e in rd.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == "ply") {
+                files.push(p);
+            }
+        }
+    }
+    files.sort();
+    // One frame per scene: skip the second frame of each t/t+1 pair and the tiny cases.
+    let keep = [
+        "cloth_ball92.ply",
+        "227.ply",
+        "3036.ply",
+        "326.ply",
+        "balls16_18.ply",
+        "bunny.ply",
+    ];
+    for path in files
+        .into_iter()
+        .filter(|p| keep.iter().any(|k| p.ends_with(k)))
+    {
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().to_string())
+            .unwrap_or_default();
+        ctx.bar.set_message(format!("real frame {name}"));
+        let mesh = match crate::mesh_io::load_mesh(&path) {
+            Ok(m) => m.mesh,
+            Err(e) => {
+                report.notes.push(format!("{name}: {e}"));
+                continue;
+            }
+        };
+        let h = 0.1 * scene::median_edge_length(&mesh);
+        let mut det = ctx.detector(&mesh, h, true)?;
+        let found = match ctx.gpu_contacts(&mut det) {
+            Ok(f) => f,
+            Err(e) => {
+                report.notes.push(format!("{name}: {e}"));
+                continue;
+            }
+        };
+        let t = ctx.time(&mut det, PassMode::Fused)?;
+        let (cb, cr, ct, cn, cpu) = ctx.time_cpu(&mesh, h, 3);
+        report.real.push(RealRow {
+            name,
+            triangles: mesh.num_triangles(),
+            h: h as f64,
+            gpu_build_ms: ms(t.build_gpu),
+            gpu_frame_ms: ms(t.frame_gpu),
+            gpu_frame_wall_ms: ms(t.frame_wall),
+            cpu_build_ms: ms(cb),
+            cpu_frame_ms: ms(cr + ct + cn),
+            pairs: found.triangle_pairs.len(),
+            contacts: total_contacts(&found),
+            accuracy: ctx.accuracy(&mesh, h, &found, &cpu),
+        });
+    }
+    Ok(())
 }
 
 /// parry3d's BVH over the same inflated boxes: binned build + parallel self-traversal.

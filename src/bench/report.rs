@@ -158,6 +158,32 @@ pub fn markdown(r: &Report) -> String {
         }
         let _ = writeln!(s);
     }
+    if !r.real.is_empty() {
+        let _ = writeln!(
+            s,
+            "## Real frames (public CCD test suites), h = a tenth of the median edge\n"
+        );
+        let _ = writeln!(s, "| frame | triangles | h | build GPU | frame GPU | frame wall | CPU build | CPU frame | GPU/CPU frame | pairs | contacts | accuracy |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
+        for x in &r.real {
+            let _ = writeln!(
+                s,
+                "| {} | {} | {:.5} | {} | {} | {} | {} | {} | {:.1}× | {} | {} | {} |",
+                x.name,
+                x.triangles,
+                x.h,
+                f(x.gpu_build_ms),
+                f(x.gpu_frame_ms),
+                f(x.gpu_frame_wall_ms),
+                f(x.cpu_build_ms),
+                f(x.cpu_frame_ms),
+                x.cpu_frame_ms / x.gpu_frame_ms.max(1e-9),
+                x.pairs,
+                x.contacts,
+                acc(&x.accuracy)
+            );
+        }
+        let _ = writeln!(s);
+    }
     let _ = writeln!(
         s,
         "## Speed against accuracy\n\n![speed vs accuracy](speed_accuracy.svg)\n"

@@ -70,6 +70,9 @@ enum Command {
         /// Smoke mode: smallest sizes, few runs.
         #[arg(long)]
         quick: bool,
+        /// Folder of real frames (*.ply) to include.
+        #[arg(long)]
+        data: Option<PathBuf>,
     },
     /// Soak: many frames of refit + detect on a moving scene; memory must stay flat and every
     /// checked frame equal the CPU path.
@@ -116,6 +119,7 @@ fn main() {
             runs,
             max_oracle,
             quick,
+            data,
         }) => {
             let opts = selvedge::bench::Options {
                 adapter: cli.adapter.clone(),
@@ -124,6 +128,7 @@ fn main() {
                 runs,
                 max_oracle,
                 quick,
+                data,
                 ..Default::default()
             };
             selvedge::bench::run(opts)
