@@ -10,7 +10,7 @@ use crate::gpu::read_buffer;
 use crate::mesh::Mesh;
 use crate::profile::Profiler;
 use crate::sizes::{
-    fold_groups, BufferSizes, Capacities, Dispatch, Plan, SortStep, TreeShape, WG_NARROW,
+    fold_groups, BufferSizes, Capacities, Dispatch, Plan, SortStep, TreeShape,
     WG_TRAVERSE, WG_WIDE,
 };
 use crate::stages::{self, Access, StageDesc};
@@ -726,7 +726,6 @@ impl Detector {
                 pass.dispatch_workgroups_indirect(&b.args, 0);
             }
         }
-        let _ = WG_NARROW;
         encoder.copy_buffer_to_buffer(
             &b.counters,
             0,
