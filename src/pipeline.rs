@@ -10,8 +10,7 @@ use crate::gpu::read_buffer;
 use crate::mesh::Mesh;
 use crate::profile::Profiler;
 use crate::sizes::{
-    fold_groups, BufferSizes, Capacities, Dispatch, Plan, SortStep, TreeShape,
-    WG_TRAVERSE, WG_WIDE,
+    fold_groups, BufferSizes, Capacities, Dispatch, Plan, SortStep, TreeShape, WG_TRAVERSE, WG_WIDE,
 };
 use crate::stages::{self, Access, StageDesc};
 use crate::topology::{check_positions, check_thickness, Topology};

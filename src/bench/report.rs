@@ -385,7 +385,15 @@ fn speed_accuracy_chart(r: &Report, path: &Path) -> Result<()> {
             .legend(move |(x, y)| Circle::new((x + 10, y), 5, color.filled()));
         chart
             .draw_series(mine.iter().map(|p| {
-                TriangleMarker::new((p.ms_per_frame, p.recall_swept), 6, color.stroke_width(2))
+                TriangleMarker::new(
+                    (p.ms_per_frame, p.recall_swept),
+                    6,
+                    ShapeStyle {
+                        color,
+                        filled: false,
+                        stroke_width: 2,
+                    },
+                )
             }))
             .map_err(draw_err)?;
     }
