@@ -513,3 +513,34 @@ fn regression_fuzz_squared_distance_underflow() {
         );
     }
 }
+
+/// Found by the property test on a fresh clone: a vertex exactly on a collinear (zero-area)
+/// triangle was missed because the triangle's plane was rounding noise. Every distance candidate
+/// is now measured to an actual point of the triangle.
+#[test]
+fn regression_proptest_vertex_on_collinear_triangle() {
+    let third = 1.0f32 / 3.0;
+    let mesh = Mesh::new(
+        vec![
+            [1.0, 2.0 * third, third],
+            [2.0 * third, third, 2.0 * third],
+            [third, 0.0, 1.0],
+            [2.0 * third, third, 2.0 * third], // coincides with vertex 1
+            [0.9, 0.1, 0.0],
+            [0.8, 0.0, 0.2],
+        ],
+        vec![[0, 1, 2], [3, 4, 5]],
+    );
+    for h in [0.0, 0.01, 0.13] {
+        check_against_oracle_with("collinear", &mesh, h, false);
+        for (who, c) in [
+            ("gpu", gpu_contacts(&mesh, Config::new(h)).1),
+            ("cpu", cpu_contacts(&mesh, h, true).1),
+        ] {
+            assert!(
+                c.vf_keys().contains(&(3, 0)),
+                "{who} h={h}: vertex 3 lies on triangle 0"
+            );
+        }
+    }
+}

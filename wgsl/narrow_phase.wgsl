@@ -51,32 +51,36 @@ fn dist2(a: vec3<f32>, b: vec3<f32>) -> f32 {
 }
 
 // Squared distance from p to triangle (a, b, c) and the closest point's barycentric weights.
-// Inside the prism: distance to the plane; otherwise the nearest of the three edges. Degenerate
-// (zero-area) triangles take the edge branch, so no division by a zero area.
+// Candidates: the projection onto the plane when it falls inside, and the nearest point of each
+// edge. Every candidate is measured to an actual point of the triangle and the smallest wins, so
+// a (nearly) degenerate triangle, whose plane is rounding noise, cannot produce a wrong distance.
 fn point_triangle(p: vec3<f32>, a: vec3<f32>, b: vec3<f32>, c: vec3<f32>) -> vec4<f32> {
+    let tab = segment_param(p, a, b);
+    let tbc = segment_param(p, b, c);
+    let tca = segment_param(p, c, a);
+    var best = vec4<f32>(dist2(p, a + (b - a) * tab), 1.0 - tab, tab, 0.0);
+    let dbc = dist2(p, b + (c - b) * tbc);
+    if (dbc < best.x) {
+        best = vec4<f32>(dbc, 0.0, 1.0 - tbc, tbc);
+    }
+    let dca = dist2(p, c + (a - c) * tca);
+    if (dca < best.x) {
+        best = vec4<f32>(dca, tca, 0.0, 1.0 - tca);
+    }
     let n = cross(b - a, c - a);
     let nn = dot(n, n);
     if (nn > 0.0) {
         let wa = dot(cross(b - p, c - p), n);
         let wb = dot(cross(c - p, a - p), n);
         let wc = dot(cross(a - p, b - p), n);
-        if (wa >= 0.0 && wb >= 0.0 && wc >= 0.0) {
-            let dn = dot(p - a, n);
-            return vec4<f32>(dn * dn / nn, wa / nn, wb / nn, wc / nn);
+        let sum = wa + wb + wc;
+        if (wa >= 0.0 && wb >= 0.0 && wc >= 0.0 && sum > 0.0) {
+            let w = vec3<f32>(wa, wb, wc) / sum;
+            let d = dist2(p, a * w.x + b * w.y + c * w.z);
+            if (d < best.x) {
+                best = vec4<f32>(d, w.x, w.y, w.z);
+            }
         }
-    }
-    let tab = segment_param(p, a, b);
-    let tbc = segment_param(p, b, c);
-    let tca = segment_param(p, c, a);
-    let dab = dist2(p, a + (b - a) * tab);
-    let dbc = dist2(p, b + (c - b) * tbc);
-    let dca = dist2(p, c + (a - c) * tca);
-    var best = vec4<f32>(dab, 1.0 - tab, tab, 0.0);
-    if (dbc < best.x) {
-        best = vec4<f32>(dbc, 0.0, 1.0 - tbc, tbc);
-    }
-    if (dca < best.x) {
-        best = vec4<f32>(dca, tca, 0.0, 1.0 - tca);
     }
     return best;
 }

@@ -28,31 +28,36 @@ macro_rules! distance_functions {
                 d.dot(d)
             }
 
-            /// (squared distance, barycentric weights of the closest point).
+            /// (squared distance, barycentric weights of the closest point). Every candidate
+            /// (plane projection when inside, nearest point of each edge) is measured to an
+            /// actual point of the triangle, so degenerate triangles stay exact.
             pub fn point_triangle(p: V, a: V, b: V, c: V) -> (S, [S; 3]) {
+                let tab = segment_param(p, a, b);
+                let tbc = segment_param(p, b, c);
+                let tca = segment_param(p, c, a);
+                let mut best = (dist2(p, a + (b - a) * tab), [1.0 - tab, tab, 0.0]);
+                let dbc = dist2(p, b + (c - b) * tbc);
+                if dbc < best.0 {
+                    best = (dbc, [0.0, 1.0 - tbc, tbc]);
+                }
+                let dca = dist2(p, c + (a - c) * tca);
+                if dca < best.0 {
+                    best = (dca, [tca, 0.0, 1.0 - tca]);
+                }
                 let n = (b - a).cross(c - a);
                 let nn = n.dot(n);
                 if nn > 0.0 {
                     let wa = (b - p).cross(c - p).dot(n);
                     let wb = (c - p).cross(a - p).dot(n);
                     let wc = (a - p).cross(b - p).dot(n);
-                    if wa >= 0.0 && wb >= 0.0 && wc >= 0.0 {
-                        let dn = (p - a).dot(n);
-                        return (dn * dn / nn, [wa / nn, wb / nn, wc / nn]);
+                    let sum = wa + wb + wc;
+                    if wa >= 0.0 && wb >= 0.0 && wc >= 0.0 && sum > 0.0 {
+                        let w = [wa / sum, wb / sum, wc / sum];
+                        let d = dist2(p, a * w[0] + b * w[1] + c * w[2]);
+                        if d < best.0 {
+                            best = (d, w);
+                        }
                     }
-                }
-                let tab = segment_param(p, a, b);
-                let tbc = segment_param(p, b, c);
-                let tca = segment_param(p, c, a);
-                let dab = dist2(p, a + (b - a) * tab);
-                let dbc = dist2(p, b + (c - b) * tbc);
-                let dca = dist2(p, c + (a - c) * tca);
-                let mut best = (dab, [1.0 - tab, tab, 0.0]);
-                if dbc < best.0 {
-                    best = (dbc, [0.0, 1.0 - tbc, tbc]);
-                }
-                if dca < best.0 {
-                    best = (dca, [tca, 0.0, 1.0 - tca]);
                 }
                 best
             }
