@@ -818,6 +818,16 @@ impl Detector {
         queue: &wgpu::Queue,
     ) -> Result<RawContacts> {
         let c = self.counts(device).await?;
+        self.read_records(device, queue, c).await
+    }
+
+    /// The records of the last frame, given its counters (read once by the caller).
+    async fn read_records(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        c: Counts,
+    ) -> Result<RawContacts> {
         self.check(&c)?;
         let b = &self.buffers;
         let parts = [
@@ -888,16 +898,14 @@ impl Detector {
                     message: e.to_string(),
                 });
             }
-            let result = self.read_raw(device, queue).await;
-            match result {
+            let c = self.counts(device).await?;
+            match self.read_records(device, queue, c).await {
                 Err(Error::Overflow { .. }) if self.config.overflow == OverflowPolicy::Regrow => {
-                    let c = self.counts(device).await?;
                     self.regrow(device, queue, &c)?;
                 }
                 r => {
                     if r.is_ok() {
-                        let visits = self.counts(device).await?.visits;
-                        self.observe_cost(rebuilt, visits);
+                        self.observe_cost(rebuilt, c.visits);
                     }
                     return r;
                 }
