@@ -114,8 +114,16 @@ pub fn markdown(r: &Report) -> String {
     }
     let _ = writeln!(
         s,
-        "\nAll times in ms.\n\n## Scaling\n\n![scaling](scaling.svg)\n"
+        "\nAll times in ms. Fingerprints of the contact sets (equal across runs and adapters when the sets are):\n"
     );
+    for p in &r.paper {
+        let _ = writeln!(
+            s,
+            "- {} triangles: GPU `{}`, CPU path `{}`",
+            p.triangles, p.fingerprint_gpu, p.fingerprint_cpu
+        );
+    }
+    let _ = writeln!(s, "\n## Scaling\n\n![scaling](scaling.svg)\n");
     let _ = writeln!(s, "| triangles | build GPU | build wall | refit GPU | frame GPU (refit+traverse+narrow) | frame wall | CPU build | CPU frame | GPU/CPU frame | bytes/triangle | pairs | contacts | accuracy |");
     let _ = writeln!(
         s,
