@@ -157,14 +157,19 @@ pub async fn copy_and_read(
     if size == 0 {
         return Ok(Vec::new());
     }
-    let staging = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("selvedge.copy_and_read"),
-        size,
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
+    let staging = staging(device, "selvedge.copy_and_read", size);
     let mut encoder = device.create_command_encoder(&Default::default());
     encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, size);
     queue.submit([encoder.finish()]);
     read_buffer(device, &staging, size).await
+}
+
+/// A MAP_READ | COPY_DST buffer of at least `size` bytes (never 0).
+pub fn staging(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: size.max(16),
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
 }

@@ -250,19 +250,7 @@ pub struct Detector {
     readback: Option<wgpu::Buffer>,
     /// Traversal cost of the first frame after the last build (None until measured).
     visits_at_build: Option<u32>,
-    /// Frames since the last build.
-    frames_since_build: u32,
     rebuilds: usize,
-}
-
-/// Staging for [`Detector::read`], grown on demand.
-fn staging(device: &wgpu::Device, size: u64) -> wgpu::Buffer {
-    device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("selvedge.readback"),
-        size: size.max(16),
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    })
 }
 
 impl Detector {
@@ -397,7 +385,6 @@ impl Detector {
             built: false,
             readback: None,
             visits_at_build: None,
-            frames_since_build: 0,
             rebuilds: 0,
         })
     }
@@ -838,7 +825,11 @@ impl Detector {
         let total: u64 = parts.iter().map(|p| p.1).sum();
         // Grow-only staging, so steady-state readback allocates nothing either.
         if self.readback.as_ref().is_none_or(|r| r.size() < total) {
-            self.readback = Some(staging(device, total.next_power_of_two()));
+            self.readback = Some(crate::gpu::staging(
+                device,
+                "selvedge.readback",
+                total.next_power_of_two(),
+            ));
         }
         let stage = self.readback.as_ref().expect("staging");
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -917,10 +908,8 @@ impl Detector {
     fn observe_cost(&mut self, rebuilt: bool, visits: u32) {
         if rebuilt || self.visits_at_build.is_none() {
             self.visits_at_build = Some(visits.max(1));
-            self.frames_since_build = 0;
             return;
         }
-        self.frames_since_build += 1;
         if self.needs_rebuild(visits) {
             self.built = false;
             self.rebuilds += 1;
@@ -945,21 +934,21 @@ impl Detector {
 fn check_limits(device: &wgpu::Device, sizes: &BufferSizes) -> Result<()> {
     let limits = device.limits();
     let (what, needed) = sizes.largest();
-    if needed > limits.max_storage_buffer_binding_size {
-        return Err(Error::DeviceLimit {
-            what,
-            limit: "max_storage_buffer_binding_size",
-            needed,
-            available: limits.max_storage_buffer_binding_size,
-        });
-    }
-    if needed > limits.max_buffer_size {
-        return Err(Error::DeviceLimit {
-            what,
-            limit: "max_buffer_size",
-            needed,
-            available: limits.max_buffer_size,
-        });
+    for (limit, available) in [
+        (
+            "max_storage_buffer_binding_size",
+            limits.max_storage_buffer_binding_size,
+        ),
+        ("max_buffer_size", limits.max_buffer_size),
+    ] {
+        if needed > available {
+            return Err(Error::DeviceLimit {
+                what,
+                limit,
+                needed,
+                available,
+            });
+        }
     }
     Ok(())
 }

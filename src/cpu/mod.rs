@@ -17,7 +17,7 @@ use std::time::{Duration, Instant};
 use crate::contacts::RawContacts;
 use crate::sizes::{Plan, TreeShape};
 use crate::topology::Topology;
-use crate::types::{Node, PassParams, NONE, PAD_REL};
+use crate::types::{Node, NONE, PAD_REL};
 
 /// The built tree (topology of the BVH; boxes come from [`refit`]).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -174,9 +174,4 @@ impl CpuPipeline {
             finite,
         )
     }
-}
-
-/// Per-level pass parameters, for stage-by-stage tests.
-pub fn level_params(plan: &Plan, level: u32) -> PassParams {
-    plan.levels[level as usize].params
 }
