@@ -625,7 +625,7 @@ impl Detector {
         drop(fused);
     }
 
-    /// Records one frame: refit (leaves, then each level deepest first), traversal, narrow
+    /// Records one frame: refit (chunks of levels, deepest first), traversal, narrow
     /// phase, and a copy of the counters for [`Detector::counts`]. Allocates nothing.
     ///
     /// # Panics
@@ -654,29 +654,8 @@ impl Detector {
             };
             {
                 let mut pass = begin("selvedge.refit", encoder);
-                self.dispatch(
-                    &mut pass,
-                    "refit",
-                    "leaves",
-                    0,
-                    Dispatch {
-                        slot: 0,
-                        groups: fold_groups(k, WG_WIDE),
-                    },
-                    false,
-                );
-                for lp in self.plan.levels.iter().rev() {
-                    self.dispatch(
-                        &mut pass,
-                        "refit",
-                        "internal",
-                        0,
-                        Dispatch {
-                            slot: lp.slot,
-                            groups: lp.node_groups,
-                        },
-                        true,
-                    );
+                for &d in &self.plan.refit {
+                    self.dispatch(&mut pass, "refit", "chunk", 0, d, true);
                 }
             }
             {

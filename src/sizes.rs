@@ -11,6 +11,8 @@ pub const SORT_TILE: u32 = 2048;
 pub const WG_WIDE: u32 = 256;
 pub const WG_TRAVERSE: u32 = 64;
 pub const WG_NARROW: u32 = 64;
+/// Levels one refit dispatch climbs: a workgroup of [`WG_WIDE`] threads halves 256 -> 1.
+pub const REFIT_SPAN: u32 = 9;
 /// Depth bound of the traversal stack (keep in sync with traverse.wgsl STACK).
 pub const TRAVERSE_STACK: u32 = 32;
 
@@ -108,6 +110,9 @@ impl TreeShape {
 pub struct Plan {
     pub shape: TreeShape,
     pub levels: Vec<LevelPlan>,
+    /// Refit dispatches, deepest chunk first: each climbs up to [`REFIT_SPAN`] levels inside
+    /// its workgroups, so a frame's refit is ceil((L + 1) / 9) dispatches, not L + 1.
+    pub refit: Vec<Dispatch>,
     /// The pass-parameter table, one entry per slot.
     pub table: Vec<PassParams>,
 }
@@ -166,9 +171,30 @@ impl Plan {
                 sort,
             });
         }
+        let mut refit = Vec::new();
+        if shape.triangles > 0 {
+            let mut top = shape.levels as i64;
+            while top >= 0 {
+                let span = (top + 1).min(REFIT_SPAN as i64) as u32;
+                let slot = table.len() as u32;
+                table.push(PassParams {
+                    level: top as u32,
+                    span,
+                    ..Default::default()
+                });
+                // Every position of the chunk's deepest level gets a thread: above a partial
+                // last level, the missing positions' parents are leaves that still need boxes.
+                refit.push(Dispatch {
+                    slot,
+                    groups: fold_groups(1u32 << top, WG_WIDE),
+                });
+                top -= span as i64;
+            }
+        }
         Self {
             shape,
             levels,
+            refit,
             table,
         }
     }
@@ -181,6 +207,12 @@ impl Plan {
             bytes[o..o + std::mem::size_of::<PassParams>()].copy_from_slice(bytemuck::bytes_of(p));
         }
         bytes
+    }
+
+    /// Dispatches a frame records (for reports and tests).
+    pub fn frame_dispatches(&self) -> usize {
+        // refit chunks, traverse, narrow_phase prepare + indirect main.
+        self.refit.len() + 3
     }
 
     /// Dispatches the build records (for reports and tests).

@@ -37,7 +37,8 @@ pub struct PassParams {
     pub mode: u32,
     pub first_node: u32,
     pub node_count: u32,
-    pub _pad: u32,
+    /// Levels a refit chunk climbs, `level` down to `level + 1 - span`.
+    pub span: u32,
 }
 const _: () = assert!(std::mem::size_of::<PassParams>() == 32);
 

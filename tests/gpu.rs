@@ -92,6 +92,22 @@ fn tree_matches_cpu_and_validates() {
 }
 
 #[test]
+fn refit_matches_cpu_over_three_chunks() {
+    // Past 2^18 slots the refit climbs in three chunks (levels 18..10, 9..1, 0), so the
+    // middle chunk starts from nodes another dispatch wrote; smaller meshes never reach that.
+    let mesh = scene::random_triangles(140_000, 0.2, 7);
+    let det = build(&mesh, 0.01);
+    assert_eq!(det.plan().refit.len(), 3);
+    let shape = det.plan().shape;
+    let tree = cpu::build(&mesh.positions, &mesh.triangles, det.plan());
+    let nodes: Vec<Node> = read(&det.buffers().nodes, shape.nodes as usize);
+    let (cpu_nodes, finite) = cpu::refit(&mesh.positions, &mesh.triangles, &tree, det.plan(), 0.01);
+    assert!(finite);
+    assert!(nodes == cpu_nodes, "refit boxes differ from the CPU mirror");
+    validate::tree_boxes(&nodes, &mesh.positions, &mesh.triangles).unwrap();
+}
+
+#[test]
 fn traversal_and_narrow_phase_match_cpu() {
     for (name, mesh) in meshes() {
         let h = scene::median_edge_length(&mesh) * 0.5;

@@ -1,8 +1,8 @@
 // refit: node boxes from the current positions, bottom-up.
-// `leaves` (one thread per leaf): the triangle's box, inflated by h/2 plus an outward pad of
-//   pad_rel * (|x| + h/2) so f32 rounding never shrinks it below the exact inflated box; flags
-//   non-finite positions (a corrupt caller buffer) instead of building on them.
-// `internal` (one thread per node of one level, deepest level first): union of the children.
+// `chunk` (one dispatch per 9 levels, deepest first): a leaf's box is its triangle's, inflated by
+//   h/2 plus an outward pad of pad_rel * (|x| + h/2) so f32 rounding never shrinks it below the
+//   exact inflated box (non-finite positions, a corrupt caller buffer, are flagged instead of
+//   built on); an internal node's box is the union of its children's.
 // Writes nodes[] (see Node in shared/types.wgsl).
 
 @group(0) @binding(0) var<uniform> params: Params;
@@ -23,19 +23,8 @@ fn all_finite(p: vec3<f32>) -> bool {
     return is_finite_f32(p.x) && is_finite_f32(p.y) && is_finite_f32(p.z);
 }
 
-@compute @workgroup_size(256)
-fn leaves(
-    @builtin(local_invocation_id) lid: vec3<u32>,
-    @builtin(workgroup_id) wid: vec3<u32>,
-    @builtin(num_workgroups) nwg: vec3<u32>,
-) {
-    let i = linear_workgroup(wid, nwg) * 256u + lid.x;
-    let k = params.num_tris;
-    if (i >= k) {
-        return;
-    }
-    let node = k - 1u + i;
-    let t = leaf_tri[i];
+fn leaf(node: u32) -> Node {
+    let t = leaf_tri[node + 1u - params.num_tris];
     let a = vertex(triangles[3u * t]);
     let b = vertex(triangles[3u * t + 1u]);
     let c = vertex(triangles[3u * t + 2u]);
@@ -47,21 +36,48 @@ fn leaves(
     let hi0 = max(max(a, b), c);
     let lo = (lo0 - r) - (abs(lo0) + r) * params.pad_rel;
     let hi = (hi0 + r) + (abs(hi0) + r) * params.pad_rel;
-    nodes[node] = Node(lo, node_range[node].x, hi, t);
+    return Node(lo, node_range[node].x, hi, t);
 }
 
+fn union_of(l: Node, r: Node) -> Node {
+    return Node(min(l.lo, r.lo), r.rank, max(l.hi, r.hi), NONE);
+}
+
+var<workgroup> wg_nodes: array<Node, 256>;
+
+// Workgroup w owns positions [256w, 256w + 256) of level `pass.level` and their ancestors
+// `pass.span - 1` levels up (256 >> s positions at step s), kept in workgroup memory: one
+// dispatch per 9 levels instead of one per level, which is what a frame's refit costs on a
+// discrete GPU (a few microseconds per dispatch, next to nanoseconds of work per node).
 @compute @workgroup_size(256)
-fn internal(
+fn chunk(
     @builtin(local_invocation_id) lid: vec3<u32>,
     @builtin(workgroup_id) wid: vec3<u32>,
     @builtin(num_workgroups) nwg: vec3<u32>,
 ) {
-    let i = linear_workgroup(wid, nwg) * 256u + lid.x;
-    let node = pass_params.first_node + i;
-    if (i >= pass_params.node_count || node + 1u >= params.num_tris) {
-        return;
+    let w = linear_workgroup(wid, nwg);
+    let k = params.num_tris;
+    let last = 2u * k - 2u;
+    for (var s = 0u; s < pass_params.span; s++) {
+        let level = pass_params.level - s;
+        let node = (1u << level) - 1u + ((w * 256u) >> s) + lid.x;
+        let live = lid.x < (256u >> s) && node <= last;
+        var out: Node;
+        if (live) {
+            if (node + 1u >= k) {
+                out = leaf(node);
+            } else if (s == 0u) {
+                // Children of the chunk's deepest level: written by the previous dispatch.
+                out = union_of(nodes[2u * node + 1u], nodes[2u * node + 2u]);
+            } else {
+                out = union_of(wg_nodes[2u * lid.x], wg_nodes[2u * lid.x + 1u]);
+            }
+        }
+        workgroupBarrier();
+        if (live) {
+            wg_nodes[lid.x] = out;
+            nodes[node] = out;
+        }
+        workgroupBarrier();
     }
-    let l = nodes[2u * node + 1u];
-    let r = nodes[2u * node + 2u];
-    nodes[node] = Node(min(l.lo, r.lo), r.rank, max(l.hi, r.hi), NONE);
 }

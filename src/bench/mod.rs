@@ -110,6 +110,7 @@ pub struct StageRow {
     pub build_fused_gpu_ms: f64,
     pub build_fused_wall_ms: f64,
     pub build_dispatches: usize,
+    pub frame_dispatches: usize,
     pub frame_gpu_ms: f64,
     pub frame_wall_ms: f64,
 }
@@ -486,6 +487,7 @@ pub fn run(opts: Options) -> Result<Report> {
             build_fused_gpu_ms: ms(t.build_gpu),
             build_fused_wall_ms: ms(t.build_wall),
             build_dispatches: det.plan().build_dispatches(),
+            frame_dispatches: det.plan().frame_dispatches(),
             frame_gpu_ms: ms(t.frame_gpu),
             frame_wall_ms: ms(t.frame_wall),
         });

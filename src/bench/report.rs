@@ -152,13 +152,14 @@ pub fn markdown(r: &Report) -> String {
     for st in &r.stages {
         let _ = writeln!(
             s,
-            "**{} triangles** — fused build {} ms GPU / {} ms wall ({} dispatches); frame {} ms GPU / {} ms wall\n",
+            "**{} triangles** — fused build {} ms GPU / {} ms wall ({} dispatches); frame {} ms GPU / {} ms wall ({} dispatches)\n",
             st.triangles,
             f(st.build_fused_gpu_ms),
             f(st.build_fused_wall_ms),
             st.build_dispatches,
             f(st.frame_gpu_ms),
-            f(st.frame_wall_ms)
+            f(st.frame_wall_ms),
+            st.frame_dispatches
         );
         let _ = writeln!(s, "| pass | GPU ms |\n|---|---:|");
         for (l, t) in &st.passes {

@@ -73,7 +73,7 @@ pub fn build(positions: &[[f32; 3]], triangles: &[[u32; 3]], plan: &Plan) -> Tre
     tree
 }
 
-/// Refits every node box: leaves, then each level deepest first. Returns the nodes and whether
+/// Refits every node box, level by level deepest first, in the shader's chunks. Returns the nodes and whether
 /// every position was finite.
 pub fn refit(
     positions: &[[f32; 3]],
@@ -83,17 +83,21 @@ pub fn refit(
     h: f32,
 ) -> (Vec<Node>, bool) {
     let mut nodes = vec![Node::default(); plan.shape.nodes as usize];
-    let finite = refit::leaves(
-        positions,
-        triangles,
-        &tree.leaf_tri,
-        &tree.node_range,
-        h * 0.5,
-        PAD_REL,
-        &mut nodes,
-    );
-    for level in plan.levels.iter().rev() {
-        refit::internal(plan.shape.triangles, &level.params, &mut nodes);
+    let mut finite = true;
+    for chunk in &plan.refit {
+        let p = plan.table[chunk.slot as usize];
+        for s in 0..p.span {
+            finite &= refit::level(
+                p.level - s,
+                positions,
+                triangles,
+                &tree.leaf_tri,
+                &tree.node_range,
+                h * 0.5,
+                PAD_REL,
+                &mut nodes,
+            );
+        }
     }
     (nodes, finite)
 }

@@ -2,7 +2,7 @@
 
 use rayon::prelude::*;
 
-use crate::types::{Node, PassParams, NONE};
+use crate::types::{Node, NONE};
 
 /// Conservative inflated box of a triangle (same f32 operations as the shader).
 pub fn triangle_box(p: [[f32; 3]; 3], half_h: f32, pad_rel: f32) -> ([f32; 3], [f32; 3]) {
@@ -17,8 +17,12 @@ pub fn triangle_box(p: [[f32; 3]; 3], half_h: f32, pad_rel: f32) -> ([f32; 3], [
     (lo, hi)
 }
 
-/// `leaves`: leaf boxes; returns whether every position read was finite.
-pub fn leaves(
+/// One level of a `chunk`: leaves get their triangle's box, internal nodes the union of their
+/// children's (computed at the step before, one level deeper). Returns whether every position
+/// read was finite.
+#[allow(clippy::too_many_arguments)]
+pub fn level(
+    level: u32,
     positions: &[[f32; 3]],
     triangles: &[[u32; 3]],
     leaf_tri: &[u32],
@@ -28,44 +32,32 @@ pub fn leaves(
     nodes: &mut [Node],
 ) -> bool {
     let k = triangles.len();
-    if k == 0 {
-        return true;
-    }
-    nodes[k - 1..]
-        .par_iter_mut()
-        .enumerate()
-        .map(|(i, node)| {
-            let t = leaf_tri[i];
-            let p = triangles[t as usize].map(|v| positions[v as usize]);
-            let (lo, hi) = triangle_box(p, half_h, pad_rel);
-            *node = Node {
-                lo,
-                rank: node_range[k - 1 + i][0],
-                hi,
-                tri: t,
-            };
-            p.iter().flatten().all(|x| x.is_finite())
-        })
-        .reduce(|| true, |a, b| a && b)
-}
-
-/// `internal`: one level's internal nodes from their children.
-pub fn internal(num_tris: u32, pass: &PassParams, nodes: &mut [Node]) {
-    let first = pass.first_node as usize;
-    let end = (first + pass.node_count as usize).min(num_tris.saturating_sub(1) as usize);
+    let first = (1usize << level) - 1;
+    let end = ((1usize << (level + 1)) - 1).min(nodes.len());
     if first >= end {
-        return;
+        return true;
     }
     // Children of this level live strictly after `end`, so the level can be split off.
     let (head, tail) = nodes.split_at_mut(end);
-    let tail_base = end;
     head[first..]
         .par_iter_mut()
         .enumerate()
-        .for_each(|(i, node)| {
+        .map(|(i, node)| {
             let n = first + i;
-            let l = &tail[2 * n + 1 - tail_base];
-            let r = &tail[2 * n + 2 - tail_base];
+            if n + 1 >= k {
+                let t = leaf_tri[n + 1 - k];
+                let p = triangles[t as usize].map(|v| positions[v as usize]);
+                let (lo, hi) = triangle_box(p, half_h, pad_rel);
+                *node = Node {
+                    lo,
+                    rank: node_range[n][0],
+                    hi,
+                    tri: t,
+                };
+                return p.iter().flatten().all(|x| x.is_finite());
+            }
+            let l = &tail[2 * n + 1 - end];
+            let r = &tail[2 * n + 2 - end];
             *node = Node {
                 lo: [
                     l.lo[0].min(r.lo[0]),
@@ -80,5 +72,7 @@ pub fn internal(num_tris: u32, pass: &PassParams, nodes: &mut [Node]) {
                 ],
                 tri: NONE,
             };
-        });
+            true
+        })
+        .reduce(|| true, |a, b| a && b)
 }
