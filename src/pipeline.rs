@@ -494,7 +494,8 @@ impl Detector {
     }
 
     /// Records the build (once per topology, or to rebuild a stale tree): centroids, ownership,
-    /// then per level centroid bounds, longest axis, sort and subdivision. Call
+    /// then per level centroid bounds, longest axis, sort and subdivision, the bottom ten
+    /// levels in one `subtree` dispatch. Call
     /// [`Detector::record_frame`] after it for contacts.
     pub fn record_build(
         &mut self,
@@ -557,7 +558,13 @@ impl Detector {
         // Per level: centroid_aabb.bounds -> longest_axis -> bitonic_sort -> subdivide.
         let mut fused = (mode == PassMode::Fused)
             .then(|| begin(encoder, "selvedge.build_levels", &mut profiler));
+        // The bottom levels go to one `subtree` dispatch, except for stage tests that stop
+        // after a level's sort (they read that level's keys, which `subtree` keeps on chip).
+        let subtree = self.plan.subtree.filter(|_| stop.is_none());
         for lp in &self.plan.levels {
+            if subtree.is_some_and(|(first, _)| lp.level >= first) {
+                break;
+            }
             let parity = (lp.level % 2) as usize;
             let at = |groups| Dispatch {
                 slot: lp.slot,
@@ -621,6 +628,13 @@ impl Detector {
                     _ => self.dispatch(pass, "subdivide", entry, parity, at(lp.slot_groups), true),
                 }
             }
+        }
+        if let Some((first, d)) = subtree {
+            let mut own = fused
+                .is_none()
+                .then(|| begin(encoder, "selvedge.subtree", &mut profiler));
+            let pass = fused.as_mut().or(own.as_mut()).unwrap();
+            self.dispatch(pass, "subtree", "main", (first % 2) as usize, d, true);
         }
         drop(fused);
     }

@@ -6,7 +6,7 @@ pub const SHARED_PATH: &str = "wgsl/shared/types.wgsl";
 const SHARED: &str = include_str!("../wgsl/shared/types.wgsl");
 
 /// (stage, path, source) of every stage, in pipeline order.
-pub const STAGES: [(&str, &str, &str); 8] = [
+pub const STAGES: [(&str, &str, &str); 9] = [
     (
         "centroid_aabb",
         "wgsl/centroid_aabb.wgsl",
@@ -26,6 +26,11 @@ pub const STAGES: [(&str, &str, &str); 8] = [
         "subdivide",
         "wgsl/subdivide.wgsl",
         include_str!("../wgsl/subdivide.wgsl"),
+    ),
+    (
+        "subtree",
+        "wgsl/subtree.wgsl",
+        include_str!("../wgsl/subtree.wgsl"),
     ),
     (
         "r_triangle",

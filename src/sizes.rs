@@ -11,6 +11,8 @@ pub const SORT_TILE: u32 = 2048;
 pub const WG_WIDE: u32 = 256;
 pub const WG_TRAVERSE: u32 = 64;
 pub const WG_NARROW: u32 = 64;
+/// Slots one `subtree` workgroup builds in workgroup memory (keep in sync with subtree.wgsl ST).
+pub const SUBTREE_SLOTS: u32 = 1024;
 /// Levels one refit dispatch climbs: a workgroup of [`WG_WIDE`] threads halves 256 -> 1.
 pub const REFIT_SPAN: u32 = 9;
 /// Depth bound of the traversal stack (keep in sync with traverse.wgsl STACK).
@@ -113,6 +115,9 @@ pub struct Plan {
     /// Refit dispatches, deepest chunk first: each climbs up to [`REFIT_SPAN`] levels inside
     /// its workgroups, so a frame's refit is ceil((L + 1) / 9) dispatches, not L + 1.
     pub refit: Vec<Dispatch>,
+    /// The `subtree` dispatch and the first level it builds: every level whose nodes own at
+    /// most [`SUBTREE_SLOTS`] slots (the bottom ten), in one dispatch instead of four each.
+    pub subtree: Option<(u32, Dispatch)>,
     /// The pass-parameter table, one entry per slot.
     pub table: Vec<PassParams>,
 }
@@ -171,6 +176,13 @@ impl Plan {
                 sort,
             });
         }
+        let subtree = (shape.levels > 0).then(|| {
+            let first = shape.levels.saturating_sub(SUBTREE_SLOTS.trailing_zeros());
+            let slot = table.len() as u32;
+            table.push(levels[first as usize].params);
+            let groups = fold_groups(n.div_ceil(SUBTREE_SLOTS), 1);
+            (first, Dispatch { slot, groups })
+        });
         let mut refit = Vec::new();
         if shape.triangles > 0 {
             let mut top = shape.levels as i64;
@@ -195,6 +207,7 @@ impl Plan {
             shape,
             levels,
             refit,
+            subtree,
             table,
         }
     }
@@ -217,7 +230,18 @@ impl Plan {
 
     /// Dispatches the build records (for reports and tests).
     pub fn build_dispatches(&self) -> usize {
-        1 + 2 + self.levels.iter().map(|l| 3 + l.sort.len()).sum::<usize>()
+        let per_level = |l: &LevelPlan| 3 + l.sort.len();
+        match self.subtree {
+            Some((first, _)) => {
+                1 + 2
+                    + self.levels[..first as usize]
+                        .iter()
+                        .map(per_level)
+                        .sum::<usize>()
+                    + 1
+            }
+            None => 1 + 2 + self.levels.iter().map(per_level).sum::<usize>(),
+        }
     }
 }
 

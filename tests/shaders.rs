@@ -153,13 +153,22 @@ fn bindings_workgroups_and_limits_match() {
 
 #[test]
 fn shader_constants_match_rust() {
-    let (_, _, sort) = selvedge::shaders::STAGES[2];
-    assert!(sort.contains(&format!(
+    let body = |name: &str| {
+        selvedge::shaders::STAGES
+            .iter()
+            .find(|s| s.0 == name)
+            .unwrap()
+            .2
+    };
+    assert!(body("bitonic_sort").contains(&format!(
         "const TILE: u32 = {}u;",
         selvedge::sizes::SORT_TILE
     )));
-    let (_, _, traverse) = selvedge::shaders::STAGES[6];
-    assert!(traverse.contains(&format!(
+    assert!(body("subtree").contains(&format!(
+        "const ST: u32 = {}u;",
+        selvedge::sizes::SUBTREE_SLOTS
+    )));
+    assert!(body("traverse").contains(&format!(
         "const STACK: u32 = {}u;",
         selvedge::sizes::TRAVERSE_STACK
     )));

@@ -10,6 +10,7 @@ pub mod narrow_phase;
 pub mod r_triangle;
 pub mod refit;
 pub mod subdivide;
+pub mod subtree;
 pub mod traverse;
 
 use std::time::{Duration, Instant};
@@ -17,7 +18,7 @@ use std::time::{Duration, Instant};
 use crate::contacts::RawContacts;
 use crate::sizes::{Plan, TreeShape};
 use crate::topology::Topology;
-use crate::types::{Node, NONE, PAD_REL};
+use crate::types::{Node, PassParams, NONE, PAD_REL};
 
 /// The built tree (topology of the BVH; boxes come from [`refit`]).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -52,25 +53,57 @@ pub fn build(positions: &[[f32; 3]], triangles: &[[u32; 3]], plan: &Plan) -> Tre
         tree.leaf_tri[0] = 0;
     }
     let mut next = vec![[NONE, NONE]; keys.len()];
-    for level in &plan.levels {
-        let pass = &level.params;
-        centroid_aabb::bounds(pass, &centroids, &keys, &mut tree.node_bounds);
-        longest_axis::longest_axis(k, pass, &tree.node_bounds, &mut tree.node_axis);
-        bitonic_sort::sort_level(k, pass, &centroids, &tree.node_axis, &mut keys);
-        tree.sorted_levels.push(keys.clone());
-        subdivide::subdivide(
+    let bottom = plan
+        .subtree
+        .map_or(plan.levels.len(), |(first, _)| first as usize);
+    for level in &plan.levels[..bottom] {
+        build_level(
             k,
             shape.levels,
-            pass,
-            &keys,
+            &level.params,
+            &centroids,
+            &mut keys,
             &mut next,
-            &mut tree.node_range,
-            &mut tree.leaf_tri,
+            &mut tree,
         );
-        std::mem::swap(&mut keys, &mut next);
     }
+    subtree::subtree(
+        k,
+        shape.levels,
+        &plan.levels[bottom..],
+        &centroids,
+        &mut keys,
+        &mut next,
+        &mut tree,
+    );
     tree.centroids = centroids;
     tree
+}
+
+/// One level: centroid bounds, longest axis, sort, Eq. 1 split into `next` (then swapped in).
+pub(crate) fn build_level(
+    k: u32,
+    levels: u32,
+    pass: &PassParams,
+    centroids: &[[f32; 4]],
+    keys: &mut Vec<[u32; 2]>,
+    next: &mut Vec<[u32; 2]>,
+    tree: &mut Tree,
+) {
+    centroid_aabb::bounds(pass, centroids, keys, &mut tree.node_bounds);
+    longest_axis::longest_axis(k, pass, &tree.node_bounds, &mut tree.node_axis);
+    bitonic_sort::sort_level(k, pass, centroids, &tree.node_axis, keys);
+    tree.sorted_levels.push(keys.clone());
+    subdivide::subdivide(
+        k,
+        levels,
+        pass,
+        keys,
+        next,
+        &mut tree.node_range,
+        &mut tree.leaf_tri,
+    );
+    std::mem::swap(keys, next);
 }
 
 /// Refits every node box, level by level deepest first, in the shader's chunks. Returns the nodes and whether

@@ -9,6 +9,7 @@ pub mod narrow_phase;
 pub mod r_triangle;
 pub mod refit;
 pub mod subdivide;
+pub mod subtree;
 pub mod traverse;
 
 /// The buffers a binding can name (resolved by `buffers::Buffers::resolve`).
@@ -90,11 +91,12 @@ impl StageDesc {
 }
 
 /// Every stage, in pipeline order.
-pub const ALL: [&StageDesc; 8] = [
+pub const ALL: [&StageDesc; 9] = [
     &centroid_aabb::DESC,
     &longest_axis::DESC,
     &bitonic_sort::DESC,
     &subdivide::DESC,
+    &subtree::DESC,
     &r_triangle::DESC,
     &refit::DESC,
     &traverse::DESC,
