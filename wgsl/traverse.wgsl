@@ -2,8 +2,9 @@
 // with a private stack (the complete tree's depth L <= 32 bounds it). A thread skips subtrees
 // whose largest leaf rank is <= its own, so each overlapping pair is emitted once, by the lower
 // rank. Writes pairs (min triangle, max triangle | ADJACENT_BIT if they share a vertex) and
-// keeps counting past cap_pairs so the host learns the exact size needed. Adds the nodes it
-// tested to counters[C_VISITS] (one atomic per thread): the tree's cost, for the rebuild policy.
+// keeps counting past cap_pairs so the host learns the exact size needed (slots are reserved
+// BATCH pairs at a time). Adds the nodes it tested to counters[C_VISITS] (one atomic per
+// thread): the tree's cost, for the rebuild policy.
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> nodes: array<Node>;
@@ -12,6 +13,21 @@
 @group(0) @binding(4) var<storage, read_write> counters: array<atomic<u32>>;
 
 const STACK: u32 = 32u;
+// Pairs a thread gathers before reserving their slots: one atomic on the shared pair counter
+// per BATCH pairs, not per pair (a leaf of dense cloth finds a dozen or more).
+const BATCH: u32 = 8u;
+
+fn flush(batch: ptr<function, array<vec2<u32>, BATCH>>, nb: u32) {
+    if (nb == 0u) {
+        return;
+    }
+    let base = atomicAdd(&counters[C_PAIRS], nb);
+    for (var j = 0u; j < nb; j++) {
+        if (base + j < params.cap_pairs) {
+            pairs[base + j] = (*batch)[j];
+        }
+    }
+}
 
 fn overlaps(a_lo: vec3<f32>, a_hi: vec3<f32>, b_lo: vec3<f32>, b_hi: vec3<f32>) -> bool {
     return all(a_lo <= b_hi) && all(b_lo <= a_hi);
@@ -42,6 +58,8 @@ fn main(
     var sp = 0u;
     var n = 0u;
     var visits = 0u;
+    var batch: array<vec2<u32>, BATCH>;
+    var nb = 0u;
     loop {
         let nd = nodes[n];
         visits += 1u;
@@ -52,10 +70,12 @@ fn main(
                 n = 2u * n + 1u;
                 continue;
             }
-            let slot = atomicAdd(&counters[C_PAIRS], 1u);
-            if (slot < params.cap_pairs) {
-                let adjacent = select(0u, ADJACENT_BIT, shares_vertex(my_tri, tri(nd.tri)));
-                pairs[slot] = vec2<u32>(min(me.tri, nd.tri), max(me.tri, nd.tri) | adjacent);
+            let adjacent = select(0u, ADJACENT_BIT, shares_vertex(my_tri, tri(nd.tri)));
+            batch[nb] = vec2<u32>(min(me.tri, nd.tri), max(me.tri, nd.tri) | adjacent);
+            nb += 1u;
+            if (nb == BATCH) {
+                flush(&batch, nb);
+                nb = 0u;
             }
         }
         if (sp == 0u) {
@@ -64,5 +84,6 @@ fn main(
         sp -= 1u;
         n = stack[sp];
     }
+    flush(&batch, nb);
     atomicAdd(&counters[C_VISITS], visits);
 }
