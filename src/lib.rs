@@ -43,5 +43,5 @@ pub use contacts::{Contacts, EdgeEdge, RawContacts, TrianglePair, VertexFace};
 pub use error::{Error, Result};
 pub use mesh::Mesh;
 pub use pipeline::{Config, Counts, Detector, OverflowPolicy, PassMode, Pipelines, VertexBuffer};
-pub use sizes::Capacities;
+pub use sizes::{Capacities, Schedule};
 pub use topology::Topology;

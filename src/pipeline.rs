@@ -10,7 +10,8 @@ use crate::gpu::read_buffer;
 use crate::mesh::Mesh;
 use crate::profile::Profiler;
 use crate::sizes::{
-    fold_groups, BufferSizes, Capacities, Dispatch, Plan, SortStep, TreeShape, WG_TRAVERSE, WG_WIDE,
+    fold_groups, BufferSizes, Capacities, Dispatch, Plan, Schedule, SortStep, TreeShape,
+    WG_TRAVERSE, WG_WIDE,
 };
 use crate::stages::{self, Access, StageDesc};
 use crate::topology::{check_positions, check_thickness, Topology};
@@ -148,6 +149,9 @@ pub struct Config {
     /// tests more than this factor times the nodes it tested right after the last build (a tree
     /// gone stale after large motion stays exact, only slower). None: never rebuild.
     pub rebuild_factor: Option<f32>,
+    /// Levels per dispatch (same results; [`Schedule::PER_LEVEL`] can be faster on software
+    /// adapters, where a workgroup barrier costs more than a dispatch).
+    pub schedule: Schedule,
 }
 
 impl Config {
@@ -158,6 +162,7 @@ impl Config {
             overflow: OverflowPolicy::Regrow,
             ownership: true,
             rebuild_factor: Some(2.0),
+            schedule: Schedule::default(),
         }
     }
 }
@@ -334,7 +339,7 @@ impl Detector {
     ) -> Result<Self> {
         check_thickness(config.thickness)?;
         let shape = TreeShape::new(topology.num_triangles());
-        let plan = Plan::new(shape);
+        let plan = Plan::new(shape, config.schedule);
         let capacities = config
             .capacities
             .unwrap_or_else(|| Capacities::for_triangles(shape.triangles));

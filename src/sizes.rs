@@ -59,6 +59,34 @@ pub struct LevelPlan {
     pub sort: Vec<SortStep>,
 }
 
+/// How the tree's levels map to dispatches. Every schedule computes the same tree and boxes;
+/// only the dispatch count, and so the speed on a given adapter, differs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Schedule {
+    /// Levels one refit dispatch climbs in workgroup memory, 1..=[`REFIT_SPAN`].
+    pub refit_levels: u32,
+    /// Build the bottom levels in one `subtree` dispatch (else four dispatches per level).
+    pub subtree: bool,
+}
+
+impl Schedule {
+    /// One dispatch per level and stage: fewer workgroup barriers, many more dispatches.
+    pub const PER_LEVEL: Self = Self {
+        refit_levels: 1,
+        subtree: false,
+    };
+}
+
+impl Default for Schedule {
+    /// Fewest dispatches: a dispatch costs microseconds on a discrete GPU.
+    fn default() -> Self {
+        Self {
+            refit_levels: REFIT_SPAN,
+            subtree: true,
+        }
+    }
+}
+
 /// Shape of the complete tree over k triangles.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct TreeShape {
@@ -118,12 +146,13 @@ pub struct Plan {
     /// The `subtree` dispatch and the first level it builds: every level whose nodes own at
     /// most [`SUBTREE_SLOTS`] slots (the bottom ten), in one dispatch instead of four each.
     pub subtree: Option<(u32, Dispatch)>,
+    pub schedule: Schedule,
     /// The pass-parameter table, one entry per slot.
     pub table: Vec<PassParams>,
 }
 
 impl Plan {
-    pub fn new(shape: TreeShape) -> Self {
+    pub fn new(shape: TreeShape, schedule: Schedule) -> Self {
         let mut table = Vec::new();
         let mut levels = Vec::new();
         let n = shape.virtual_len;
@@ -176,7 +205,7 @@ impl Plan {
                 sort,
             });
         }
-        let subtree = (shape.levels > 0).then(|| {
+        let subtree = (schedule.subtree && shape.levels > 0).then(|| {
             let first = shape.levels.saturating_sub(SUBTREE_SLOTS.trailing_zeros());
             let slot = table.len() as u32;
             table.push(levels[first as usize].params);
@@ -187,7 +216,7 @@ impl Plan {
         if shape.triangles > 0 {
             let mut top = shape.levels as i64;
             while top >= 0 {
-                let span = (top + 1).min(REFIT_SPAN as i64) as u32;
+                let span = (top + 1).min(schedule.refit_levels.clamp(1, REFIT_SPAN) as i64) as u32;
                 let slot = table.len() as u32;
                 table.push(PassParams {
                     level: top as u32,
@@ -208,6 +237,7 @@ impl Plan {
             levels,
             refit,
             subtree,
+            schedule,
             table,
         }
     }
@@ -410,7 +440,7 @@ mod tests {
     #[test]
     fn sort_plan_counts() {
         // 2^16 slots: level 0 sorts blocks of 65536: local + (global 1..5 + local) per stage.
-        let p = Plan::new(TreeShape::new(36_000));
+        let p = Plan::new(TreeShape::new(36_000), Schedule::default());
         let l0 = &p.levels[0];
         assert_eq!(
             l0.sort.len(),

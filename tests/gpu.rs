@@ -9,7 +9,7 @@ use selvedge::cpu::{self, brute_force};
 use selvedge::scene;
 use selvedge::sizes::Capacities;
 use selvedge::types::{Node, NONE};
-use selvedge::{validate, Config, Error, Mesh, OverflowPolicy, PassMode, Topology};
+use selvedge::{validate, Config, Error, Mesh, OverflowPolicy, PassMode, Schedule, Topology};
 
 fn build(mesh: &Mesh, h: f32) -> selvedge::Detector {
     let g = gpu();
@@ -105,6 +105,39 @@ fn refit_matches_cpu_over_three_chunks() {
     assert!(finite);
     assert!(nodes == cpu_nodes, "refit boxes differ from the CPU mirror");
     validate::tree_boxes(&nodes, &mesh.positions, &mesh.triangles).unwrap();
+}
+
+#[test]
+fn schedules_build_the_same_tree_and_contacts() {
+    // Fewest dispatches (subtree + nine refit levels each) against one dispatch per level and
+    // stage: same nodes, bit for bit, and the same contacts.
+    for (name, mesh) in [
+        ("random 257", scene::random_triangles(257, 0.2, 257)),
+        ("folded 3000", scene::folded_cloth(3000, 1)),
+        ("crumpled 2000", scene::crumpled_cloth(2000, 2)),
+    ] {
+        let h = scene::median_edge_length(&mesh) * 0.5;
+        let per_level = Config {
+            schedule: Schedule::PER_LEVEL,
+            ..Config::new(h)
+        };
+        let a = build(&mesh, h);
+        let g = gpu();
+        let mut b = detector(&mesh, per_level);
+        let mut encoder = g.device.create_command_encoder(&Default::default());
+        b.record_build(&mut encoder, PassMode::Fused, None);
+        b.record_frame(&mut encoder, None);
+        g.queue.submit([encoder.finish()]);
+        assert!(a.plan().build_dispatches() < b.plan().build_dispatches());
+        assert!(a.plan().frame_dispatches() < b.plan().frame_dispatches());
+        let n = a.plan().shape.nodes as usize;
+        let na: Vec<Node> = read(&a.buffers().nodes, n);
+        let nb: Vec<Node> = read(&b.buffers().nodes, n);
+        assert!(na == nb, "{name}: nodes differ between schedules");
+        let (_, ca) = gpu_contacts(&mesh, Config::new(h));
+        let (_, cb) = gpu_contacts(&mesh, per_level);
+        assert_eq!(ca, cb, "{name}: contacts");
+    }
 }
 
 #[test]

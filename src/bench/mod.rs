@@ -18,7 +18,7 @@ use crate::error::Result;
 use crate::gpu::{self, LimitsChoice};
 use crate::scene::{self, Animation, FastFlap, FoldClosing};
 use crate::timing::{self, median};
-use crate::{validate, Config, Contacts, Detector, Mesh, PassMode, Pipelines, Topology};
+use crate::{validate, Config, Contacts, Detector, Mesh, PassMode, Pipelines, Schedule, Topology};
 
 /// What to run.
 #[derive(Clone, Debug)]
@@ -113,6 +113,20 @@ pub struct StageRow {
     pub frame_dispatches: usize,
     pub frame_gpu_ms: f64,
     pub frame_wall_ms: f64,
+    /// The same mesh under [`Schedule::PER_LEVEL`] (one dispatch per level and stage), in the
+    /// same run: what the fewer-dispatch schedule saves on this adapter.
+    pub per_level: ScheduleRow,
+}
+
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct ScheduleRow {
+    pub build_gpu_ms: f64,
+    pub build_dispatches: usize,
+    pub refit_gpu_ms: f64,
+    pub frame_gpu_ms: f64,
+    pub frame_dispatches: usize,
+    /// Its contacts equal the default schedule's (fingerprint).
+    pub same_contacts: bool,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -477,6 +491,35 @@ pub fn run(opts: Options) -> Result<Report> {
         ctx.bar
             .set_message(format!("per-stage and peer, {k} triangles"));
         let split = ctx.time(&mut det, PassMode::PerStage)?;
+        let mut flat = Detector::new(
+            &ctx.device,
+            &ctx.queue,
+            ctx.pipelines.clone(),
+            &mesh,
+            Config {
+                schedule: Schedule::PER_LEVEL,
+                ..Config::new(h)
+            },
+        )?;
+        let same_contacts = ctx.gpu_contacts(&mut flat)?.fingerprint() == found.fingerprint();
+        let tf = ctx.time(&mut flat, PassMode::Fused)?;
+        let per_level = ScheduleRow {
+            build_gpu_ms: ms(if timestamps {
+                tf.build_gpu
+            } else {
+                tf.build_wall
+            }),
+            build_dispatches: flat.plan().build_dispatches(),
+            refit_gpu_ms: ms(tf.pass("selvedge.refit")),
+            frame_gpu_ms: ms(if timestamps {
+                tf.frame_gpu
+            } else {
+                tf.frame_wall
+            }),
+            frame_dispatches: flat.plan().frame_dispatches(),
+            same_contacts,
+        };
+        drop(flat);
         report.stages.push(StageRow {
             triangles: mesh.num_triangles(),
             passes: split
@@ -490,6 +533,7 @@ pub fn run(opts: Options) -> Result<Report> {
             frame_dispatches: det.plan().frame_dispatches(),
             frame_gpu_ms: ms(t.frame_gpu),
             frame_wall_ms: ms(t.frame_wall),
+            per_level,
         });
         report
             .peers

@@ -161,6 +161,17 @@ pub fn markdown(r: &Report) -> String {
             f(st.frame_wall_ms),
             st.frame_dispatches
         );
+        let pl = &st.per_level;
+        let _ = writeln!(
+            s,
+            "One dispatch per level and stage instead (`Schedule::PER_LEVEL`, same run): build {} ms ({} dispatches), refit {} ms, frame {} ms ({} dispatches); contacts {}.\n",
+            f(pl.build_gpu_ms),
+            pl.build_dispatches,
+            f(pl.refit_gpu_ms),
+            f(pl.frame_gpu_ms),
+            pl.frame_dispatches,
+            if pl.same_contacts { "identical" } else { "DIFFER" }
+        );
         let _ = writeln!(s, "| pass | GPU ms |\n|---|---:|");
         for (l, t) in &st.passes {
             let _ = writeln!(s, "| `{l}` | {} |", f(*t));

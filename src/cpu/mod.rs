@@ -16,7 +16,7 @@ pub mod traverse;
 use std::time::{Duration, Instant};
 
 use crate::contacts::RawContacts;
-use crate::sizes::{Plan, TreeShape};
+use crate::sizes::{Plan, Schedule, TreeShape};
 use crate::topology::Topology;
 use crate::types::{Node, PassParams, NONE, PAD_REL};
 
@@ -158,7 +158,7 @@ pub struct CpuPipeline {
 impl CpuPipeline {
     /// Builds the tree and ownership (the once-per-topology part).
     pub fn new(topo: &Topology, positions: &[[f32; 3]], ownership: bool) -> Self {
-        let plan = Plan::new(TreeShape::new(topo.num_triangles()));
+        let plan = Plan::new(TreeShape::new(topo.num_triangles()), Schedule::default());
         let t0 = Instant::now();
         let tree = build(positions, &topo.triangles, &plan);
         let t1 = Instant::now();
