@@ -6,6 +6,7 @@ use std::collections::HashSet;
 
 use crate::contacts::{Contacts, RawContacts};
 use crate::cpu::brute_force::Oracle;
+use crate::mesh::Mesh;
 use crate::sizes::{TreeShape, TRAVERSE_STACK};
 use crate::types::{Node, NONE};
 
@@ -194,4 +195,143 @@ pub fn compare_with_oracle(found: &Contacts, oracle: &Oracle, band: f64) -> Comp
         &mut out,
     );
     out
+}
+
+/// Compares `found` with a reference set computed another way (the CPU path, on meshes too big
+/// for the oracle). Each contact in one set and not the other is measured exactly in f64:
+/// missing (only in the reference) counts when its measure is sure (pairs: gap <= h; contacts:
+/// distance <= h - band), extra (only in `found`) when it is beyond h + band; every other
+/// difference lies inside the band. Contacts in both sets are not re-measured.
+pub fn compare_with_reference(
+    found: &Contacts,
+    reference: &Contacts,
+    mesh: &Mesh,
+    h: f64,
+    band: f64,
+) -> Comparison {
+    use crate::cpu::narrow_phase::f64x::{point_triangle, segment_segment};
+    use glam::DVec3;
+    let p = |v: u32| {
+        let q = mesh.positions[v as usize];
+        DVec3::new(q[0] as f64, q[1] as f64, q[2] as f64)
+    };
+    let tri_box = |t: u32| {
+        let v = mesh.triangles[t as usize].map(p);
+        (v[0].min(v[1]).min(v[2]), v[0].max(v[1]).max(v[2]))
+    };
+    let pair_gap = |&(a, b): &(u32, u32)| {
+        let (alo, ahi) = tri_box(a);
+        let (blo, bhi) = tri_box(b);
+        (alo - bhi).max(blo - ahi).max_element()
+    };
+    let vf_dist = |&(v, f): &(u32, u32)| {
+        let t = mesh.triangles[f as usize];
+        point_triangle(p(v), p(t[0]), p(t[1]), p(t[2])).0.sqrt()
+    };
+    let ee_dist = |e: &[u32; 4]| segment_segment(p(e[0]), p(e[1]), p(e[2]), p(e[3])).0.sqrt();
+    let mut out = Comparison::default();
+    diff_set(
+        &found.pair_keys(),
+        &reference.pair_keys(),
+        pair_gap,
+        h,
+        h + band,
+        "pair",
+        &mut out,
+    );
+    diff_set(
+        &found.vf_keys(),
+        &reference.vf_keys(),
+        vf_dist,
+        h - band,
+        h + band,
+        "vertex-face",
+        &mut out,
+    );
+    diff_set(
+        &found.ee_keys(),
+        &reference.ee_keys(),
+        ee_dist,
+        h - band,
+        h + band,
+        "edge-edge",
+        &mut out,
+    );
+    out
+}
+
+fn diff_set<K: std::hash::Hash + Eq + Copy + std::fmt::Debug>(
+    found: &[K],
+    reference: &[K],
+    measure: impl Fn(&K) -> f64,
+    sure_below: f64,
+    allowed_below: f64,
+    what: &str,
+    out: &mut Comparison,
+) {
+    let f: HashSet<K> = found.iter().copied().collect();
+    let r: HashSet<K> = reference.iter().copied().collect();
+    out.sure += r.len();
+    for k in r.difference(&f) {
+        let m = measure(k);
+        if m <= sure_below {
+            out.missing.push(format!("{what} {k:?} (measure {m:e})"));
+        } else {
+            out.borderline += 1;
+        }
+    }
+    for k in f.difference(&r) {
+        let m = measure(k);
+        if m > allowed_below {
+            out.extra.push(format!("{what} {k:?} (measure {m:e})"));
+        } else {
+            out.borderline += 1;
+            out.borderline_found += 1;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contacts::VertexFace;
+    use crate::cpu::CpuPipeline;
+    use crate::topology::Topology;
+
+    #[test]
+    fn reference_comparison_tells_misses_from_band_cases() {
+        let mesh = crate::scene::folded_cloth(2_000, 1);
+        let h = crate::scene::median_edge_length(&mesh) * 0.5;
+        let topo = Topology::new(mesh.num_vertices(), &mesh.triangles).unwrap();
+        let mut cpu = CpuPipeline::new(&topo, &mesh.positions, true);
+        let reference = cpu.frame(&topo, &mesh.positions, h).0.into_contacts();
+        let band = band(&mesh.positions, h);
+        let same = compare_with_reference(&reference, &reference, &mesh, h as f64, band);
+        assert!(same.is_exact() && same.borderline == 0);
+
+        // Drop the closest vertex-face contact (a sure one) and invent a far one.
+        let mut found = reference.clone();
+        let closest = (0..found.vertex_face.len())
+            .min_by(|&a, &b| {
+                let d = |i: usize| found.vertex_face[i].distance;
+                d(a).total_cmp(&d(b))
+            })
+            .unwrap();
+        found.vertex_face.remove(closest);
+        let far = found.vertex_face[0];
+        let v = (0..mesh.num_vertices() as u32)
+            .find(|&v| {
+                let t = mesh.triangles[far.face as usize];
+                let q = mesh.positions[v as usize];
+                !t.contains(&v)
+                    && t.iter().all(|&w| {
+                        let p = mesh.positions[w as usize];
+                        (0..3).any(|i| (p[i] - q[i]).abs() > 10.0 * h)
+                    })
+            })
+            .unwrap();
+        found.vertex_face.push(VertexFace { vertex: v, ..far });
+        let c = compare_with_reference(&found, &reference, &mesh, h as f64, band);
+        assert_eq!((c.missing.len(), c.extra.len()), (1, 1), "{c:?}");
+    }
 }

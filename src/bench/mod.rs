@@ -319,12 +319,14 @@ impl Ctx {
                 band,
             }
         } else {
-            let same = found.same_sets(cpu);
+            // Too big for the oracle: the CPU path is the reference, and every difference is
+            // measured in f64 to tell a real miss from a band case.
+            let c = validate::compare_with_reference(found, cpu, mesh, h as f64, band);
             Accuracy {
-                against: "cpu path".into(),
-                missing: (!same) as usize,
-                extra: 0,
-                borderline: 0,
+                against: "cpu path (differences measured in f64)".into(),
+                missing: c.missing.len(),
+                extra: c.extra.len(),
+                borderline: c.borderline,
                 band,
             }
         }
