@@ -66,10 +66,7 @@ fn bounds(
     // Encoded so that "widen" is atomicMax on every component and zero means empty.
     var enc = array<u32, 6>(0u, 0u, 0u, 0u, 0u, 0u);
     if (e.y != NONE) {
-        let c = centroids[e.y].xyz;
-        enc = array<u32, 6>(
-            ~ordered_bits(c.x), ~ordered_bits(c.y), ~ordered_bits(c.z),
-            ordered_bits(c.x), ordered_bits(c.y), ordered_bits(c.z));
+        enc = encode_bounds(centroids[e.y].xyz);
     }
     // Nodes are aligned blocks of `seg` slots, so a workgroup holds one node (seg >= 256) or
     // whole nodes: a segmented tree reduction, then one atomic per node per component.

@@ -16,17 +16,7 @@ fn main(
         return;
     }
     let o = 6u * node;
-    let lo = vec3<f32>(from_ordered_bits(~node_bounds[o]), from_ordered_bits(~node_bounds[o + 1u]),
-        from_ordered_bits(~node_bounds[o + 2u]));
-    let hi = vec3<f32>(from_ordered_bits(node_bounds[o + 3u]), from_ordered_bits(node_bounds[o + 4u]),
-        from_ordered_bits(node_bounds[o + 5u]));
-    let ext = hi - lo;
-    var axis = 0u;
-    if (ext.y > ext.x) {
-        axis = 1u;
-    }
-    if (ext.z > max(ext.x, ext.y)) {
-        axis = 2u;
-    }
+    let axis = split_axis(array<u32, 6>(node_bounds[o], node_bounds[o + 1u], node_bounds[o + 2u],
+        node_bounds[o + 3u], node_bounds[o + 4u], node_bounds[o + 5u]));
     node_axis[node] = axis;
 }

@@ -12,14 +12,6 @@
 @group(0) @binding(4) var<storage, read_write> node_range: array<vec2<u32>>;
 @group(0) @binding(5) var<storage, read_write> leaf_tri: array<u32>;
 
-// Eq. 1: triangles going left out of `count` at a node whose subtree has depth `lp` = L - level.
-fn left_count(count: u32, lp: u32) -> u32 {
-    if (4u * count < 3u * (1u << lp)) {
-        return count - (1u << (lp - 2u));
-    }
-    return 1u << (lp - 1u);
-}
-
 @compute @workgroup_size(256)
 fn main(
     @builtin(local_invocation_id) lid: vec3<u32>,

@@ -24,15 +24,11 @@ const PER: u32 = 4u; // ST / 256: thread t owns slots PER*t .. PER*t + 3 for bou
 var<workgroup> wk: array<vec2<u32>, ST>;
 var<workgroup> wb: array<array<u32, 6>, 256>;
 
-// Same encoding as centroid_aabb.bounds: atomicMax-style widening, min complemented, 0 empty.
 fn encode(tri: u32) -> array<u32, 6> {
     if (tri == NONE) {
         return array<u32, 6>(0u, 0u, 0u, 0u, 0u, 0u);
     }
-    let c = centroids[tri].xyz;
-    return array<u32, 6>(
-        ~ordered_bits(c.x), ~ordered_bits(c.y), ~ordered_bits(c.z),
-        ordered_bits(c.x), ordered_bits(c.y), ordered_bits(c.z));
+    return encode_bounds(centroids[tri].xyz);
 }
 
 fn widen(a: array<u32, 6>, b: array<u32, 6>) -> array<u32, 6> {
@@ -43,26 +39,11 @@ fn widen(a: array<u32, 6>, b: array<u32, 6>) -> array<u32, 6> {
     return r;
 }
 
-// longest_axis.wgsl's rule: largest centroid extent, the lowest axis on ties.
-fn axis_of(e: array<u32, 6>) -> u32 {
-    let lo = vec3<f32>(from_ordered_bits(~e[0]), from_ordered_bits(~e[1]), from_ordered_bits(~e[2]));
-    let hi = vec3<f32>(from_ordered_bits(e[3]), from_ordered_bits(e[4]), from_ordered_bits(e[5]));
-    let ext = hi - lo;
-    var axis = 0u;
-    if (ext.y > ext.x) {
-        axis = 1u;
-    }
-    if (ext.z > max(ext.x, ext.y)) {
-        axis = 2u;
-    }
-    return axis;
-}
-
 fn store_bounds(node: u32, e: array<u32, 6>) {
     for (var i = 0u; i < 6u; i++) {
         node_bounds[6u * node + i] = e[i];
     }
-    node_axis[node] = axis_of(e);
+    node_axis[node] = split_axis(e);
 }
 
 // A block wider than the whole layout (2^L < ST) holds slots past it; their "nodes" would be
@@ -73,14 +54,6 @@ fn in_level(slot: u32) -> bool {
 
 fn greater(a: vec2<u32>, b: vec2<u32>) -> bool {
     return a.x > b.x || (a.x == b.x && a.y > b.y);
-}
-
-// subdivide.wgsl's Eq. 1.
-fn left_count(count: u32, lp: u32) -> u32 {
-    if (4u * count < 3u * (1u << lp)) {
-        return count - (1u << (lp - 2u));
-    }
-    return 1u << (lp - 1u);
 }
 
 @compute @workgroup_size(256)
@@ -118,7 +91,7 @@ fn main(
                 let e = widen(encode(wk[PER * t + 2u * h].y), encode(wk[PER * t + 2u * h + 1u].y));
                 if (in_level(base + PER * t + 2u * h) && node + 1u < k) {
                     store_bounds(node, e);
-                    axis[2u * h] = axis_of(e);
+                    axis[2u * h] = split_axis(e);
                     axis[2u * h + 1u] = axis[2u * h];
                 }
             }
@@ -139,7 +112,7 @@ fn main(
             let lead = t & ~(span - 1u);
             let node = first + lead / span;
             if (in_level(base + PER * lead) && node + 1u < k) {
-                let a = axis_of(wb[lead]);
+                let a = split_axis(wb[lead]);
                 for (var i = 0u; i < PER; i++) {
                     axis[i] = a;
                 }

@@ -92,3 +92,37 @@ fn is_finite_f32(x: f32) -> bool {
 fn linear_workgroup(wid: vec3<u32>, nwg: vec3<u32>) -> u32 {
     return wid.y * nwg.x + wid.x;
 }
+
+// Build rules shared by the per-level stages and `subtree` (one definition each).
+
+// A centroid as node bounds in centroid_aabb's encoding: widening is a max on every component,
+// the min is stored complemented, and all-zero means empty.
+fn encode_bounds(c: vec3<f32>) -> array<u32, 6> {
+    return array<u32, 6>(
+        ~ordered_bits(c.x), ~ordered_bits(c.y), ~ordered_bits(c.z),
+        ordered_bits(c.x), ordered_bits(c.y), ordered_bits(c.z));
+}
+
+// The split axis of encoded bounds: largest centroid extent, the lowest axis on ties.
+fn split_axis(e: array<u32, 6>) -> u32 {
+    let lo = vec3<f32>(from_ordered_bits(~e[0]), from_ordered_bits(~e[1]), from_ordered_bits(~e[2]));
+    let hi = vec3<f32>(from_ordered_bits(e[3]), from_ordered_bits(e[4]), from_ordered_bits(e[5]));
+    let ext = hi - lo;
+    var axis = 0u;
+    if (ext.y > ext.x) {
+        axis = 1u;
+    }
+    if (ext.z > max(ext.x, ext.y)) {
+        axis = 2u;
+    }
+    return axis;
+}
+
+// The paper's Eq. 1: triangles going left out of `count` at a node whose subtree has depth
+// `lp` = L - level (the count that keeps the tree complete).
+fn left_count(count: u32, lp: u32) -> u32 {
+    if (4u * count < 3u * (1u << lp)) {
+        return count - (1u << (lp - 2u));
+    }
+    return 1u << (lp - 1u);
+}
