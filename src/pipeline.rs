@@ -566,10 +566,11 @@ impl Detector {
         // The bottom levels go to one `subtree` dispatch, except for stage tests that stop
         // after a level's sort (they read that level's keys, which `subtree` keeps on chip).
         let subtree = self.plan.subtree.filter(|_| stop.is_none());
-        for lp in &self.plan.levels {
-            if subtree.is_some_and(|(first, _)| lp.level >= first) {
-                break;
-            }
+        let levels = match subtree {
+            Some(_) => self.plan.per_level(),
+            None => &self.plan.levels[..],
+        };
+        for lp in levels {
             let parity = (lp.level % 2) as usize;
             let at = |groups| Dispatch {
                 slot: lp.slot,

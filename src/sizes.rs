@@ -1,7 +1,7 @@
 //! Every size and workgroup count, computed up front from the triangle count alone (the tree is
 //! complete, so k fixes its shape). Testable without a GPU.
 
-use crate::types::{PassParams, PASS_SLOT};
+use crate::types::{PassParams, NUM_COUNTERS, PASS_SLOT};
 
 /// WebGPU's default `maxComputeWorkgroupsPerDimension`.
 pub const MAX_GROUPS_PER_DIM: u32 = 65_535;
@@ -52,7 +52,7 @@ pub enum SortStep {
 pub struct LevelPlan {
     pub level: u32,
     pub params: PassParams,
-    /// Slot of `params`: bounds, longest_axis, the first sort_local, subdivide and refit use it.
+    /// Slot of `params`: bounds, longest_axis, the first sort_local, subdivide and subtree use it.
     pub slot: u32,
     pub slot_groups: [u32; 2],
     pub node_groups: [u32; 2],
@@ -146,7 +146,6 @@ pub struct Plan {
     /// The `subtree` dispatch and the first level it builds: every level whose nodes own at
     /// most [`SUBTREE_SLOTS`] slots (the bottom ten), in one dispatch instead of four each.
     pub subtree: Option<(u32, Dispatch)>,
-    pub schedule: Schedule,
     /// The pass-parameter table, one entry per slot.
     pub table: Vec<PassParams>,
 }
@@ -207,8 +206,7 @@ impl Plan {
         }
         let subtree = (schedule.subtree && shape.levels > 0).then(|| {
             let first = shape.levels.saturating_sub(SUBTREE_SLOTS.trailing_zeros());
-            let slot = table.len() as u32;
-            table.push(levels[first as usize].params);
+            let slot = levels[first as usize].slot;
             let groups = fold_groups(n.div_ceil(SUBTREE_SLOTS), 1);
             (first, Dispatch { slot, groups })
         });
@@ -237,7 +235,6 @@ impl Plan {
             levels,
             refit,
             subtree,
-            schedule,
             table,
         }
     }
@@ -258,20 +255,19 @@ impl Plan {
         self.refit.len() + 3
     }
 
-    /// Dispatches the build records (for reports and tests).
+    /// Levels built one dispatch per stage: all of them, or those above `subtree`'s.
+    pub fn per_level(&self) -> &[LevelPlan] {
+        let end = self
+            .subtree
+            .map_or(self.levels.len(), |(first, _)| first as usize);
+        &self.levels[..end]
+    }
+
+    /// Dispatches the build records (for reports and tests): centroids, ownership (2), four
+    /// stages per level (the sort one or more), and the subtree.
     pub fn build_dispatches(&self) -> usize {
-        let per_level = |l: &LevelPlan| 3 + l.sort.len();
-        match self.subtree {
-            Some((first, _)) => {
-                1 + 2
-                    + self.levels[..first as usize]
-                        .iter()
-                        .map(per_level)
-                        .sum::<usize>()
-                    + 1
-            }
-            None => 1 + 2 + self.levels.iter().map(per_level).sum::<usize>(),
-        }
+        let levels: usize = self.per_level().iter().map(|l| 3 + l.sort.len()).sum();
+        1 + 2 + levels + self.subtree.is_some() as usize
     }
 }
 
@@ -351,7 +347,7 @@ impl BufferSizes {
             pairs: nz(8 * caps.pairs as u64),
             vf: nz(24 * caps.vertex_face as u64),
             ee: nz(32 * caps.edge_edge as u64),
-            counters: 32,
+            counters: (4 * NUM_COUNTERS as u64).next_multiple_of(16),
             args: 16,
             pass_table: (plan.table.len().max(1) as u64) * PASS_SLOT,
         }

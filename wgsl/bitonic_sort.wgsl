@@ -19,27 +19,13 @@ const PER_THREAD: u32 = 8u; // TILE / 256
 
 var<workgroup> wg_keys: array<vec2<u32>, TILE>;
 
-fn greater(a: vec2<u32>, b: vec2<u32>) -> bool {
-    return a.x > b.x || (a.x == b.x && a.y > b.y);
-}
-
-// Blocks are sorted ascending: at the last stage (kk = B) every pair ascends.
-fn ascending(slot: u32, kk: u32) -> bool {
-    return kk >= pass_params.seg || (slot & kk) == 0u;
-}
-
-// Index of the lower element of compare-exchange pair q at distance j.
-fn pair_low(q: u32, j: u32) -> u32 {
-    return ((q & ~(j - 1u)) << 1u) | (q & (j - 1u));
-}
-
 fn local_step(base: u32, lid: u32, kk: u32, j: u32) {
     for (var i = 0u; i < PER_THREAD / 2u; i++) {
         let lo = pair_low(lid + i * 256u, j);
         let hi = lo + j;
         let a = wg_keys[lo];
         let b = wg_keys[hi];
-        if (greater(a, b) == ascending(base + lo, kk)) {
+        if (key_greater(a, b) == ascending(base + lo, kk, pass_params.seg)) {
             wg_keys[lo] = b;
             wg_keys[hi] = a;
         }
@@ -108,7 +94,7 @@ fn merge_global(
     let hi = lo + pass_params.j;
     let a = keys[lo];
     let b = keys[hi];
-    if (greater(a, b) == ascending(lo, pass_params.kk)) {
+    if (key_greater(a, b) == ascending(lo, pass_params.kk, pass_params.seg)) {
         keys[lo] = b;
         keys[hi] = a;
     }

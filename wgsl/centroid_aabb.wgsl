@@ -75,9 +75,7 @@ fn bounds(
     let span = min(seg, 256u);
     for (var s = 1u; s < span; s <<= 1u) {
         if ((lid.x & (2u * s - 1u)) == 0u) {
-            for (var i = 0u; i < 6u; i++) {
-                wg_bounds[lid.x][i] = max(wg_bounds[lid.x][i], wg_bounds[lid.x + s][i]);
-            }
+            wg_bounds[lid.x] = widen(wg_bounds[lid.x], wg_bounds[lid.x + s]);
         }
         workgroupBarrier();
     }

@@ -31,29 +31,17 @@ fn encode(tri: u32) -> array<u32, 6> {
     return encode_bounds(centroids[tri].xyz);
 }
 
-fn widen(a: array<u32, 6>, b: array<u32, 6>) -> array<u32, 6> {
-    var r = a;
-    for (var i = 0u; i < 6u; i++) {
-        r[i] = max(a[i], b[i]);
-    }
-    return r;
-}
-
-fn store_bounds(node: u32, e: array<u32, 6>) {
+fn store_bounds(node: u32, e: array<u32, 6>, axis: u32) {
     for (var i = 0u; i < 6u; i++) {
         node_bounds[6u * node + i] = e[i];
     }
-    node_axis[node] = split_axis(e);
+    node_axis[node] = axis;
 }
 
 // A block wider than the whole layout (2^L < ST) holds slots past it; their "nodes" would be
 // heap indices of deeper levels.
 fn in_level(slot: u32) -> bool {
     return slot < params.virtual_len;
-}
-
-fn greater(a: vec2<u32>, b: vec2<u32>) -> bool {
-    return a.x > b.x || (a.x == b.x && a.y > b.y);
 }
 
 @compute @workgroup_size(256)
@@ -90,9 +78,9 @@ fn main(
                 let node = first + 2u * t + h;
                 let e = widen(encode(wk[PER * t + 2u * h].y), encode(wk[PER * t + 2u * h + 1u].y));
                 if (in_level(base + PER * t + 2u * h) && node + 1u < k) {
-                    store_bounds(node, e);
                     axis[2u * h] = split_axis(e);
                     axis[2u * h + 1u] = axis[2u * h];
+                    store_bounds(node, e, axis[2u * h]);
                 }
             }
         } else {
@@ -117,7 +105,7 @@ fn main(
                     axis[i] = a;
                 }
                 if (t == lead) {
-                    store_bounds(node, wb[lead]);
+                    store_bounds(node, wb[lead], a);
                 }
             }
         }
@@ -136,13 +124,11 @@ fn main(
         for (var kk = 2u; kk <= seg; kk <<= 1u) {
             for (var j = kk >> 1u; j > 0u; j >>= 1u) {
                 for (var i = 0u; i < 2u; i++) {
-                    let q = t + i * 256u;
-                    let lo = ((q & ~(j - 1u)) << 1u) | (q & (j - 1u));
+                    let lo = pair_low(t + i * 256u, j);
                     let hi = lo + j;
                     let a = wk[lo];
                     let b = wk[hi];
-                    let up = kk >= seg || (lo & kk) == 0u;
-                    if (greater(a, b) == up) {
+                    if (key_greater(a, b) == ascending(lo, kk, seg)) {
                         wk[lo] = b;
                         wk[hi] = a;
                     }

@@ -273,32 +273,13 @@ fn scaling_chart(r: &Report, path: &Path) -> Result<()> {
     let root = SVGBackend::new(path, (900, 600)).into_drawing_area();
     root.fill(&WHITE).map_err(draw_err)?;
     let xs: Vec<f64> = rows.iter().map(|x| x.triangles as f64).collect();
+    let col = |f: fn(&super::ScaleRow) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
     let series: [(&str, Vec<f64>, RGBColor); 5] = [
-        (
-            "GPU build",
-            rows.iter().map(|x| x.gpu_build_ms).collect(),
-            BLUE,
-        ),
-        (
-            "GPU refit",
-            rows.iter().map(|x| x.gpu_refit_ms).collect(),
-            CYAN,
-        ),
-        (
-            "GPU frame (detect)",
-            rows.iter().map(|x| x.gpu_frame_ms).collect(),
-            GREEN,
-        ),
-        (
-            "CPU build",
-            rows.iter().map(|x| x.cpu_build_ms).collect(),
-            RED,
-        ),
-        (
-            "CPU frame",
-            rows.iter().map(|x| x.cpu_frame_ms).collect(),
-            MAGENTA,
-        ),
+        ("GPU build", col(|x| x.gpu_build_ms), BLUE),
+        ("GPU refit", col(|x| x.gpu_refit_ms), CYAN),
+        ("GPU frame (detect)", col(|x| x.gpu_frame_ms), GREEN),
+        ("CPU build", col(|x| x.cpu_build_ms), RED),
+        ("CPU frame", col(|x| x.cpu_frame_ms), MAGENTA),
     ];
     let all: Vec<f64> = series
         .iter()

@@ -10,7 +10,6 @@ pub mod narrow_phase;
 pub mod r_triangle;
 pub mod refit;
 pub mod subdivide;
-pub mod subtree;
 pub mod traverse;
 
 use std::time::{Duration, Instant};
@@ -18,7 +17,7 @@ use std::time::{Duration, Instant};
 use crate::contacts::RawContacts;
 use crate::sizes::{Plan, Schedule, TreeShape};
 use crate::topology::Topology;
-use crate::types::{Node, PassParams, NONE, PAD_REL};
+use crate::types::{Node, NONE, PAD_REL};
 
 /// The built tree (topology of the BVH; boxes come from [`refit`]).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -52,61 +51,31 @@ pub fn build(positions: &[[f32; 3]], triangles: &[[u32; 3]], plan: &Plan) -> Tre
     if k == 1 {
         tree.leaf_tri[0] = 0;
     }
+    // The GPU builds the bottom levels in one `subtree` dispatch; per level it runs these same
+    // steps on blocks that share no node, so one loop over every level mirrors both.
     let mut next = vec![[NONE, NONE]; keys.len()];
-    let bottom = plan
-        .subtree
-        .map_or(plan.levels.len(), |(first, _)| first as usize);
-    for level in &plan.levels[..bottom] {
-        build_level(
+    for level in &plan.levels {
+        let pass = &level.params;
+        centroid_aabb::bounds(pass, &centroids, &keys, &mut tree.node_bounds);
+        longest_axis::longest_axis(k, pass, &tree.node_bounds, &mut tree.node_axis);
+        bitonic_sort::sort_level(k, pass, &centroids, &tree.node_axis, &mut keys);
+        tree.sorted_levels.push(keys.clone());
+        subdivide::subdivide(
             k,
             shape.levels,
-            &level.params,
-            &centroids,
-            &mut keys,
+            pass,
+            &keys,
             &mut next,
-            &mut tree,
+            &mut tree.node_range,
+            &mut tree.leaf_tri,
         );
+        std::mem::swap(&mut keys, &mut next);
     }
-    subtree::subtree(
-        k,
-        shape.levels,
-        &plan.levels[bottom..],
-        &centroids,
-        &mut keys,
-        &mut next,
-        &mut tree,
-    );
     tree.centroids = centroids;
     tree
 }
 
-/// One level: centroid bounds, longest axis, sort, Eq. 1 split into `next` (then swapped in).
-pub(crate) fn build_level(
-    k: u32,
-    levels: u32,
-    pass: &PassParams,
-    centroids: &[[f32; 4]],
-    keys: &mut Vec<[u32; 2]>,
-    next: &mut Vec<[u32; 2]>,
-    tree: &mut Tree,
-) {
-    centroid_aabb::bounds(pass, centroids, keys, &mut tree.node_bounds);
-    longest_axis::longest_axis(k, pass, &tree.node_bounds, &mut tree.node_axis);
-    bitonic_sort::sort_level(k, pass, centroids, &tree.node_axis, keys);
-    tree.sorted_levels.push(keys.clone());
-    subdivide::subdivide(
-        k,
-        levels,
-        pass,
-        keys,
-        next,
-        &mut tree.node_range,
-        &mut tree.leaf_tri,
-    );
-    std::mem::swap(keys, next);
-}
-
-/// Refits every node box, level by level deepest first, in the shader's chunks. Returns the nodes and whether
+/// Refits every node box, level by level deepest first. Returns the nodes and whether
 /// every position was finite.
 pub fn refit(
     positions: &[[f32; 3]],
@@ -117,20 +86,18 @@ pub fn refit(
 ) -> (Vec<Node>, bool) {
     let mut nodes = vec![Node::default(); plan.shape.nodes as usize];
     let mut finite = true;
-    for chunk in &plan.refit {
-        let p = plan.table[chunk.slot as usize];
-        for s in 0..p.span {
-            finite &= refit::level(
-                p.level - s,
-                positions,
-                triangles,
-                &tree.leaf_tri,
-                &tree.node_range,
-                h * 0.5,
-                PAD_REL,
-                &mut nodes,
-            );
-        }
+    // Deepest level first, independent of how the GPU groups levels into dispatches.
+    for level in (0..=plan.shape.levels).rev() {
+        finite &= refit::level(
+            level,
+            positions,
+            triangles,
+            &tree.leaf_tri,
+            &tree.node_range,
+            h * 0.5,
+            PAD_REL,
+            &mut nodes,
+        );
     }
     (nodes, finite)
 }

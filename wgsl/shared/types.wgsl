@@ -103,6 +103,15 @@ fn encode_bounds(c: vec3<f32>) -> array<u32, 6> {
         ordered_bits(c.x), ordered_bits(c.y), ordered_bits(c.z));
 }
 
+// Union of two encoded bounds.
+fn widen(a: array<u32, 6>, b: array<u32, 6>) -> array<u32, 6> {
+    var r = a;
+    for (var i = 0u; i < 6u; i++) {
+        r[i] = max(a[i], b[i]);
+    }
+    return r;
+}
+
 // The split axis of encoded bounds: largest centroid extent, the lowest axis on ties.
 fn split_axis(e: array<u32, 6>) -> u32 {
     let lo = vec3<f32>(from_ordered_bits(~e[0]), from_ordered_bits(~e[1]), from_ordered_bits(~e[2]));
@@ -125,4 +134,19 @@ fn left_count(count: u32, lp: u32) -> u32 {
         return count - (1u << (lp - 2u));
     }
     return 1u << (lp - 1u);
+}
+
+// Bitonic sort of (key, triangle) slots, shared by bitonic_sort and subtree.
+fn key_greater(a: vec2<u32>, b: vec2<u32>) -> bool {
+    return a.x > b.x || (a.x == b.x && a.y > b.y);
+}
+
+// Index of the lower element of compare-exchange pair q at distance j.
+fn pair_low(q: u32, j: u32) -> u32 {
+    return ((q & ~(j - 1u)) << 1u) | (q & (j - 1u));
+}
+
+// Blocks of `seg` slots sort ascending: at the last stage (kk = seg) every pair ascends.
+fn ascending(slot: u32, kk: u32, seg: u32) -> bool {
+    return kk >= seg || (slot & kk) == 0u;
 }
