@@ -510,6 +510,8 @@ impl Detector {
     ) {
         self.record_build_until(encoder, mode, profiler, None);
         self.built = true;
+        // A new tree: the next observed frame sets the rebuild policy's baseline.
+        self.visits_at_build = None;
     }
 
     /// The build, stopped right after the sort of level `stop` (stage tests read the keys).
@@ -876,8 +878,7 @@ impl Detector {
             let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("selvedge.detect"),
             });
-            let rebuilt = !self.built;
-            if rebuilt {
+            if !self.built {
                 self.record_build(&mut encoder, PassMode::Fused, None);
             }
             self.record_frame(&mut encoder, None);
@@ -895,7 +896,7 @@ impl Detector {
                 }
                 r => {
                     if r.is_ok() {
-                        self.observe_cost(rebuilt, c.visits);
+                        self.observe_visits(c.visits);
                     }
                     return r;
                 }
@@ -904,24 +905,24 @@ impl Detector {
     }
 
     /// Feeds the rebuild policy one frame's traversal cost.
-    fn observe_cost(&mut self, rebuilt: bool, visits: u32) {
-        if rebuilt || self.visits_at_build.is_none() {
+    /// Feeds the rebuild policy one frame's [`Counts::visits`]: the first frame after a build
+    /// sets the baseline; a later frame past `rebuild_factor` times it returns true and marks the
+    /// tree stale ([`Detector::detect`] then rebuilds; callers who record frames themselves
+    /// record a build).
+    pub fn observe_visits(&mut self, visits: u32) -> bool {
+        let Some(base) = self.visits_at_build else {
             self.visits_at_build = Some(visits.max(1));
-            return;
-        }
-        if self.needs_rebuild(visits) {
+            return false;
+        };
+        let stale = self
+            .config
+            .rebuild_factor
+            .is_some_and(|f| visits as f64 > f as f64 * base as f64);
+        if stale {
             self.built = false;
             self.rebuilds += 1;
         }
-    }
-
-    /// Whether a frame that tested `visits` nodes (see [`Counts::visits`]) calls for a rebuild
-    /// under the policy, for callers who record frames themselves.
-    pub fn needs_rebuild(&self, visits: u32) -> bool {
-        match (self.config.rebuild_factor, self.visits_at_build) {
-            (Some(f), Some(base)) => visits as f64 > f as f64 * base as f64,
-            _ => false,
-        }
+        stale
     }
 
     /// How many rebuilds the policy has asked for so far.

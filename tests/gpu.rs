@@ -141,6 +141,30 @@ fn schedules_build_the_same_tree_and_contacts() {
 }
 
 #[test]
+fn rebuild_policy_for_callers_who_record_frames() {
+    let mesh = scene::folded_cloth(2000, 1);
+    let mut det = build(&mesh, 0.01);
+    let g = gpu();
+    let c = pollster::block_on(det.counts(&g.device)).unwrap();
+    assert!(c.visits > 0);
+    assert!(
+        !det.observe_visits(c.visits),
+        "the first frame sets the baseline"
+    );
+    assert!(!det.observe_visits(2 * c.visits));
+    assert!(
+        det.observe_visits(2 * c.visits + 2),
+        "past twice the baseline"
+    );
+    assert_eq!(det.rebuilds_requested(), 1);
+    // A new build resets the baseline.
+    let mut encoder = g.device.create_command_encoder(&Default::default());
+    det.record_build(&mut encoder, PassMode::Fused, None);
+    g.queue.submit([encoder.finish()]);
+    assert!(!det.observe_visits(10 * c.visits));
+}
+
+#[test]
 fn traversal_and_narrow_phase_match_cpu() {
     for (name, mesh) in meshes() {
         let h = scene::median_edge_length(&mesh) * 0.5;
