@@ -124,12 +124,11 @@ impl Buffers {
                 usage: U::STORAGE | U::INDIRECT,
                 mapped_at_creation: false,
             }),
-            counters_readback: device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("selvedge.counters_readback"),
-                size: s.counters,
-                usage: U::MAP_READ | U::COPY_DST,
-                mapped_at_creation: false,
-            }),
+            counters_readback: crate::gpu::staging(
+                device,
+                "selvedge.counters_readback",
+                s.counters,
+            ),
             sizes,
         }
     }

@@ -33,12 +33,7 @@ impl Profiler {
                 usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
                 mapped_at_creation: false,
             }),
-            readback: device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("selvedge.timestamps_readback"),
-                size,
-                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            }),
+            readback: crate::gpu::staging(device, "selvedge.timestamps_readback", size),
             labels: Vec::new(),
             capacity,
             period_ns: queue.get_timestamp_period() as f64,

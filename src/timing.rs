@@ -5,10 +5,13 @@
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
+use crate::contacts::Contacts;
+use crate::cpu::{CpuPipeline, CpuTimes};
 use crate::error::Result;
 use crate::gpu::poll_wait;
 use crate::pipeline::{Detector, PassMode};
 use crate::profile::Profiler;
+use crate::topology::Topology;
 
 /// Median of a list of durations (zero for an empty list).
 pub fn median(mut xs: Vec<Duration>) -> Duration {
@@ -123,4 +126,55 @@ pub fn resident_bytes() -> u64 {
                 .and_then(|p| p.parse::<u64>().ok())
         })
         .map_or(0, |pages| pages * 4096)
+}
+
+/// Medians of the CPU path, each run from scratch (build, then one frame).
+#[derive(Clone, Debug, Default)]
+pub struct CpuRuns {
+    /// Per-stage medians (the pipeline's own stage timers).
+    pub stages: CpuTimes,
+    /// Host wall time of the build and of the frame.
+    pub build: Duration,
+    pub frame: Duration,
+    /// Contacts of the warm-up run.
+    pub contacts: Contacts,
+}
+
+/// Times the CPU path: one warm-up run (whose contacts are kept), then `runs` timed runs.
+pub fn time_cpu(topo: &Topology, positions: &[[f32; 3]], h: f32, runs: usize) -> CpuRuns {
+    let mut out = CpuRuns::default();
+    let (mut build, mut frame) = (vec![], vec![]);
+    let mut stages: [Vec<Duration>; 5] = Default::default();
+    for i in 0..runs + 1 {
+        let t0 = Instant::now();
+        let mut cpu = CpuPipeline::new(topo, positions, true);
+        let t1 = Instant::now();
+        let (raw, _) = cpu.frame(topo, positions, h);
+        let t2 = Instant::now();
+        if i == 0 {
+            out.contacts = raw.into_contacts();
+            continue;
+        }
+        build.push(t1 - t0);
+        frame.push(t2 - t1);
+        let c = cpu.times;
+        for (v, d) in
+            stages
+                .iter_mut()
+                .zip([c.build, c.r_triangle, c.refit, c.traverse, c.narrow_phase])
+        {
+            v.push(d);
+        }
+    }
+    let [b, r, f, t, n] = stages.map(median);
+    out.stages = CpuTimes {
+        build: b,
+        r_triangle: r,
+        refit: f,
+        traverse: t,
+        narrow_phase: n,
+    };
+    out.build = median(build);
+    out.frame = median(frame);
+    out
 }

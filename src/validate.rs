@@ -113,9 +113,11 @@ pub struct Comparison {
     pub missing: Vec<String>,
     /// Found contacts with measure > h + band (or unknown to the oracle).
     pub extra: Vec<String>,
-    /// Oracle entries inside the band (either answer accepted), and how many were found.
+    /// Oracle entries inside the band (either answer accepted), and how many were found. Against
+    /// a reference set: the differences inside the band.
     pub borderline: usize,
     pub borderline_found: usize,
+    /// Oracle entries at or below the sure threshold (against a reference set: its entries).
     pub sure: usize,
 }
 
@@ -209,14 +211,10 @@ pub fn compare_with_reference(
     h: f64,
     band: f64,
 ) -> Comparison {
-    use crate::cpu::narrow_phase::f64x::{point_triangle, segment_segment};
-    use glam::DVec3;
-    let p = |v: u32| {
-        let q = mesh.positions[v as usize];
-        DVec3::new(q[0] as f64, q[1] as f64, q[2] as f64)
-    };
+    use crate::cpu::brute_force::{ee_distance, positions_f64, vf_distance};
+    let p = positions_f64(mesh);
     let tri_box = |t: u32| {
-        let v = mesh.triangles[t as usize].map(p);
+        let v = mesh.triangles[t as usize].map(|i| p[i as usize]);
         (v[0].min(v[1]).min(v[2]), v[0].max(v[1]).max(v[2]))
     };
     let pair_gap = |&(a, b): &(u32, u32)| {
@@ -224,11 +222,8 @@ pub fn compare_with_reference(
         let (blo, bhi) = tri_box(b);
         (alo - bhi).max(blo - ahi).max_element()
     };
-    let vf_dist = |&(v, f): &(u32, u32)| {
-        let t = mesh.triangles[f as usize];
-        point_triangle(p(v), p(t[0]), p(t[1]), p(t[2])).0.sqrt()
-    };
-    let ee_dist = |e: &[u32; 4]| segment_segment(p(e[0]), p(e[1]), p(e[2]), p(e[3])).0.sqrt();
+    let vf_dist = |&(v, f): &(u32, u32)| vf_distance(&p, v, mesh.triangles[f as usize]);
+    let ee_dist = |e: &[u32; 4]| ee_distance(&p, [e[0], e[1]], [e[2], e[3]]);
     let mut out = Comparison::default();
     diff_set(
         &found.pair_keys(),

@@ -15,7 +15,7 @@ use serde::Serialize;
 
 use crate::cpu::{brute_force, CpuPipeline};
 use crate::error::Result;
-use crate::gpu::{self, LimitsChoice};
+use crate::gpu;
 use crate::scene::{self, Animation, FastFlap, FoldClosing};
 use crate::timing::{self, median};
 use crate::{validate, Config, Contacts, Detector, Mesh, PassMode, Pipelines, Schedule, Topology};
@@ -245,15 +245,22 @@ fn thickness(mesh: &Mesh) -> f32 {
 
 impl Ctx {
     fn detector(&self, mesh: &Mesh, h: f32, ownership: bool) -> Result<Detector> {
-        Detector::new(
-            &self.device,
-            &self.queue,
-            self.pipelines.clone(),
+        self.detector_with(
             mesh,
             Config {
                 ownership,
                 ..Config::new(h)
             },
+        )
+    }
+
+    fn detector_with(&self, mesh: &Mesh, config: Config) -> Result<Detector> {
+        Detector::new(
+            &self.device,
+            &self.queue,
+            self.pipelines.clone(),
+            mesh,
+            config,
         )
     }
 
@@ -286,23 +293,9 @@ impl Ctx {
         runs: usize,
     ) -> (Duration, Duration, Duration, Duration, Contacts) {
         let topo = Topology::new(mesh.num_vertices(), &mesh.triangles).expect("valid scene");
-        let (mut b, mut r, mut t, mut n) = (vec![], vec![], vec![], vec![]);
-        let mut contacts = Contacts::default();
-        for i in 0..runs + 1 {
-            let t0 = Instant::now();
-            let mut cpu = CpuPipeline::new(&topo, &mesh.positions, true);
-            let build = t0.elapsed();
-            let (raw, _) = cpu.frame(&topo, &mesh.positions, h);
-            if i == 0 {
-                contacts = raw.into_contacts();
-                continue;
-            }
-            b.push(build);
-            r.push(cpu.times.refit);
-            t.push(cpu.times.traverse);
-            n.push(cpu.times.narrow_phase);
-        }
-        (median(b), median(r), median(t), median(n), contacts)
+        let c = timing::time_cpu(&topo, &mesh.positions, h, runs);
+        let s = c.stages;
+        (c.build, s.refit, s.traverse, s.narrow_phase, c.contacts)
     }
 
     fn accuracy(&self, mesh: &Mesh, h: f32, found: &Contacts, cpu: &Contacts) -> Accuracy {
@@ -342,11 +335,9 @@ fn total_contacts(c: &Contacts) -> usize {
 /// # Errors
 /// No adapter, device errors, I/O errors.
 pub fn run(opts: Options) -> Result<Report> {
-    let adapter = pollster::block_on(gpu::select_adapter(opts.adapter.as_deref()))?;
+    let (adapter, device, queue, pipelines) =
+        pollster::block_on(gpu::open(opts.adapter.as_deref()))?;
     let info = adapter.get_info();
-    let (device, queue) =
-        pollster::block_on(gpu::request_device(&adapter, LimitsChoice::LargeBuffers))?;
-    let pipelines = Arc::new(pollster::block_on(Pipelines::new(&device))?);
     let software = info.device_type == wgpu::DeviceType::Cpu;
     let mut opts = opts;
     if opts.quick {
@@ -493,17 +484,14 @@ pub fn run(opts: Options) -> Result<Report> {
         ctx.bar
             .set_message(format!("per-stage and peer, {k} triangles"));
         let split = ctx.time(&mut det, PassMode::PerStage)?;
-        let mut flat = Detector::new(
-            &ctx.device,
-            &ctx.queue,
-            ctx.pipelines.clone(),
+        let mut flat = ctx.detector_with(
             &mesh,
             Config {
                 schedule: Schedule::PER_LEVEL,
                 ..Config::new(h)
             },
         )?;
-        let same_contacts = ctx.gpu_contacts(&mut flat)?.fingerprint() == found.fingerprint();
+        let same_contacts = ctx.gpu_contacts(&mut flat)?.same_sets(&found);
         let tf = ctx.time(&mut flat, PassMode::Fused)?;
         let per_level = ScheduleRow {
             build_gpu_ms: ms(if timestamps {

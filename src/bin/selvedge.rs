@@ -2,14 +2,13 @@
 //! `adapters`.
 
 use std::path::PathBuf;
-use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use clap::{Parser, Subcommand};
-use selvedge::cpu::CpuPipeline;
-use selvedge::gpu::{self, LimitsChoice};
+use selvedge::cpu::{CpuPipeline, CpuTimes};
+use selvedge::gpu;
 use selvedge::timing::{self, GpuTimes};
-use selvedge::{scene, Config, Contacts, Detector, Mesh, PassMode, Pipelines, Topology};
+use selvedge::{scene, Config, Contacts, Detector, Mesh, PassMode, Topology};
 
 #[derive(Parser)]
 #[command(
@@ -140,7 +139,7 @@ fn main() {
             triangles,
             check_every,
         }) => pollster::block_on(async {
-            let (adapter, device, queue, pipelines) = open_gpu(cli.adapter.as_deref()).await?;
+            let (adapter, device, queue, pipelines) = gpu::open(cli.adapter.as_deref()).await?;
             println!("adapter: {}", gpu::describe(&adapter.get_info()));
             let r =
                 selvedge::soak::soak(&device, &queue, pipelines, triangles, frames, check_every)?;
@@ -182,15 +181,6 @@ fn counts(c: &Contacts) -> String {
     )
 }
 
-async fn open_gpu(
-    filter: Option<&str>,
-) -> Res<(wgpu::Adapter, wgpu::Device, wgpu::Queue, Arc<Pipelines>)> {
-    let adapter = gpu::select_adapter(filter).await?;
-    let (device, queue) = gpu::request_device(&adapter, LimitsChoice::LargeBuffers).await?;
-    let pipelines = Arc::new(Pipelines::new(&device).await?);
-    Ok((adapter, device, queue, pipelines))
-}
-
 async fn default_job(filter: Option<&str>) -> Res<()> {
     let mesh = scene::folded_cloth(36_000, 1);
     let h = 0.5 * scene::median_edge_length(&mesh);
@@ -199,7 +189,7 @@ async fn default_job(filter: Option<&str>) -> Res<()> {
         mesh.num_triangles(),
         mesh.num_vertices()
     );
-    let (adapter, device, queue, pipelines) = open_gpu(filter).await?;
+    let (adapter, device, queue, pipelines) = gpu::open(filter).await?;
     println!("adapter: {}", gpu::describe(&adapter.get_info()));
     let mut det = Detector::new(&device, &queue, pipelines, &mesh, Config::new(h))?;
     let gpu_contacts = det.detect(&device, &queue).await?;
@@ -207,32 +197,21 @@ async fn default_job(filter: Option<&str>) -> Res<()> {
     let split = timing::time_gpu(&mut det, &device, &queue, PassMode::PerStage, 2, 10).await?;
 
     let topo = Topology::new(mesh.num_vertices(), &mesh.triangles)?;
-    let mut cpu_build = vec![];
-    let mut cpu_frame = vec![];
-    let mut cpu = CpuPipeline::new(&topo, &mesh.positions, true);
-    let mut cpu_contacts = Contacts::default();
-    for _ in 0..5 {
-        let t0 = Instant::now();
-        cpu = CpuPipeline::new(&topo, &mesh.positions, true);
-        cpu_build.push(t0.elapsed());
-        let t1 = Instant::now();
-        let (raw, _) = cpu.frame(&topo, &mesh.positions, h);
-        cpu_frame.push(t1.elapsed());
-        cpu_contacts = raw.into_contacts();
-    }
-    print_table(&fused, &split, &cpu);
+    let cpu = timing::time_cpu(&topo, &mesh.positions, h, 5);
+    print_table(&fused, &split, &cpu.stages);
     println!(
         "{:<34}{}   {}",
         "build (host wall / CPU)",
         ms(fused.build_wall),
-        ms(timing::median(cpu_build))
+        ms(cpu.build)
     );
     println!(
         "{:<34}{}   {}",
         "frame (host wall / CPU)",
         ms(fused.frame_wall),
-        ms(timing::median(cpu_frame))
+        ms(cpu.frame)
     );
+    let cpu_contacts = cpu.contacts;
     println!("GPU: {}", counts(&gpu_contacts));
     println!("CPU: {}", counts(&cpu_contacts));
     if gpu_contacts.same_sets(&cpu_contacts) {
@@ -243,7 +222,7 @@ async fn default_job(filter: Option<&str>) -> Res<()> {
     }
 }
 
-fn print_table(fused: &GpuTimes, split: &GpuTimes, cpu: &CpuPipeline) {
+fn print_table(fused: &GpuTimes, split: &GpuTimes, c: &CpuTimes) {
     let src = if fused.has_timestamps {
         "GPU timestamps"
     } else {
@@ -254,8 +233,7 @@ fn print_table(fused: &GpuTimes, split: &GpuTimes, cpu: &CpuPipeline) {
         fused.runs
     );
     println!("{:<34}{:>12}   {:>12}", "stage", "GPU", "CPU path");
-    let c = &cpu.times;
-    let rows: [(&str, Duration, Option<Duration>); 9] = [
+    let rows: [(&str, Duration, Option<Duration>); 10] = [
         (
             "  centroid_aabb",
             split.pass("selvedge.centroid_aabb"),
@@ -264,6 +242,7 @@ fn print_table(fused: &GpuTimes, split: &GpuTimes, cpu: &CpuPipeline) {
         ("  longest_axis", split.pass("selvedge.longest_axis"), None),
         ("  bitonic_sort", split.pass("selvedge.bitonic_sort"), None),
         ("  subdivide", split.pass("selvedge.subdivide"), None),
+        ("  subtree", split.pass("selvedge.subtree"), None),
         (
             "  r_triangle",
             fused.pass("selvedge.r_triangle"),
@@ -332,7 +311,7 @@ async fn contacts(
         );
         ("cpu".to_string(), raw.into_contacts())
     } else {
-        let (adapter, device, queue, pipelines) = open_gpu(filter).await?;
+        let (adapter, device, queue, pipelines) = gpu::open(filter).await?;
         let info = adapter.get_info();
         println!("adapter: {}", gpu::describe(&info));
         let mut det = Detector::new(&device, &queue, pipelines, mesh, Config::new(h))?;

@@ -69,13 +69,31 @@ where
         .collect()
 }
 
-/// All contacts within `h + band`.
-pub fn contacts(mesh: &Mesh, topo: &Topology, h: f64, band: f64) -> Oracle {
-    let p: Vec<DVec3> = mesh
-        .positions
+/// The mesh's positions in f64, as the oracle measures them.
+pub fn positions_f64(mesh: &Mesh) -> Vec<DVec3> {
+    mesh.positions
         .iter()
         .map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64))
-        .collect();
+        .collect()
+}
+
+/// Exact distance from vertex `v` to triangle `t`.
+pub fn vf_distance(p: &[DVec3], v: u32, t: [u32; 3]) -> f64 {
+    let at = |i: u32| p[i as usize];
+    point_triangle(at(v), at(t[0]), at(t[1]), at(t[2])).0.sqrt()
+}
+
+/// Exact distance between edges `a` and `b`.
+pub fn ee_distance(p: &[DVec3], a: [u32; 2], b: [u32; 2]) -> f64 {
+    let at = |i: u32| p[i as usize];
+    segment_segment(at(a[0]), at(a[1]), at(b[0]), at(b[1]))
+        .0
+        .sqrt()
+}
+
+/// All contacts within `h + band`.
+pub fn contacts(mesh: &Mesh, topo: &Topology, h: f64, band: f64) -> Oracle {
+    let p = positions_f64(mesh);
     let reach = h + band;
     let tris = &topo.triangles;
     let tri_items = boxes(tris.iter().map(|t| t.map(|v| p[v as usize])));
@@ -111,13 +129,7 @@ pub fn contacts(mesh: &Mesh, topo: &Topology, h: f64, band: f64) -> Oracle {
         if t.contains(&v) {
             return None;
         }
-        let (d2, _) = point_triangle(
-            p[v as usize],
-            p[t[0] as usize],
-            p[t[1] as usize],
-            p[t[2] as usize],
-        );
-        let d = d2.sqrt();
+        let d = vf_distance(&p, v, t);
         (d <= reach).then_some(((v, f), d))
     });
     vertex_face.par_sort_by_key(|x| x.0);
@@ -133,13 +145,7 @@ pub fn contacts(mesh: &Mesh, topo: &Topology, h: f64, band: f64) -> Oracle {
         if ea.iter().any(|v| eb.contains(v)) {
             return None;
         }
-        let (d2, _, _) = segment_segment(
-            p[ea[0] as usize],
-            p[ea[1] as usize],
-            p[eb[0] as usize],
-            p[eb[1] as usize],
-        );
-        let d = d2.sqrt();
+        let d = ee_distance(&p, ea, eb);
         let (lo, hi) = if ea < eb { (ea, eb) } else { (eb, ea) };
         (d <= reach).then_some(([lo[0], lo[1], hi[0], hi[1]], d))
     });
