@@ -28,10 +28,12 @@ pub struct SoakReport {
     pub seconds: f64,
 }
 
-/// Runs `frames` frames of a crumpling sheet (period 200 frames, back and forth).
+/// Runs `frames` frames of a crumpling sheet (100 frames one way, then back), checking every
+/// `check_every`-th frame against the CPU path. Mismatches are counted in the report
+/// (`mismatches`, `first_mismatch`), not returned as errors.
 ///
 /// # Errors
-/// Any detector error; [`Error::Poll`] naming the first frame that differs from the CPU path.
+/// Any detector error.
 pub fn soak(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
@@ -52,6 +54,9 @@ pub fn soak(
         triangles: rest.num_triangles(),
         ..Default::default()
     };
+    let check_every = check_every.max(1);
+    // Steady state from the second checked frame on (the first frames free upload staging).
+    let baseline = check_every.min(frames.saturating_sub(1));
     let t0 = Instant::now();
     for f in 0..frames {
         // Back and forth so the motion never stops.
@@ -66,11 +71,11 @@ pub fn soak(
         );
         det.set_positions(queue, &positions)?;
         let got = pollster::block_on(det.detect(device, queue))?;
-        // Steady state from the second checked frame on (the first frames free upload staging).
-        if f == check_every.min(frames - 1) {
+        if f == baseline {
             let c = device.get_internal_counters().hal;
             report.gpu_bytes_first = c.buffer_memory.read() as i64;
             report.gpu_buffers_first = c.buffers.read() as i64;
+            report.host_bytes_first = crate::timing::resident_bytes();
         }
         if f % check_every == 0 {
             let mut cpu = CpuPipeline::new(&topo, &positions, true);
@@ -79,9 +84,6 @@ pub fn soak(
             if !raw.into_contacts().same_sets(&got) {
                 report.mismatches += 1;
                 report.first_mismatch.get_or_insert(f);
-            }
-            if f == check_every {
-                report.host_bytes_first = crate::timing::resident_bytes();
             }
         }
     }
