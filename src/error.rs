@@ -53,8 +53,6 @@ pub enum Error {
     Poll(String),
     #[error("reading back a GPU buffer failed: {0}")]
     Map(#[from] wgpu::BufferAsyncError),
-    #[error("{0}")]
-    Load(#[from] crate::mesh_io::LoadError),
 }
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -173,22 +173,3 @@ pub fn staging(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
         mapped_at_creation: false,
     })
 }
-
-/// The adapter matching `filter` (see [`select_adapter`]), a device with its largest buffer
-/// limits, and the compiled pipelines: what the CLI and the benchmarks start from.
-///
-/// # Errors
-/// As [`select_adapter`], [`request_device`] and [`crate::Pipelines::new`].
-pub async fn open(
-    filter: Option<&str>,
-) -> Result<(
-    wgpu::Adapter,
-    wgpu::Device,
-    wgpu::Queue,
-    std::sync::Arc<crate::Pipelines>,
-)> {
-    let adapter = select_adapter(filter).await?;
-    let (device, queue) = request_device(&adapter, LimitsChoice::LargeBuffers).await?;
-    let pipelines = std::sync::Arc::new(crate::Pipelines::new(&device).await?);
-    Ok((adapter, device, queue, pipelines))
-}

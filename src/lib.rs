@@ -1,7 +1,11 @@
 //! selvedge: cloth self-collision and cloth–object proximity on any GPU, through wgpu compute
 //! shaders. A port of Kim 2024 (complete-tree BVH in heap layout, level-by-level build and refit,
 //! per-leaf DFS traversal, min-index R-triangle ownership) to WGSL, with a CPU mirror of every
-//! stage and an f64 brute-force oracle.
+//! stage and an f64 brute-force oracle (feature `cpu`).
+//!
+//! The engine brings its device, queue and (optionally) vertex buffer; selvedge records its
+//! passes into the engine's encoder or runs a whole frame with [`Detector::detect`]. Nothing in
+//! the crate blocks or reads a clock, so it runs the same natively and on the web.
 //!
 //! # Examples
 //! ```no_run
@@ -11,7 +15,11 @@
 //! let adapter = gpu::select_adapter(None).await?;
 //! let (device, queue) = gpu::request_device(&adapter, gpu::LimitsChoice::Default).await?;
 //! let pipelines = Arc::new(Pipelines::new(&device).await?);
-//! let mesh = selvedge::scene::folded_cloth(2_000, 7);
+//! // Two triangles 1 mm apart.
+//! let mesh = Mesh::new(
+//!     vec![[0., 0., 0.], [1., 0., 0.], [0., 1., 0.], [0., 0., 0.001], [1., 0., 0.001], [0., 1., 0.001]],
+//!     vec![[0, 1, 2], [3, 4, 5]],
+//! );
 //! let mut detector = Detector::new(&device, &queue, pipelines, &mesh, Config::new(0.01))?;
 //! let contacts = detector.detect(&device, &queue).await?;
 //! println!("{} vertex-face contacts", contacts.vertex_face.len());
@@ -19,29 +27,47 @@
 //! # });
 //! ```
 
-pub mod bench;
-pub mod buffers;
-pub mod contacts;
+mod buffers;
+mod contacts;
+#[cfg(feature = "cpu")]
 pub mod cpu;
-pub mod error;
+mod error;
 pub mod gpu;
-pub mod mesh;
-pub mod mesh_io;
-pub mod pipeline;
-pub mod profile;
-pub mod scene;
-pub mod shaders;
-pub mod sizes;
-pub mod soak;
-pub mod stages;
-pub mod timing;
-pub mod topology;
-pub mod types;
+mod mesh;
+mod pipeline;
+mod profile;
+mod shaders;
+mod sizes;
+mod stages;
+mod topology;
+mod types;
+#[cfg(feature = "cpu")]
 pub mod validate;
 
 pub use contacts::{Contacts, EdgeEdge, RawContacts, TrianglePair, VertexFace};
 pub use error::{Error, Result};
 pub use mesh::Mesh;
-pub use pipeline::{Config, Counts, Detector, OverflowPolicy, PassMode, Pipelines, VertexBuffer};
+pub use pipeline::{
+    Config, Counts, Detector, OutputBuffers, OverflowPolicy, PassMode, Pipelines, VertexBuffer,
+};
+pub use profile::Profiler;
 pub use sizes::{Capacities, Schedule};
-pub use topology::Topology;
+pub use topology::{check_positions, check_thickness, Topology};
+
+/// Plumbing for stage tests, validators and power users: buffer layouts, sizes, the Rust twins
+/// of the WGSL structs, the stage binding lists and their sources. Not part of the stable API.
+pub mod low_level {
+    pub use crate::buffers::{Buffers, PositionBuffer};
+    pub mod shaders {
+        pub use crate::shaders::*;
+    }
+    pub mod sizes {
+        pub use crate::sizes::*;
+    }
+    pub mod stages {
+        pub use crate::stages::*;
+    }
+    pub mod types {
+        pub use crate::types::*;
+    }
+}

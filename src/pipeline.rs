@@ -60,7 +60,6 @@ impl Pipelines {
     pub async fn new(device: &wgpu::Device) -> Result<Self> {
         let mut stages = Vec::new();
         for desc in stages::ALL {
-            crate::shaders::validate(desc.name)?;
             let (path, src) = crate::shaders::source(desc.name);
             let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
             let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {

@@ -1,7 +1,5 @@
 //! WGSL sources: `wgsl/shared/types.wgsl` prepended to each stage's file. Errors name the file.
 
-use crate::error::{Error, Result};
-
 pub const SHARED_PATH: &str = "wgsl/shared/types.wgsl";
 const SHARED: &str = include_str!("../wgsl/shared/types.wgsl");
 
@@ -61,26 +59,4 @@ pub fn source(stage: &str) -> (&'static str, String) {
         .find(|s| s.0 == stage)
         .unwrap_or_else(|| panic!("unknown stage {stage}"));
     (path, format!("{SHARED}\n{body}"))
-}
-
-/// Parses and validates a stage with naga, as wgpu will.
-///
-/// # Errors
-/// [`Error::Shader`] with naga's message and the stage's path.
-pub fn validate(stage: &str) -> Result<(naga::Module, naga::valid::ModuleInfo)> {
-    let (path, src) = source(stage);
-    let module = naga::front::wgsl::parse_str(&src).map_err(|e| Error::Shader {
-        path,
-        message: e.emit_to_string_with_path(&src, path),
-    })?;
-    let info = naga::valid::Validator::new(
-        naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::default(),
-    )
-    .validate(&module)
-    .map_err(|e| Error::Shader {
-        path,
-        message: e.emit_to_string_with_path(&src, path),
-    })?;
-    Ok((module, info))
 }

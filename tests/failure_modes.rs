@@ -6,8 +6,9 @@ mod common;
 
 use common::*;
 use selvedge::cpu::{self, brute_force};
-use selvedge::sizes::Capacities;
-use selvedge::{scene, validate, Config, Error, Mesh, OverflowPolicy, PassMode, Topology};
+use selvedge::low_level::sizes::Capacities;
+use selvedge::{validate, Config, Error, Mesh, OverflowPolicy, PassMode, Topology};
+use selvedge_scenes as scene;
 
 /// Two triangles with their own vertices, touching along an edge in the plane z = 0.
 fn touching_pair() -> Mesh {
@@ -438,7 +439,7 @@ fn malformed_files_are_errors_not_panics() {
         std::fs::create_dir_all(&dir).unwrap();
         let p = dir.join(name);
         std::fs::write(&p, bytes).unwrap();
-        let e = selvedge::mesh_io::load_mesh(&p).err().unwrap_or_else(|| panic!("{name} loaded"));
+        let e = selvedge_scenes::mesh_io::load_mesh(&p).err().unwrap_or_else(|| panic!("{name} loaded"));
         assert!(e.to_string().contains(name), "{e}");
     }
 }

@@ -6,10 +6,10 @@ mod common;
 
 use common::*;
 use selvedge::cpu::{self, brute_force};
-use selvedge::scene;
-use selvedge::sizes::Capacities;
-use selvedge::types::{Node, NONE};
+use selvedge::low_level::sizes::Capacities;
+use selvedge::low_level::types::{Node, NONE};
 use selvedge::{validate, Config, Error, Mesh, OverflowPolicy, PassMode, Schedule, Topology};
+use selvedge_scenes as scene;
 
 fn build(mesh: &Mesh, h: f32) -> selvedge::Detector {
     let g = gpu();
@@ -433,7 +433,7 @@ fn external(path: &str) -> Option<Mesh> {
         eprintln!("skipping: {} not found", p.display());
         return None;
     }
-    Some(selvedge::mesh_io::load_mesh(&p).unwrap().mesh)
+    Some(selvedge_scenes::mesh_io::load_mesh(&p).unwrap().mesh)
 }
 
 #[test]

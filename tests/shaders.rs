@@ -6,8 +6,22 @@ use std::collections::BTreeMap;
 
 use naga::valid::GlobalUse;
 use naga::{AddressSpace, StorageAccess};
-use selvedge::stages::{self, Access};
-use selvedge::types::{GpuEdgeEdge, GpuVertexFace, Node, Params, PassParams};
+use selvedge::low_level::stages::{self, Access};
+use selvedge::low_level::types::{GpuEdgeEdge, GpuVertexFace, Node, Params, PassParams};
+
+/// Parses and validates a stage with naga, as wgpu will; errors name the stage's file.
+fn validate(stage: &str) -> (naga::Module, naga::valid::ModuleInfo) {
+    let (path, src) = selvedge::low_level::shaders::source(stage);
+    let module = naga::front::wgsl::parse_str(&src)
+        .unwrap_or_else(|e| panic!("{}", e.emit_to_string_with_path(&src, path)));
+    let info = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::default(),
+    )
+    .validate(&module)
+    .unwrap_or_else(|e| panic!("{}", e.emit_to_string_with_path(&src, path)));
+    (module, info)
+}
 
 // WebGPU default limits.
 const MAX_STORAGE_BUFFERS_PER_STAGE: usize = 8;
@@ -18,23 +32,25 @@ const MAX_INVOCATIONS: u32 = 256;
 
 #[test]
 fn every_shader_validates() {
-    for (stage, path, _) in selvedge::shaders::STAGES {
-        if let Err(e) = selvedge::shaders::validate(stage) {
-            panic!("{path}: {e}");
-        }
+    for (stage, path, _) in selvedge::low_level::shaders::STAGES {
+        let _ = path;
+        validate(stage);
     }
 }
 
 #[test]
 fn every_stage_has_a_shader_and_a_binding_list() {
-    let names: Vec<_> = selvedge::shaders::STAGES.iter().map(|s| s.0).collect();
+    let names: Vec<_> = selvedge::low_level::shaders::STAGES
+        .iter()
+        .map(|s| s.0)
+        .collect();
     let descs: Vec<_> = stages::ALL.iter().map(|d| d.name).collect();
     assert_eq!(names, descs);
 }
 
 #[test]
 fn struct_sizes_match_rust() {
-    let (module, _) = selvedge::shaders::validate("narrow_phase").unwrap();
+    let (module, _) = validate("narrow_phase");
     let gctx = module.to_ctx();
     let size_of = |name: &str| {
         let (_, ty) = module
@@ -63,7 +79,7 @@ fn struct_sizes_match_rust() {
 #[test]
 fn bindings_workgroups_and_limits_match() {
     for desc in stages::ALL {
-        let (module, info) = selvedge::shaders::validate(desc.name).unwrap();
+        let (module, info) = validate(desc.name);
         for entry in desc.entries {
             let (ep_index, ep) = module
                 .entry_points
@@ -154,7 +170,7 @@ fn bindings_workgroups_and_limits_match() {
 #[test]
 fn shader_constants_match_rust() {
     let body = |name: &str| {
-        selvedge::shaders::STAGES
+        selvedge::low_level::shaders::STAGES
             .iter()
             .find(|s| s.0 == name)
             .unwrap()
@@ -162,15 +178,15 @@ fn shader_constants_match_rust() {
     };
     assert!(body("bitonic_sort").contains(&format!(
         "const TILE: u32 = {}u;",
-        selvedge::sizes::SORT_TILE
+        selvedge::low_level::sizes::SORT_TILE
     )));
     assert!(body("subtree").contains(&format!(
         "const ST: u32 = {}u;",
-        selvedge::sizes::SUBTREE_SLOTS
+        selvedge::low_level::sizes::SUBTREE_SLOTS
     )));
     assert!(body("traverse").contains(&format!(
         "const STACK: u32 = {}u;",
-        selvedge::sizes::TRAVERSE_STACK
+        selvedge::low_level::sizes::TRAVERSE_STACK
     )));
     let shared = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
@@ -179,6 +195,6 @@ fn shader_constants_match_rust() {
     .unwrap();
     assert!(shared.contains(&format!(
         "const ADJACENT_BIT: u32 = 0x{:08x}u;",
-        selvedge::types::ADJACENT_BIT
+        selvedge::low_level::types::ADJACENT_BIT
     )));
 }

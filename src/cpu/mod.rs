@@ -12,8 +12,6 @@ pub mod refit;
 pub mod subdivide;
 pub mod traverse;
 
-use std::time::{Duration, Instant};
-
 use crate::contacts::RawContacts;
 use crate::sizes::{Plan, Schedule, TreeShape};
 use crate::topology::Topology;
@@ -102,22 +100,11 @@ pub fn refit(
     (nodes, finite)
 }
 
-/// Wall time of each CPU stage.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct CpuTimes {
-    pub build: Duration,
-    pub r_triangle: Duration,
-    pub refit: Duration,
-    pub traverse: Duration,
-    pub narrow_phase: Duration,
-}
-
 /// The whole CPU path for one frame, from scratch.
 pub struct CpuPipeline {
     pub plan: Plan,
     pub tree: Tree,
     pub owned: Vec<u32>,
-    pub times: CpuTimes,
     /// Node tests of the last traversal.
     pub visits: u64,
 }
@@ -126,9 +113,7 @@ impl CpuPipeline {
     /// Builds the tree and ownership (the once-per-topology part).
     pub fn new(topo: &Topology, positions: &[[f32; 3]], ownership: bool) -> Self {
         let plan = Plan::new(TreeShape::new(topo.num_triangles()), Schedule::default());
-        let t0 = Instant::now();
         let tree = build(positions, &topo.triangles, &plan);
-        let t1 = Instant::now();
         let owned = r_triangle::owned(
             topo.num_vertices,
             topo.edges.len(),
@@ -136,16 +121,10 @@ impl CpuPipeline {
             &topo.tri_edges,
             ownership,
         );
-        let times = CpuTimes {
-            build: t1 - t0,
-            r_triangle: t1.elapsed(),
-            ..Default::default()
-        };
         Self {
             plan,
             tree,
             owned,
-            times,
             visits: 0,
         }
     }
@@ -157,18 +136,11 @@ impl CpuPipeline {
         positions: &[[f32; 3]],
         h: f32,
     ) -> (RawContacts, bool) {
-        let t0 = Instant::now();
         let (nodes, finite) = refit(positions, &topo.triangles, &self.tree, &self.plan, h);
-        let t1 = Instant::now();
         let (pairs, visits) = traverse::traverse(&nodes, &topo.triangles);
         self.visits = visits;
-        let t2 = Instant::now();
         let (vertex_face, edge_edge) =
             narrow_phase::narrow_phase(positions, &topo.triangles, &self.owned, &pairs, h * h);
-        let t3 = Instant::now();
-        self.times.refit = t1 - t0;
-        self.times.traverse = t2 - t1;
-        self.times.narrow_phase = t3 - t2;
         (
             RawContacts {
                 pairs,

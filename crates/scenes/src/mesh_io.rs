@@ -28,7 +28,7 @@ use ply_rs::ply::{
     ScalarType,
 };
 
-use crate::mesh::Mesh;
+use selvedge::Mesh;
 
 /// Why a mesh file could not be loaded. Every message starts with the file name.
 #[derive(Debug, thiserror::Error)]

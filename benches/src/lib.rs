@@ -3,7 +3,11 @@
 //! Every timing is a median after warm-up; every speed figure comes with an accuracy figure
 //! (exact comparison with the f64 brute force where it is affordable, GPU == CPU path above).
 
+pub mod device;
+pub mod error;
 pub mod report;
+pub mod soak;
+pub mod timing;
 
 use std::collections::HashSet;
 use std::path::PathBuf;
@@ -13,12 +17,14 @@ use std::time::{Duration, Instant};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
-use crate::cpu::{brute_force, CpuPipeline};
 use crate::error::Result;
-use crate::gpu;
-use crate::scene::{self, Animation, FastFlap, FoldClosing};
-use crate::timing::{self, median};
-use crate::{validate, Config, Contacts, Detector, Mesh, PassMode, Pipelines, Schedule, Topology};
+use crate::timing::median;
+use selvedge::cpu::{brute_force, CpuPipeline};
+use selvedge::gpu;
+use selvedge::{
+    validate, Config, Contacts, Detector, Mesh, PassMode, Pipelines, Schedule, Topology,
+};
+use selvedge_scenes::{self as scene, Animation, FastFlap, FoldClosing};
 
 /// What to run.
 #[derive(Clone, Debug)]
@@ -262,11 +268,12 @@ impl Ctx {
             mesh,
             config,
         )
+        .map_err(Into::into)
     }
 
     /// GPU contacts with the outputs already grown to fit (so timing runs never overflow).
     fn gpu_contacts(&self, det: &mut Detector) -> Result<Contacts> {
-        pollster::block_on(det.detect(&self.device, &self.queue))
+        Ok(pollster::block_on(det.detect(&self.device, &self.queue))?)
     }
 
     fn time(&self, det: &mut Detector, mode: PassMode) -> Result<timing::GpuTimes> {
@@ -283,6 +290,7 @@ impl Ctx {
                 self.opts.runs
             },
         ))
+        .map_err(Into::into)
     }
 
     /// CPU path medians: (build, refit, traverse, narrow, contacts).
@@ -336,7 +344,7 @@ fn total_contacts(c: &Contacts) -> usize {
 /// No adapter, device errors, I/O errors.
 pub fn run(opts: Options) -> Result<Report> {
     let (adapter, device, queue, pipelines) =
-        pollster::block_on(gpu::open(opts.adapter.as_deref()))?;
+        pollster::block_on(device::open(opts.adapter.as_deref()))?;
     let info = adapter.get_info();
     let software = info.device_type == wgpu::DeviceType::Cpu;
     let mut opts = opts;
@@ -586,7 +594,7 @@ fn real_frames(ctx: &Ctx, dir: &std::path::Path, report: &mut Report) -> Result<
             .map(|n| n.to_string_lossy().to_string())
             .unwrap_or_default();
         ctx.bar.set_message(format!("real frame {name}"));
-        let mesh = match crate::mesh_io::load_mesh(&path) {
+        let mesh = match selvedge_scenes::mesh_io::load_mesh(&path) {
             Ok(m) => m.mesh,
             Err(e) => {
                 report.notes.push(format!("{name}: {e}"));
@@ -637,10 +645,10 @@ fn peer(
         .triangles
         .iter()
         .map(|t| {
-            let (lo, hi) = crate::cpu::refit::triangle_box(
+            let (lo, hi) = selvedge::cpu::refit::triangle_box(
                 t.map(|v| mesh.positions[v as usize]),
                 h * 0.5,
-                crate::types::PAD_REL,
+                selvedge::low_level::types::PAD_REL,
             );
             Aabb::new(
                 Vector::new(lo[0], lo[1], lo[2]),
@@ -800,10 +808,10 @@ fn speed_accuracy(ctx: &Ctx, anim: &dyn Animation, report: &mut Report) -> Resul
                 ctx.queue.submit([encoder.finish()]);
                 let raw = match pollster::block_on(det.read_raw(&ctx.device, &ctx.queue)) {
                     Ok(r) => r,
-                    Err(crate::Error::Overflow { .. }) => {
+                    Err(selvedge::Error::Overflow { .. }) => {
                         pollster::block_on(det.detect_raw(&ctx.device, &ctx.queue))?
                     }
-                    Err(e) => return Err(e),
+                    Err(e) => return Err(e.into()),
                 };
                 let c = raw.into_contacts();
                 times.push(t0.elapsed());
@@ -879,7 +887,7 @@ fn box_area(det: &Detector, ctx: &Ctx) -> f64 {
         size,
     ))
     .unwrap_or_default();
-    let nodes: Vec<crate::types::Node> = bytemuck::pod_collect_to_vec(&bytes);
+    let nodes: Vec<selvedge::low_level::types::Node> = bytemuck::pod_collect_to_vec(&bytes);
     nodes
         .iter()
         .map(|nd| {

@@ -5,10 +5,10 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use clap::{Parser, Subcommand};
-use selvedge::cpu::{CpuPipeline, CpuTimes};
 use selvedge::gpu;
-use selvedge::timing::{self, GpuTimes};
-use selvedge::{scene, Config, Contacts, Detector, Mesh, PassMode, Topology};
+use selvedge::{Config, Contacts, Detector, Mesh, PassMode, Topology};
+use selvedge_bench::timing::{self, CpuTimes, GpuTimes};
+use selvedge_scenes as scene;
 
 #[derive(Parser)]
 #[command(
@@ -120,7 +120,7 @@ fn main() {
             quick,
             data,
         }) => {
-            let opts = selvedge::bench::Options {
+            let opts = selvedge_bench::Options {
                 adapter: cli.adapter.clone(),
                 sizes,
                 out: out.clone(),
@@ -130,7 +130,7 @@ fn main() {
                 data,
                 ..Default::default()
             };
-            selvedge::bench::run(opts)
+            selvedge_bench::run(opts)
                 .map(|_| println!("report written to {}", out.join("report.md").display()))
                 .map_err(|e| e.into())
         }
@@ -139,10 +139,17 @@ fn main() {
             triangles,
             check_every,
         }) => pollster::block_on(async {
-            let (adapter, device, queue, pipelines) = gpu::open(cli.adapter.as_deref()).await?;
+            let (adapter, device, queue, pipelines) =
+                selvedge_bench::device::open(cli.adapter.as_deref()).await?;
             println!("adapter: {}", gpu::describe(&adapter.get_info()));
-            let r =
-                selvedge::soak::soak(&device, &queue, pipelines, triangles, frames, check_every)?;
+            let r = selvedge_bench::soak::soak(
+                &device,
+                &queue,
+                pipelines,
+                triangles,
+                frames,
+                check_every,
+            )?;
             println!("{}", serde_json::to_string_pretty(&r)?);
             if r.mismatches > 0
                 || r.gpu_buffers_last > r.gpu_buffers_first
@@ -189,7 +196,7 @@ async fn default_job(filter: Option<&str>) -> Res<()> {
         mesh.num_triangles(),
         mesh.num_vertices()
     );
-    let (adapter, device, queue, pipelines) = gpu::open(filter).await?;
+    let (adapter, device, queue, pipelines) = selvedge_bench::device::open(filter).await?;
     println!("adapter: {}", gpu::describe(&adapter.get_info()));
     let mut det = Detector::new(&device, &queue, pipelines, &mesh, Config::new(h))?;
     let gpu_contacts = det.detect(&device, &queue).await?;
@@ -284,10 +291,10 @@ async fn contacts(
     check: bool,
     filter: Option<&str>,
 ) -> Res<()> {
-    let loaded = selvedge::mesh_io::load_mesh(path)?;
+    let loaded = selvedge_scenes::mesh_io::load_mesh(path)?;
     let mesh: &Mesh = &loaded.mesh;
-    selvedge::topology::check_thickness(h)?;
-    selvedge::topology::check_positions(&mesh.positions)?;
+    selvedge::check_thickness(h)?;
+    selvedge::check_positions(&mesh.positions)?;
     let topo = Topology::new(mesh.num_vertices(), &mesh.triangles)?;
     println!(
         "{}: {} vertices, {} triangles{}",
@@ -302,16 +309,15 @@ async fn contacts(
     );
     let t0 = Instant::now();
     let (adapter_name, found) = if use_cpu {
-        let mut cpu = CpuPipeline::new(&topo, &mesh.positions, true);
-        let (raw, _) = cpu.frame(&topo, &mesh.positions, h);
+        let (contacts, t) = timing::run_cpu(&topo, &mesh.positions, h);
         println!(
             "CPU path: build {} frame {}",
-            ms(cpu.times.build + cpu.times.r_triangle),
-            ms(cpu.times.refit + cpu.times.traverse + cpu.times.narrow_phase)
+            ms(t.build + t.r_triangle),
+            ms(t.refit + t.traverse + t.narrow_phase)
         );
-        ("cpu".to_string(), raw.into_contacts())
+        ("cpu".to_string(), contacts)
     } else {
-        let (adapter, device, queue, pipelines) = gpu::open(filter).await?;
+        let (adapter, device, queue, pipelines) = selvedge_bench::device::open(filter).await?;
         let info = adapter.get_info();
         println!("adapter: {}", gpu::describe(&info));
         let mut det = Detector::new(&device, &queue, pipelines, mesh, Config::new(h))?;
@@ -376,7 +382,7 @@ fn write_scene(kind: &str, triangles: usize, seed: u64, out: &std::path::Path) -
         other => return Err(format!("unknown scene {other:?} (folded, crumpled, random)").into()),
     };
     let mut w = std::io::BufWriter::new(std::fs::File::create(out)?);
-    selvedge::mesh_io::write_obj(&mesh, &mut w)?;
+    selvedge_scenes::mesh_io::write_obj(&mesh, &mut w)?;
     println!(
         "wrote {}: {kind}, {} triangles, {} vertices, median edge {}",
         out.display(),

@@ -5,13 +5,14 @@
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
-use crate::contacts::Contacts;
-use crate::cpu::{CpuPipeline, CpuTimes};
-use crate::error::Result;
-use crate::gpu::poll_wait;
-use crate::pipeline::{Detector, PassMode};
-use crate::profile::Profiler;
-use crate::topology::Topology;
+use selvedge::cpu;
+use selvedge::gpu::poll_wait;
+use selvedge::low_level::sizes::{Plan, Schedule, TreeShape};
+use selvedge::Contacts;
+use selvedge::Profiler;
+use selvedge::Result;
+use selvedge::Topology;
+use selvedge::{Detector, PassMode};
 
 /// Median of a list of durations (zero for an empty list).
 pub fn median(mut xs: Vec<Duration>) -> Duration {
@@ -140,24 +141,66 @@ pub struct CpuRuns {
     pub contacts: Contacts,
 }
 
+/// Wall time of each CPU stage.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct CpuTimes {
+    pub build: Duration,
+    pub r_triangle: Duration,
+    pub refit: Duration,
+    pub traverse: Duration,
+    pub narrow_phase: Duration,
+}
+
+/// One run of the CPU path from scratch, each stage timed: its contacts and stage times.
+pub fn run_cpu(topo: &Topology, positions: &[[f32; 3]], h: f32) -> (Contacts, CpuTimes) {
+    // The steps of `CpuPipeline::new` and `CpuPipeline::frame`, one clock reading between each.
+    let plan = Plan::new(TreeShape::new(topo.num_triangles()), Schedule::default());
+    let t0 = Instant::now();
+    let tree = cpu::build(positions, &topo.triangles, &plan);
+    let tb = Instant::now();
+    let owned = cpu::r_triangle::owned(
+        topo.num_vertices,
+        topo.edges.len(),
+        &topo.triangles,
+        &topo.tri_edges,
+        true,
+    );
+    let t1 = Instant::now();
+    let (nodes, _) = cpu::refit(positions, &topo.triangles, &tree, &plan, h);
+    let t2 = Instant::now();
+    let (pairs, _) = cpu::traverse::traverse(&nodes, &topo.triangles);
+    let t3 = Instant::now();
+    let (vertex_face, edge_edge) =
+        cpu::narrow_phase::narrow_phase(positions, &topo.triangles, &owned, &pairs, h * h);
+    let t4 = Instant::now();
+    let raw = selvedge::RawContacts {
+        pairs,
+        vertex_face,
+        edge_edge,
+    };
+    let times = CpuTimes {
+        build: tb - t0,
+        r_triangle: t1 - tb,
+        refit: t2 - t1,
+        traverse: t3 - t2,
+        narrow_phase: t4 - t3,
+    };
+    (raw.into_contacts(), times)
+}
+
 /// Times the CPU path: one warm-up run (whose contacts are kept), then `runs` timed runs.
 pub fn time_cpu(topo: &Topology, positions: &[[f32; 3]], h: f32, runs: usize) -> CpuRuns {
     let mut out = CpuRuns::default();
     let (mut build, mut frame) = (vec![], vec![]);
     let mut stages: [Vec<Duration>; 5] = Default::default();
     for i in 0..runs + 1 {
-        let t0 = Instant::now();
-        let mut cpu = CpuPipeline::new(topo, positions, true);
-        let t1 = Instant::now();
-        let (raw, _) = cpu.frame(topo, positions, h);
-        let t2 = Instant::now();
+        let (contacts, c) = run_cpu(topo, positions, h);
         if i == 0 {
-            out.contacts = raw.into_contacts();
+            out.contacts = contacts;
             continue;
         }
-        build.push(t1 - t0);
-        frame.push(t2 - t1);
-        let c = cpu.times;
+        build.push(c.build + c.r_triangle);
+        frame.push(c.refit + c.traverse + c.narrow_phase);
         for (v, d) in
             stages
                 .iter_mut()

@@ -3,8 +3,8 @@
 //! discrete checks tunnel. Every frame is a pure function of the frame number.
 
 use super::{grid_dims_for, grid_sheet, Crumple, Zigzag};
-use crate::mesh::Mesh;
 use rayon::prelude::*;
+use selvedge::Mesh;
 use std::f32::consts::PI;
 
 /// Motion of a fixed-topology mesh over frames. `positions(frame)` is deterministic, so runs
@@ -202,7 +202,7 @@ impl Animation for FastFlap {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::crumpled_cloth;
+    use crate::crumpled_cloth;
     use glam::Vec3;
 
     fn dist(a: [f32; 3], b: [f32; 3]) -> f32 {

@@ -4,7 +4,7 @@
 fn main() {
     let quick = std::env::var("SELVEDGE_BENCH_QUICK").is_ok_and(|v| v == "1");
     let out = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/bench-report");
-    let opts = selvedge::bench::Options {
+    let opts = selvedge_bench::Options {
         adapter: std::env::var("SELVEDGE_BENCH_ADAPTER").ok(),
         out: out.clone(),
         quick,
@@ -13,7 +13,7 @@ fn main() {
         ),
         ..Default::default()
     };
-    match selvedge::bench::run(opts) {
+    match selvedge_bench::run(opts) {
         Ok(_) => println!("report written to {}", out.join("report.md").display()),
         Err(e) => {
             eprintln!("selvedge bench: {e}");

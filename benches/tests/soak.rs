@@ -1,13 +1,11 @@
 //! Soak: its own test binary, so no other test's allocations show in the host-memory figure.
 
-mod common;
-
-use common::*;
-
 fn soak(frames: u32) {
-    let g = gpu();
-    let r =
-        selvedge::soak::soak(&g.device, &g.queue, g.pipelines.clone(), 1500, frames, 50).unwrap();
+    // lavapipe unless SELVEDGE_TEST_ADAPTER names another, as in the core's tests.
+    let filter = std::env::var("SELVEDGE_TEST_ADAPTER").unwrap_or_else(|_| "llvmpipe".into());
+    let (_, device, queue, pipelines) =
+        pollster::block_on(selvedge_bench::device::open(Some(&filter))).unwrap();
+    let r = selvedge_bench::soak::soak(&device, &queue, pipelines, 1500, frames, 50).unwrap();
     eprintln!("soak: {r:?}");
     assert_eq!(r.mismatches, 0);
     assert!(

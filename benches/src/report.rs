@@ -8,25 +8,17 @@ use plotters::prelude::*;
 use super::Report;
 use crate::error::{Error, Result};
 
-fn io(e: impl std::fmt::Display) -> Error {
-    Error::Wgpu {
-        context: "writing the benchmark report".into(),
-        message: e.to_string(),
-    }
-}
-
 /// `report.md`, `report.json`, `scaling.svg`, `speed_accuracy.svg` into `dir`.
 ///
 /// # Errors
 /// I/O and drawing errors.
 pub fn write(report: &Report, dir: &Path) -> Result<()> {
-    std::fs::create_dir_all(dir).map_err(io)?;
+    std::fs::create_dir_all(dir)?;
     std::fs::write(
         dir.join("report.json"),
-        serde_json::to_string_pretty(report).map_err(io)?,
-    )
-    .map_err(io)?;
-    std::fs::write(dir.join("report.md"), markdown(report)).map_err(io)?;
+        serde_json::to_string_pretty(report)?,
+    )?;
+    std::fs::write(dir.join("report.md"), markdown(report))?;
     scaling_chart(report, &dir.join("scaling.svg"))?;
     speed_accuracy_chart(report, &dir.join("speed_accuracy.svg"))?;
     Ok(())
@@ -259,10 +251,7 @@ pub fn markdown(r: &Report) -> String {
 }
 
 fn draw_err(e: impl std::fmt::Debug) -> Error {
-    Error::Wgpu {
-        context: "drawing a chart".into(),
-        message: format!("{e:?}"),
-    }
+    Error::Draw(format!("{e:?}"))
 }
 
 fn scaling_chart(r: &Report, path: &Path) -> Result<()> {

@@ -10,14 +10,15 @@
 //! monotonically can't cross itself, so contacts come from proximity, never from interpenetration.
 
 mod animation;
+pub mod mesh_io;
 
 pub use animation::{Animation, Crumpling, FastFlap, FoldClosing};
 
-use crate::mesh::Mesh;
 use glam::Vec3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
+use selvedge::Mesh;
 use std::f32::consts::{PI, TAU};
 
 /// Gap between neighbouring layers of the folded scenes, in cells.

@@ -72,7 +72,7 @@ fn contacts_json_gpu_equals_cpu_equals_brute_force() {
     ] {
         assert_eq!(g[key], c[key], "{key}");
     }
-    let k = selvedge::scene::folded_cloth(3000, 3).num_triangles();
+    let k = selvedge_scenes::folded_cloth(3000, 3).num_triangles();
     assert_eq!(g["triangles"], k + 2, "the quad becomes two triangles");
     assert!(g["triangulation"].as_str().unwrap().starts_with("fan"));
     assert!(g["vertex_face"].as_array().unwrap().len() > 10);

@@ -3,10 +3,10 @@
 
 use std::time::Instant;
 
-use crate::cpu::CpuPipeline;
-use crate::error::Result;
-use crate::scene::{self, Animation, Crumpling};
-use crate::{Config, Detector, Pipelines, Topology};
+use selvedge::cpu::CpuPipeline;
+use selvedge::Result;
+use selvedge::{Config, Detector, Pipelines, Topology};
+use selvedge_scenes::{self as scene, Animation, Crumpling};
 
 #[derive(Clone, Debug, Default, serde::Serialize)]
 pub struct SoakReport {

@@ -1,0 +1,1 @@
+//! selvedge in the browser (wasm32 only).

@@ -1,0 +1,42 @@
+//! The reference comparison itself: it must tell a real miss from a borderline case.
+
+use selvedge::cpu::CpuPipeline;
+use selvedge::validate::{band, compare_with_reference};
+use selvedge::{Topology, VertexFace};
+
+#[test]
+fn reference_comparison_tells_misses_from_band_cases() {
+    let mesh = selvedge_scenes::folded_cloth(2_000, 1);
+    let h = selvedge_scenes::median_edge_length(&mesh) * 0.5;
+    let topo = Topology::new(mesh.num_vertices(), &mesh.triangles).unwrap();
+    let mut cpu = CpuPipeline::new(&topo, &mesh.positions, true);
+    let reference = cpu.frame(&topo, &mesh.positions, h).0.into_contacts();
+    let band = band(&mesh.positions, h);
+    let same = compare_with_reference(&reference, &reference, &mesh, h as f64, band);
+    assert!(same.is_exact() && same.borderline == 0);
+
+    // Drop the closest vertex-face contact (a sure one) and invent a far one.
+    let mut found = reference.clone();
+    let closest = (0..found.vertex_face.len())
+        .min_by(|&a, &b| {
+            let d = |i: usize| found.vertex_face[i].distance;
+            d(a).total_cmp(&d(b))
+        })
+        .unwrap();
+    found.vertex_face.remove(closest);
+    let far = found.vertex_face[0];
+    let v = (0..mesh.num_vertices() as u32)
+        .find(|&v| {
+            let t = mesh.triangles[far.face as usize];
+            let q = mesh.positions[v as usize];
+            !t.contains(&v)
+                && t.iter().all(|&w| {
+                    let p = mesh.positions[w as usize];
+                    (0..3).any(|i| (p[i] - q[i]).abs() > 10.0 * h)
+                })
+        })
+        .unwrap();
+    found.vertex_face.push(VertexFace { vertex: v, ..far });
+    let c = compare_with_reference(&found, &reference, &mesh, h as f64, band);
+    assert_eq!((c.missing.len(), c.extra.len()), (1, 1), "{c:?}");
+}
