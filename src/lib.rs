@@ -28,13 +28,15 @@
 //! ```
 
 mod buffers;
+mod config;
 mod contacts;
 #[cfg(feature = "cpu")]
 pub mod cpu;
+mod detector;
 mod error;
 pub mod gpu;
 mod mesh;
-mod pipeline;
+mod pipelines;
 mod profile;
 mod shaders;
 mod sizes;
@@ -44,12 +46,12 @@ mod types;
 #[cfg(feature = "cpu")]
 pub mod validate;
 
+pub use config::{Config, OverflowPolicy, PassMode};
 pub use contacts::{Contacts, EdgeEdge, RawContacts, TrianglePair, VertexFace};
+pub use detector::{Counts, Detector, OutputBuffers, VertexBuffer};
 pub use error::{Error, Result};
 pub use mesh::Mesh;
-pub use pipeline::{
-    Config, Counts, Detector, OutputBuffers, OverflowPolicy, PassMode, Pipelines, VertexBuffer,
-};
+pub use pipelines::Pipelines;
 pub use profile::Profiler;
 pub use sizes::{Capacities, Schedule};
 pub use topology::{check_positions, check_thickness, Topology};

@@ -1,62 +1,34 @@
-//! WGSL sources: `wgsl/shared/types.wgsl` prepended to each stage's file. Errors name the file.
+//! WGSL sources. Each stage module owns its [`Shader`]; `wgsl/shared/types.wgsl` is prepended to
+//! every one, so errors name the stage's file.
 
 pub const SHARED_PATH: &str = "wgsl/shared/types.wgsl";
 const SHARED: &str = include_str!("../wgsl/shared/types.wgsl");
 
-/// (stage, path, source) of every stage, in pipeline order.
-pub const STAGES: [(&str, &str, &str); 9] = [
-    (
-        "centroid_aabb",
-        "wgsl/centroid_aabb.wgsl",
-        include_str!("../wgsl/centroid_aabb.wgsl"),
-    ),
-    (
-        "longest_axis",
-        "wgsl/longest_axis.wgsl",
-        include_str!("../wgsl/longest_axis.wgsl"),
-    ),
-    (
-        "bitonic_sort",
-        "wgsl/bitonic_sort.wgsl",
-        include_str!("../wgsl/bitonic_sort.wgsl"),
-    ),
-    (
-        "subdivide",
-        "wgsl/subdivide.wgsl",
-        include_str!("../wgsl/subdivide.wgsl"),
-    ),
-    (
-        "subtree",
-        "wgsl/subtree.wgsl",
-        include_str!("../wgsl/subtree.wgsl"),
-    ),
-    (
-        "r_triangle",
-        "wgsl/r_triangle.wgsl",
-        include_str!("../wgsl/r_triangle.wgsl"),
-    ),
-    (
-        "refit",
-        "wgsl/refit.wgsl",
-        include_str!("../wgsl/refit.wgsl"),
-    ),
-    (
-        "traverse",
-        "wgsl/traverse.wgsl",
-        include_str!("../wgsl/traverse.wgsl"),
-    ),
-    (
-        "narrow_phase",
-        "wgsl/narrow_phase.wgsl",
-        include_str!("../wgsl/narrow_phase.wgsl"),
-    ),
-];
-
-/// Path and full source of a stage.
-pub fn source(stage: &str) -> (&'static str, String) {
-    let (_, path, body) = STAGES
-        .iter()
-        .find(|s| s.0 == stage)
-        .unwrap_or_else(|| panic!("unknown stage {stage}"));
-    (path, format!("{SHARED}\n{body}"))
+/// One stage's WGSL file.
+#[derive(Debug)]
+pub struct Shader {
+    /// The stage's snake_case name (also its pass label suffix).
+    pub name: &'static str,
+    pub path: &'static str,
+    /// The file as written, without the shared prelude.
+    pub body: &'static str,
 }
+
+impl Shader {
+    /// The source wgpu compiles: the shared prelude, then the stage's file.
+    pub fn source(&self) -> String {
+        format!("{SHARED}\n{}", self.body)
+    }
+}
+
+/// Declares a stage's shader from `wgsl/<name>.wgsl`.
+macro_rules! stage_shader {
+    ($name:literal) => {
+        $crate::shaders::Shader {
+            name: $name,
+            path: concat!("wgsl/", $name, ".wgsl"),
+            body: include_str!(concat!("../../wgsl/", $name, ".wgsl")),
+        }
+    };
+}
+pub(crate) use stage_shader;

@@ -6,12 +6,13 @@ use std::collections::BTreeMap;
 
 use naga::valid::GlobalUse;
 use naga::{AddressSpace, StorageAccess};
-use selvedge::low_level::stages::{self, Access};
+use selvedge::low_level::shaders::Shader;
+use selvedge::low_level::stages::{self, Access, KERNELS};
 use selvedge::low_level::types::{GpuEdgeEdge, GpuVertexFace, Node, Params, PassParams};
 
 /// Parses and validates a stage with naga, as wgpu will; errors name the stage's file.
-fn validate(stage: &str) -> (naga::Module, naga::valid::ModuleInfo) {
-    let (path, src) = selvedge::low_level::shaders::source(stage);
+fn validate(shader: &Shader) -> (naga::Module, naga::valid::ModuleInfo) {
+    let (path, src) = (shader.path, shader.source());
     let module = naga::front::wgsl::parse_str(&src)
         .unwrap_or_else(|e| panic!("{}", e.emit_to_string_with_path(&src, path)));
     let info = naga::valid::Validator::new(
@@ -30,27 +31,53 @@ const MAX_DYNAMIC_UNIFORM_BUFFERS: usize = 8;
 const MAX_WORKGROUP_STORAGE: u32 = 16_384;
 const MAX_INVOCATIONS: u32 = 256;
 
+/// Each stage's shader once, in pipeline order.
+fn shaders() -> Vec<&'static Shader> {
+    let mut out: Vec<&'static Shader> = Vec::new();
+    for e in KERNELS.iter() {
+        if !out.iter().any(|s| s.name == e.shader.name) {
+            out.push(e.shader);
+        }
+    }
+    out
+}
+
 #[test]
 fn every_shader_validates() {
-    for (stage, path, _) in selvedge::low_level::shaders::STAGES {
-        let _ = path;
-        validate(stage);
+    for shader in shaders() {
+        validate(shader);
     }
 }
 
 #[test]
-fn every_stage_has_a_shader_and_a_binding_list() {
-    let names: Vec<_> = selvedge::low_level::shaders::STAGES
-        .iter()
-        .map(|s| s.0)
-        .collect();
-    let descs: Vec<_> = stages::ALL.iter().map(|d| d.name).collect();
-    assert_eq!(names, descs);
+fn every_stage_file_is_named_after_its_stage() {
+    let names: Vec<_> = shaders().iter().map(|s| s.name).collect();
+    assert_eq!(
+        names,
+        [
+            "centroid_aabb",
+            "r_triangle",
+            "longest_axis",
+            "bitonic_sort",
+            "subdivide",
+            "subtree",
+            "refit",
+            "traverse",
+            "narrow_phase"
+        ]
+    );
+    for shader in shaders() {
+        assert_eq!(shader.path, format!("wgsl/{}.wgsl", shader.name));
+        let on_disk =
+            std::fs::read_to_string(format!("{}/{}", env!("CARGO_MANIFEST_DIR"), shader.path))
+                .unwrap();
+        assert_eq!(on_disk, shader.body, "{}", shader.path);
+    }
 }
 
 #[test]
 fn struct_sizes_match_rust() {
-    let (module, _) = validate("narrow_phase");
+    let (module, _) = validate(&stages::narrow_phase::SHADER);
     let gctx = module.to_ctx();
     let size_of = |name: &str| {
         let (_, ty) = module
@@ -78,9 +105,10 @@ fn struct_sizes_match_rust() {
 
 #[test]
 fn bindings_workgroups_and_limits_match() {
-    for desc in stages::ALL {
-        let (module, info) = validate(desc.name);
-        for entry in desc.entries {
+    for entry in KERNELS.iter() {
+        let desc = entry.shader;
+        let (module, info) = validate(desc);
+        {
             let (ep_index, ep) = module
                 .entry_points
                 .iter()
@@ -169,13 +197,7 @@ fn bindings_workgroups_and_limits_match() {
 
 #[test]
 fn shader_constants_match_rust() {
-    let body = |name: &str| {
-        selvedge::low_level::shaders::STAGES
-            .iter()
-            .find(|s| s.0 == name)
-            .unwrap()
-            .2
-    };
+    let body = |name: &str| shaders().into_iter().find(|s| s.name == name).unwrap().body;
     assert!(body("bitonic_sort").contains(&format!(
         "const TILE: u32 = {}u;",
         selvedge::low_level::sizes::SORT_TILE

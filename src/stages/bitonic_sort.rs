@@ -1,7 +1,8 @@
 //! `wgsl/bitonic_sort.wgsl`: per-node block sort of a level (workgroup-local stages and global
 //! merge steps; the step list comes from `sizes::Plan`).
 
-use super::{b, Access::*, Binding, Entry, Res::*, StageDesc};
+use super::{b, Access::*, Binding, Entry, Res::*};
+use crate::shaders::{stage_shader, Shader};
 use crate::sizes::WG_WIDE;
 
 const BINDINGS: &[Binding] = &[
@@ -12,24 +13,22 @@ const BINDINGS: &[Binding] = &[
     b(4, Keys, ReadWrite),
 ];
 
-pub const DESC: StageDesc = StageDesc {
-    name: "bitonic_sort",
-    entries: &[
-        Entry {
-            name: "sort_local",
-            function: "sort_local",
-            workgroup_size: WG_WIDE,
-            bindings: BINDINGS,
-        },
-        Entry {
-            name: "merge_global",
-            function: "merge_global",
-            workgroup_size: WG_WIDE,
-            bindings: &[
-                b(0, Params, Uniform),
-                b(1, PassTable, UniformDynamic),
-                b(4, Keys, ReadWrite),
-            ],
-        },
+pub const SHADER: Shader = stage_shader!("bitonic_sort");
+
+pub const SORT_LOCAL: Entry = Entry {
+    shader: &SHADER,
+    function: "sort_local",
+    workgroup_size: WG_WIDE,
+    bindings: BINDINGS,
+};
+
+pub const MERGE_GLOBAL: Entry = Entry {
+    shader: &SHADER,
+    function: "merge_global",
+    workgroup_size: WG_WIDE,
+    bindings: &[
+        b(0, Params, Uniform),
+        b(1, PassTable, UniformDynamic),
+        b(4, Keys, ReadWrite),
     ],
 };

@@ -1,6 +1,7 @@
-//! One module per GPU stage: its entry points and, for each, the positional binding list the
-//! bind group layout, the bind groups and the shader-contract test are all made from.
-//! Stage modules never call each other; `Pipeline::record_*` orders them.
+//! One module per GPU stage. Each owns its WGSL ([`Shader`]) and its entry points ([`Entry`]:
+//! function, workgroup size, and the positional binding list that the bind group layout, the
+//! bind groups and the shader-contract test are all made from). [`KERNELS`] is the one list of
+//! every entry point; `Detector::record_*` orders them. Stage modules never call each other.
 
 pub mod bitonic_sort;
 pub mod centroid_aabb;
@@ -11,6 +12,8 @@ pub mod refit;
 pub mod subdivide;
 pub mod subtree;
 pub mod traverse;
+
+use crate::shaders::Shader;
 
 /// The buffers a binding can name (resolved by `buffers::Buffers::resolve`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -65,40 +68,103 @@ pub const fn b(binding: u32, res: Res, access: Access) -> Binding {
     }
 }
 
-/// One entry point and what it binds (group 0).
-#[derive(Clone, Copy, Debug)]
+/// One entry point of a stage and what it binds (group 0).
+#[derive(Debug)]
 pub struct Entry {
-    /// Pass/pipeline label suffix and WGSL function name.
-    pub name: &'static str,
+    pub shader: &'static Shader,
+    /// WGSL function name.
     pub function: &'static str,
     pub workgroup_size: u32,
     pub bindings: &'static [Binding],
 }
 
-#[derive(Clone, Copy, Debug)]
-pub struct StageDesc {
-    pub name: &'static str,
-    pub entries: &'static [Entry],
-}
+impl Entry {
+    /// `selvedge.<stage>.<function>`: the label of its pipeline and bind groups.
+    pub fn label(&self) -> String {
+        format!("selvedge.{}.{}", self.shader.name, self.function)
+    }
 
-impl StageDesc {
-    pub fn entry(&self, name: &str) -> usize {
-        self.entries
+    /// Whether it takes a per-dispatch slot of the pass table (a dynamic offset).
+    pub fn dynamic(&self) -> bool {
+        self.bindings
             .iter()
-            .position(|e| e.name == name)
-            .unwrap_or_else(|| panic!("{}: no entry {name}", self.name))
+            .any(|b| b.access == Access::UniformDynamic)
     }
 }
 
-/// Every stage, in pipeline order.
-pub const ALL: [&StageDesc; 9] = [
-    &centroid_aabb::DESC,
-    &longest_axis::DESC,
-    &bitonic_sort::DESC,
-    &subdivide::DESC,
-    &subtree::DESC,
-    &r_triangle::DESC,
-    &refit::DESC,
-    &traverse::DESC,
-    &narrow_phase::DESC,
-];
+/// One value per entry point, in pipeline order (vello's `FullShaders`): the entries themselves
+/// ([`KERNELS`]), their compiled pipelines, or a detector's bind groups.
+#[derive(Clone, Debug)]
+pub struct Kernels<T> {
+    pub centroids: T,
+    pub r_triangle_claim: T,
+    pub r_triangle_mark: T,
+    pub bounds: T,
+    pub longest_axis: T,
+    pub sort_local: T,
+    pub merge_global: T,
+    pub subdivide: T,
+    pub subtree: T,
+    pub refit: T,
+    pub traverse: T,
+    pub narrow_prepare: T,
+    pub narrow_phase: T,
+}
+
+impl<T> Kernels<T> {
+    /// Every value, in pipeline order.
+    pub fn iter(&self) -> impl Iterator<Item = &T> {
+        [
+            &self.centroids,
+            &self.r_triangle_claim,
+            &self.r_triangle_mark,
+            &self.bounds,
+            &self.longest_axis,
+            &self.sort_local,
+            &self.merge_global,
+            &self.subdivide,
+            &self.subtree,
+            &self.refit,
+            &self.traverse,
+            &self.narrow_prepare,
+            &self.narrow_phase,
+        ]
+        .into_iter()
+    }
+
+    /// The same table with `f` applied to every value.
+    pub fn map<U>(&self, mut f: impl FnMut(&T) -> U) -> Kernels<U> {
+        Kernels {
+            centroids: f(&self.centroids),
+            r_triangle_claim: f(&self.r_triangle_claim),
+            r_triangle_mark: f(&self.r_triangle_mark),
+            bounds: f(&self.bounds),
+            longest_axis: f(&self.longest_axis),
+            sort_local: f(&self.sort_local),
+            merge_global: f(&self.merge_global),
+            subdivide: f(&self.subdivide),
+            subtree: f(&self.subtree),
+            refit: f(&self.refit),
+            traverse: f(&self.traverse),
+            narrow_prepare: f(&self.narrow_prepare),
+            narrow_phase: f(&self.narrow_phase),
+        }
+    }
+}
+
+/// Every entry point of every stage.
+pub const KERNELS: Kernels<&'static Entry> = Kernels {
+    centroids: &centroid_aabb::CENTROIDS,
+    r_triangle_claim: &r_triangle::CLAIM,
+    r_triangle_mark: &r_triangle::MARK,
+    bounds: &centroid_aabb::BOUNDS,
+    longest_axis: &longest_axis::MAIN,
+    sort_local: &bitonic_sort::SORT_LOCAL,
+    merge_global: &bitonic_sort::MERGE_GLOBAL,
+    subdivide: &subdivide::MAIN,
+    subtree: &subtree::MAIN,
+    refit: &refit::CHUNK,
+    traverse: &traverse::MAIN,
+    narrow_prepare: &narrow_phase::PREPARE,
+    narrow_phase: &narrow_phase::MAIN,
+};

@@ -1,6 +1,7 @@
 //! `wgsl/r_triangle.wgsl`: min-index ownership of vertices and edges.
 
-use super::{b, Access::*, Binding, Entry, Res::*, StageDesc};
+use super::{b, Access::*, Binding, Entry, Res::*};
+use crate::shaders::{stage_shader, Shader};
 use crate::sizes::WG_WIDE;
 
 const BINDINGS: &[Binding] = &[
@@ -12,20 +13,18 @@ const BINDINGS: &[Binding] = &[
     b(5, Owned, ReadWrite),
 ];
 
-pub const DESC: StageDesc = StageDesc {
-    name: "r_triangle",
-    entries: &[
-        Entry {
-            name: "claim",
-            function: "claim",
-            workgroup_size: WG_WIDE,
-            bindings: BINDINGS.split_at(5).0,
-        },
-        Entry {
-            name: "mark",
-            function: "mark",
-            workgroup_size: WG_WIDE,
-            bindings: BINDINGS,
-        },
-    ],
+pub const SHADER: Shader = stage_shader!("r_triangle");
+
+pub const CLAIM: Entry = Entry {
+    shader: &SHADER,
+    function: "claim",
+    workgroup_size: WG_WIDE,
+    bindings: BINDINGS.split_at(5).0,
+};
+
+pub const MARK: Entry = Entry {
+    shader: &SHADER,
+    function: "mark",
+    workgroup_size: WG_WIDE,
+    bindings: BINDINGS,
 };

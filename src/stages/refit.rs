@@ -1,23 +1,23 @@
 //! `wgsl/refit.wgsl`: node boxes bottom-up, up to nine levels per dispatch.
 
-use super::{b, Access::*, Entry, Res::*, StageDesc};
+use super::{b, Access::*, Entry, Res::*};
+use crate::shaders::{stage_shader, Shader};
 use crate::sizes::WG_WIDE;
 
-pub const DESC: StageDesc = StageDesc {
-    name: "refit",
-    entries: &[Entry {
-        name: "chunk",
-        function: "chunk",
-        workgroup_size: WG_WIDE,
-        bindings: &[
-            b(0, Params, Uniform),
-            b(1, PassTable, UniformDynamic),
-            b(2, Positions, Read),
-            b(3, Triangles, Read),
-            b(4, LeafTri, Read),
-            b(5, NodeRange, Read),
-            b(6, Nodes, ReadWrite),
-            b(7, Counters, ReadWrite),
-        ],
-    }],
+pub const SHADER: Shader = stage_shader!("refit");
+
+pub const CHUNK: Entry = Entry {
+    shader: &SHADER,
+    function: "chunk",
+    workgroup_size: WG_WIDE,
+    bindings: &[
+        b(0, Params, Uniform),
+        b(1, PassTable, UniformDynamic),
+        b(2, Positions, Read),
+        b(3, Triangles, Read),
+        b(4, LeafTri, Read),
+        b(5, NodeRange, Read),
+        b(6, Nodes, ReadWrite),
+        b(7, Counters, ReadWrite),
+    ],
 };

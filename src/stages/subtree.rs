@@ -2,24 +2,24 @@
 //! [`SUBTREE_SLOTS`](crate::sizes::SUBTREE_SLOTS) slots, one workgroup per block, in a single
 //! dispatch.
 
-use super::{b, Access::*, Entry, Res::*, StageDesc};
+use super::{b, Access::*, Entry, Res::*};
+use crate::shaders::{stage_shader, Shader};
 use crate::sizes::WG_WIDE;
 
-pub const DESC: StageDesc = StageDesc {
-    name: "subtree",
-    entries: &[Entry {
-        name: "main",
-        function: "main",
-        workgroup_size: WG_WIDE,
-        bindings: &[
-            b(0, Params, Uniform),
-            b(1, PassTable, UniformDynamic),
-            b(2, Centroids, Read),
-            b(3, Keys, Read),
-            b(4, NodeBounds, ReadWrite),
-            b(5, NodeAxis, ReadWrite),
-            b(6, NodeRange, ReadWrite),
-            b(7, LeafTri, ReadWrite),
-        ],
-    }],
+pub const SHADER: Shader = stage_shader!("subtree");
+
+pub const MAIN: Entry = Entry {
+    shader: &SHADER,
+    function: "main",
+    workgroup_size: WG_WIDE,
+    bindings: &[
+        b(0, Params, Uniform),
+        b(1, PassTable, UniformDynamic),
+        b(2, Centroids, Read),
+        b(3, Keys, Read),
+        b(4, NodeBounds, ReadWrite),
+        b(5, NodeAxis, ReadWrite),
+        b(6, NodeRange, ReadWrite),
+        b(7, LeafTri, ReadWrite),
+    ],
 };

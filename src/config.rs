@@ -1,0 +1,52 @@
+//! What a detector is asked to do: thickness, capacities, overflow and rebuild policies.
+
+use crate::sizes::{Capacities, Schedule};
+
+/// What to do when a frame finds more records than the output buffers hold.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OverflowPolicy {
+    /// Return [`Error::Overflow`](crate::Error::Overflow) with the exact count needed.
+    Error,
+    /// Grow the outputs to fit and run the frame again (the default).
+    Regrow,
+}
+
+/// How the build's levels are split into compute passes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PassMode {
+    /// All levels in one pass (fastest: a pass costs far more than a dispatch).
+    Fused,
+    /// One pass per stage per level, each timestamped (per-stage profiling).
+    PerStage,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct Config {
+    /// Contact distance h >= 0.
+    pub thickness: f32,
+    /// Starting output capacities (default: sized from the triangle count).
+    pub capacities: Option<Capacities>,
+    pub overflow: OverflowPolicy,
+    /// R-triangle ownership (on by default; off tests every feature of every pair, for A/B checks).
+    pub ownership: bool,
+    /// Rebuild policy: [`Detector::detect`](crate::Detector::detect) rebuilds the tree once a refitted tree's traversal
+    /// tests more than this factor times the nodes it tested right after the last build (a tree
+    /// gone stale after large motion stays exact, only slower). None: never rebuild.
+    pub rebuild_factor: Option<f32>,
+    /// Levels per dispatch (same results; [`Schedule::PER_LEVEL`] can be faster on software
+    /// adapters, where a workgroup barrier costs more than a dispatch).
+    pub schedule: Schedule,
+}
+
+impl Config {
+    pub fn new(thickness: f32) -> Self {
+        Self {
+            thickness,
+            capacities: None,
+            overflow: OverflowPolicy::Regrow,
+            ownership: true,
+            rebuild_factor: Some(2.0),
+            schedule: Schedule::default(),
+        }
+    }
+}

@@ -1,0 +1,277 @@
+//! The detector: buffers and bind groups sized from one mesh, over pipelines compiled once per
+//! device. One file per concern: construction and accessors here, [`record`] (the only place
+//! that lists the stages in order), [`readback`] (counters and records to the host), [`policy`]
+//! (overflow and rebuild).
+
+mod bind;
+mod policy;
+mod readback;
+mod record;
+
+use std::sync::Arc;
+
+pub use readback::Counts;
+
+use crate::buffers::{Buffers, PositionBuffer};
+use crate::config::Config;
+use crate::error::{Error, Result};
+use crate::mesh::Mesh;
+use crate::pipelines::Pipelines;
+use crate::sizes::{BufferSizes, Capacities, Plan, TreeShape};
+use crate::stages::Kernels;
+use crate::topology::{check_positions, check_thickness, Topology};
+use crate::types::{Params, PAD_REL};
+use bind::Bound;
+use policy::check_limits;
+
+/// The GPU outputs, for callers who keep results on the GPU. Record counts are in `counters`
+/// (u32 each: pairs, vertex_face, edge_edge, flags); records past capacity were not written.
+pub struct OutputBuffers<'a> {
+    pub pairs: &'a wgpu::Buffer,
+    pub vertex_face: &'a wgpu::Buffer,
+    pub edge_edge: &'a wgpu::Buffer,
+    pub counters: &'a wgpu::Buffer,
+    pub capacities: Capacities,
+}
+
+/// Positions in an engine's vertex buffer: f32 triples at `offset_bytes + i * stride_bytes`.
+#[derive(Clone, Copy, Debug)]
+pub struct VertexBuffer<'a> {
+    pub buffer: &'a wgpu::Buffer,
+    pub offset_bytes: u64,
+    pub stride_bytes: u64,
+    pub num_vertices: usize,
+}
+
+/// A collision detector for one mesh topology on one device.
+pub struct Detector {
+    pipelines: Arc<Pipelines>,
+    topology: Topology,
+    plan: Plan,
+    params: Params,
+    config: Config,
+    capacities: Capacities,
+    buffers: Buffers,
+    /// Every entry point with this detector's bind groups.
+    kernels: Kernels<Bound>,
+    built: bool,
+    /// Staging for [`Detector::read_raw`], grown on demand.
+    readback: Option<wgpu::Buffer>,
+    /// Traversal cost of the first frame after the last build (None until measured).
+    visits_at_build: Option<u32>,
+    rebuilds: usize,
+}
+
+impl Detector {
+    /// Validates the mesh, uploads it and allocates every buffer. Nothing runs until
+    /// [`Detector::record_build`].
+    ///
+    /// # Errors
+    /// Bad indices, non-finite positions or thickness, or a mesh over the device's limits.
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        pipelines: Arc<Pipelines>,
+        mesh: &Mesh,
+        config: Config,
+    ) -> Result<Self> {
+        check_positions(&mesh.positions)?;
+        let topology = Topology::new(mesh.num_vertices(), &mesh.triangles)?;
+        let det = Self::with_topology(device, queue, pipelines, topology, None, config)?;
+        det.write_positions(queue, &mesh.positions);
+        Ok(det)
+    }
+
+    /// Like [`Detector::new`], reading positions from the engine's vertex buffer (it needs
+    /// `BufferUsages::STORAGE`). Positions are f32 triples at `offset_bytes + i * stride_bytes`
+    /// (both multiples of 4). Non-finite values there are detected on the GPU and reported.
+    ///
+    /// # Errors
+    /// As [`Detector::new`], plus [`Error::BadPositionLayout`].
+    pub fn with_vertex_buffer(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        pipelines: Arc<Pipelines>,
+        vertices: VertexBuffer<'_>,
+        triangles: &[[u32; 3]],
+        config: Config,
+    ) -> Result<Self> {
+        let VertexBuffer {
+            buffer: vertex_buffer,
+            offset_bytes,
+            stride_bytes,
+            num_vertices,
+        } = vertices;
+        if !offset_bytes.is_multiple_of(4) || !stride_bytes.is_multiple_of(4) || stride_bytes < 12 {
+            return Err(Error::BadPositionLayout(format!(
+                "offset {offset_bytes} and stride {stride_bytes} must be multiples of 4, stride >= 12"
+            )));
+        }
+        if !vertex_buffer.usage().contains(wgpu::BufferUsages::STORAGE) {
+            return Err(Error::BadPositionLayout(
+                "the vertex buffer needs BufferUsages::STORAGE".into(),
+            ));
+        }
+        let needed = if num_vertices == 0 {
+            0
+        } else {
+            offset_bytes + (num_vertices as u64 - 1) * stride_bytes + 12
+        };
+        if needed > vertex_buffer.size() {
+            return Err(Error::BadPositionLayout(format!(
+                "{num_vertices} positions need {needed} bytes, the buffer has {}",
+                vertex_buffer.size()
+            )));
+        }
+        let topology = Topology::new(num_vertices, triangles)?;
+        let pos = PositionBuffer {
+            buffer: vertex_buffer.clone(),
+            offset_words: (offset_bytes / 4) as u32,
+            stride_words: (stride_bytes / 4) as u32,
+            owned: false,
+        };
+        Self::with_topology(device, queue, pipelines, topology, Some(pos), config)
+    }
+
+    fn with_topology(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        pipelines: Arc<Pipelines>,
+        topology: Topology,
+        positions: Option<PositionBuffer>,
+        config: Config,
+    ) -> Result<Self> {
+        check_thickness(config.thickness)?;
+        let shape = TreeShape::new(topology.num_triangles());
+        let plan = Plan::new(shape, config.schedule);
+        let capacities = config
+            .capacities
+            .unwrap_or_else(|| Capacities::for_triangles(shape.triangles));
+        let sizes = BufferSizes::new(
+            topology.num_vertices,
+            topology.edges.len() as u32,
+            &shape,
+            &capacities,
+            &plan,
+        );
+        check_limits(device, &sizes)?;
+        let buffers = Buffers::new(
+            device,
+            sizes,
+            positions,
+            bytemuck::cast_slice(&topology.triangles),
+            bytemuck::cast_slice(&topology.tri_edges),
+            &plan.table_bytes(),
+        );
+        let kernels = bind::bind_all(device, &pipelines, &buffers);
+        let pos = &buffers.positions;
+        let params = Params {
+            num_tris: shape.triangles,
+            num_verts: topology.num_vertices,
+            levels: shape.levels,
+            virtual_len: shape.virtual_len,
+            pos_offset: pos.offset_words,
+            pos_stride: pos.stride_words,
+            ownership: config.ownership as u32,
+            half_h: config.thickness * 0.5,
+            h2: config.thickness * config.thickness,
+            pad_rel: PAD_REL,
+            cap_pairs: capacities.pairs,
+            cap_vf: capacities.vertex_face,
+            cap_ee: capacities.edge_edge,
+            ..Default::default()
+        };
+        queue.write_buffer(&buffers.params, 0, bytemuck::bytes_of(&params));
+        Ok(Self {
+            pipelines,
+            topology,
+            plan,
+            params,
+            config,
+            capacities,
+            buffers,
+            kernels,
+            built: false,
+            readback: None,
+            visits_at_build: None,
+            rebuilds: 0,
+        })
+    }
+
+    fn write_positions(&self, queue: &wgpu::Queue, positions: &[[f32; 3]]) {
+        queue.write_buffer(
+            &self.buffers.positions.buffer,
+            0,
+            bytemuck::cast_slice(positions),
+        );
+    }
+
+    /// New positions for the next frame (same topology). Not needed with a vertex buffer.
+    ///
+    /// # Errors
+    /// Wrong count, non-finite values, or a detector reading an engine's vertex buffer.
+    pub fn set_positions(&self, queue: &wgpu::Queue, positions: &[[f32; 3]]) -> Result<()> {
+        if positions.len() != self.topology.num_vertices as usize {
+            return Err(Error::PositionCount {
+                expected: self.topology.num_vertices as usize,
+                got: positions.len(),
+            });
+        }
+        if !self.buffers.positions.owned {
+            return Err(Error::BadPositionLayout(
+                "positions come from the engine's vertex buffer; write that buffer instead".into(),
+            ));
+        }
+        check_positions(positions)?;
+        self.write_positions(queue, positions);
+        Ok(())
+    }
+
+    /// Changes h (takes effect at the next frame; the tree need not be rebuilt).
+    ///
+    /// # Errors
+    /// [`Error::BadThickness`].
+    pub fn set_thickness(&mut self, queue: &wgpu::Queue, h: f32) -> Result<()> {
+        check_thickness(h)?;
+        self.config.thickness = h;
+        self.params.half_h = h * 0.5;
+        self.params.h2 = h * h;
+        queue.write_buffer(&self.buffers.params, 0, bytemuck::bytes_of(&self.params));
+        Ok(())
+    }
+
+    pub fn topology(&self) -> &Topology {
+        &self.topology
+    }
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+    pub fn capacities(&self) -> Capacities {
+        self.capacities
+    }
+    /// Bytes of GPU memory this detector holds (excluding an engine's vertex buffer).
+    pub fn gpu_bytes(&self) -> u64 {
+        self.buffers.total_bytes()
+            - if self.buffers.positions.owned {
+                0
+            } else {
+                self.buffers.sizes.positions
+            }
+    }
+    pub fn outputs(&self) -> OutputBuffers<'_> {
+        OutputBuffers {
+            pairs: &self.buffers.pairs,
+            vertex_face: &self.buffers.vertex_face,
+            edge_edge: &self.buffers.edge_edge,
+            counters: &self.buffers.counters,
+            capacities: self.capacities,
+        }
+    }
+    /// Internal buffers, for stage tests and validators.
+    pub fn buffers(&self) -> &Buffers {
+        &self.buffers
+    }
+}

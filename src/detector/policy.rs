@@ -1,0 +1,115 @@
+//! Overflow (typed error or regrow) and the rebuild policy.
+
+use super::Counts;
+use super::{bind, Detector};
+use crate::error::{Error, Result};
+use crate::sizes::{BufferSizes, Capacities};
+use crate::types::FLAG_NONFINITE;
+
+impl Detector {
+    pub(super) fn check(&self, c: &Counts) -> Result<()> {
+        if c.flags & FLAG_NONFINITE != 0 {
+            return Err(Error::NonFiniteOnGpu);
+        }
+        let caps = &self.capacities;
+        for (what, needed, capacity) in [
+            ("triangle pairs", c.pairs, caps.pairs),
+            ("vertex-face contacts", c.vertex_face, caps.vertex_face),
+            ("edge-edge contacts", c.edge_edge, caps.edge_edge),
+        ] {
+            if needed > capacity {
+                return Err(Error::Overflow {
+                    what,
+                    needed: needed as u64,
+                    capacity: capacity as u64,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Grows the outputs to hold `c` (with headroom) and rebuilds the bind groups that use them.
+    pub(super) fn regrow(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        c: &Counts,
+    ) -> Result<()> {
+        let grow = |need: u32, cap: u32| {
+            if need > cap {
+                need.saturating_add(need / 4).max(cap)
+            } else {
+                cap
+            }
+        };
+        let caps = Capacities {
+            pairs: grow(c.pairs, self.capacities.pairs),
+            vertex_face: grow(c.vertex_face, self.capacities.vertex_face),
+            edge_edge: grow(c.edge_edge, self.capacities.edge_edge),
+        };
+        let sizes = BufferSizes::new(
+            self.topology.num_vertices,
+            self.topology.edges.len() as u32,
+            &self.plan.shape,
+            &caps,
+            &self.plan,
+        );
+        check_limits(device, &sizes)?;
+        self.buffers.regrow_outputs(device, sizes);
+        self.capacities = caps;
+        self.params.cap_pairs = caps.pairs;
+        self.params.cap_vf = caps.vertex_face;
+        self.params.cap_ee = caps.edge_edge;
+        queue.write_buffer(&self.buffers.params, 0, bytemuck::bytes_of(&self.params));
+        self.kernels = bind::bind_all(device, &self.pipelines, &self.buffers);
+        Ok(())
+    }
+
+    /// Feeds the rebuild policy one frame's traversal cost.
+    /// Feeds the rebuild policy one frame's [`Counts::visits`]: the first frame after a build
+    /// sets the baseline; a later frame past `rebuild_factor` times it returns true and marks the
+    /// tree stale ([`Detector::detect`] then rebuilds; callers who record frames themselves
+    /// record a build).
+    pub fn observe_visits(&mut self, visits: u32) -> bool {
+        let Some(base) = self.visits_at_build else {
+            self.visits_at_build = Some(visits.max(1));
+            return false;
+        };
+        let stale = self
+            .config
+            .rebuild_factor
+            .is_some_and(|f| visits as f64 > f as f64 * base as f64);
+        if stale {
+            self.built = false;
+            self.rebuilds += 1;
+        }
+        stale
+    }
+
+    /// How many rebuilds the policy has asked for so far.
+    pub fn rebuilds_requested(&self) -> usize {
+        self.rebuilds
+    }
+}
+
+pub(super) fn check_limits(device: &wgpu::Device, sizes: &BufferSizes) -> Result<()> {
+    let limits = device.limits();
+    let (what, needed) = sizes.largest();
+    for (limit, available) in [
+        (
+            "max_storage_buffer_binding_size",
+            limits.max_storage_buffer_binding_size,
+        ),
+        ("max_buffer_size", limits.max_buffer_size),
+    ] {
+        if needed > available {
+            return Err(Error::DeviceLimit {
+                what,
+                limit,
+                needed,
+                available,
+            });
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,178 @@
+//! Recording into the caller's encoder: the only place that lists the stages in order.
+
+use super::Detector;
+use crate::config::PassMode;
+use crate::profile::Profiler;
+use crate::sizes::{fold_groups, Dispatch, SortStep, WG_TRAVERSE, WG_WIDE};
+use crate::types::NUM_COUNTERS;
+
+/// A compute pass labelled `label`, timestamped when a profiler is given and has room.
+fn begin(
+    encoder: &mut wgpu::CommandEncoder,
+    label: &'static str,
+    profiler: &mut Option<&mut Profiler>,
+) -> wgpu::ComputePass<'static> {
+    let timestamp_writes = profiler.as_deref_mut().and_then(|p| p.pass(label));
+    encoder
+        .begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some(label),
+            timestamp_writes,
+        })
+        .forget_lifetime()
+}
+
+fn wide(threads: u32) -> Dispatch {
+    Dispatch {
+        slot: 0,
+        groups: fold_groups(threads, WG_WIDE),
+    }
+}
+
+impl Detector {
+    /// Records the build (once per topology, or to rebuild a stale tree): centroids, ownership,
+    /// then per level centroid bounds, longest axis, sort and subdivision, the bottom ten
+    /// levels in one `subtree` dispatch. Call [`Detector::record_frame`] after it for contacts.
+    pub fn record_build(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        mode: PassMode,
+        profiler: Option<&mut Profiler>,
+    ) {
+        self.record_build_until(encoder, mode, profiler, None);
+        self.built = true;
+        // A new tree: the next observed frame sets the rebuild policy's baseline.
+        self.visits_at_build = None;
+    }
+
+    /// The build, stopped right after the sort of level `stop` (stage tests read the keys).
+    pub fn record_build_until(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        mode: PassMode,
+        mut profiler: Option<&mut Profiler>,
+        stop: Option<u32>,
+    ) {
+        let (b, kn) = (&self.buffers, &self.kernels);
+        let k = self.plan.shape.triangles;
+        encoder.clear_buffer(&b.node_bounds, 0, None);
+        encoder.clear_buffer(&b.vertex_owner, 0, None);
+        encoder.clear_buffer(&b.edge_owner, 0, None);
+        if k == 0 {
+            return;
+        }
+        {
+            let mut pass = begin(encoder, "selvedge.centroid_aabb", &mut profiler);
+            let groups = [fold_groups(self.plan.shape.virtual_len, WG_WIDE)[0], 1];
+            kn.centroids
+                .dispatch(&mut pass, 0, Dispatch { slot: 0, groups });
+        }
+        {
+            let mut pass = begin(encoder, "selvedge.r_triangle", &mut profiler);
+            kn.r_triangle_claim.dispatch(&mut pass, 0, wide(k));
+            kn.r_triangle_mark.dispatch(&mut pass, 0, wide(k));
+        }
+        let mut fused = (mode == PassMode::Fused)
+            .then(|| begin(encoder, "selvedge.build_levels", &mut profiler));
+        // In PerStage mode each stage of each level gets its own timestamped pass.
+        let mut pass_for =
+            |label: &'static str,
+             encoder: &mut wgpu::CommandEncoder,
+             fused: &mut Option<wgpu::ComputePass<'static>>,
+             f: &mut dyn FnMut(&mut wgpu::ComputePass<'_>)| {
+                match fused {
+                    Some(pass) => f(pass),
+                    None => f(&mut begin(encoder, label, &mut profiler)),
+                }
+            };
+        // The bottom levels go to one `subtree` dispatch, except for stage tests that stop
+        // after a level's sort (they read that level's keys, which `subtree` keeps on chip).
+        let subtree = self.plan.subtree.filter(|_| stop.is_none());
+        let levels = match subtree {
+            Some(_) => self.plan.per_level(),
+            None => &self.plan.levels[..],
+        };
+        // Per level: centroid_aabb.bounds -> longest_axis -> bitonic_sort -> subdivide.
+        for lp in levels {
+            let parity = (lp.level % 2) as usize;
+            let at = |groups| Dispatch {
+                slot: lp.slot,
+                groups,
+            };
+            pass_for("selvedge.centroid_aabb", encoder, &mut fused, &mut |p| {
+                kn.bounds.dispatch(p, parity, at(lp.slot_groups))
+            });
+            pass_for("selvedge.longest_axis", encoder, &mut fused, &mut |p| {
+                kn.longest_axis.dispatch(p, parity, at(lp.node_groups))
+            });
+            pass_for("selvedge.bitonic_sort", encoder, &mut fused, &mut |p| {
+                for step in &lp.sort {
+                    match *step {
+                        SortStep::Local(d) => kn.sort_local.dispatch(p, parity, d),
+                        SortStep::Global(d) => kn.merge_global.dispatch(p, parity, d),
+                    }
+                }
+            });
+            if stop == Some(lp.level) {
+                return;
+            }
+            pass_for("selvedge.subdivide", encoder, &mut fused, &mut |p| {
+                kn.subdivide.dispatch(p, parity, at(lp.slot_groups))
+            });
+        }
+        if let Some((first, d)) = subtree {
+            pass_for("selvedge.subtree", encoder, &mut fused, &mut |p| {
+                kn.subtree.dispatch(p, (first % 2) as usize, d)
+            });
+        }
+    }
+
+    /// Records one frame: refit (chunks of levels, deepest first), traversal, narrow
+    /// phase, and a copy of the counters for [`Detector::counts`]. Allocates nothing.
+    ///
+    /// # Panics
+    /// If [`Detector::record_build`] was never recorded.
+    pub fn record_frame(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        mut profiler: Option<&mut Profiler>,
+    ) {
+        assert!(
+            self.built,
+            "record_build must be recorded before record_frame"
+        );
+        let (b, kn) = (&self.buffers, &self.kernels);
+        let k = self.plan.shape.triangles;
+        encoder.clear_buffer(&b.counters, 0, None);
+        if k > 0 {
+            {
+                let mut pass = begin(encoder, "selvedge.refit", &mut profiler);
+                for &d in &self.plan.refit {
+                    kn.refit.dispatch(&mut pass, 0, d);
+                }
+            }
+            {
+                let mut pass = begin(encoder, "selvedge.traverse", &mut profiler);
+                let groups = fold_groups(k, WG_TRAVERSE);
+                kn.traverse
+                    .dispatch(&mut pass, 0, Dispatch { slot: 0, groups });
+            }
+            {
+                let mut pass = begin(encoder, "selvedge.narrow_phase", &mut profiler);
+                // One thread turns the pair count into the indirect grid.
+                let one = Dispatch {
+                    slot: 0,
+                    groups: [1, 1],
+                };
+                kn.narrow_prepare.dispatch(&mut pass, 0, one);
+                kn.narrow_phase.dispatch_indirect(&mut pass, &b.args);
+            }
+        }
+        encoder.copy_buffer_to_buffer(
+            &b.counters,
+            0,
+            &b.counters_readback,
+            0,
+            4 * NUM_COUNTERS as u64,
+        );
+    }
+}

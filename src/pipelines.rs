@@ -1,0 +1,96 @@
+//! Every entry point compiled for one device: build once, share (`Arc`) between detectors.
+
+use crate::error::{Error, Result};
+use crate::stages::{Access, Binding, Entry, Kernels, KERNELS};
+
+/// One compiled entry point.
+#[derive(Debug)]
+pub struct Compiled {
+    pub entry: &'static Entry,
+    pub layout: wgpu::BindGroupLayout,
+    pub pipeline: wgpu::ComputePipeline,
+}
+
+/// Every stage's pipelines for one device.
+#[derive(Debug)]
+pub struct Pipelines {
+    pub(crate) kernels: Kernels<Compiled>,
+}
+
+fn layout_entry(binding: &Binding) -> wgpu::BindGroupLayoutEntry {
+    let ty = match binding.access {
+        Access::Uniform | Access::UniformDynamic => wgpu::BufferBindingType::Uniform,
+        Access::Read => wgpu::BufferBindingType::Storage { read_only: true },
+        Access::ReadWrite => wgpu::BufferBindingType::Storage { read_only: false },
+    };
+    wgpu::BindGroupLayoutEntry {
+        binding: binding.binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::Buffer {
+            ty,
+            has_dynamic_offset: binding.access == Access::UniformDynamic,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
+impl Pipelines {
+    /// Compiles every stage (one shader module per WGSL file).
+    ///
+    /// # Errors
+    /// [`Error::Wgpu`] naming the stage's file, for a shader or pipeline the device rejects.
+    pub async fn new(device: &wgpu::Device) -> Result<Self> {
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let mut modules: Vec<(&str, wgpu::ShaderModule)> = Vec::new();
+        let kernels = KERNELS.map(|entry| {
+            let shader = entry.shader;
+            let module = match modules.iter().find(|(name, _)| *name == shader.name) {
+                Some((_, m)) => m.clone(),
+                None => {
+                    let m = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                        label: Some(shader.path),
+                        source: wgpu::ShaderSource::Wgsl(shader.source().into()),
+                    });
+                    modules.push((shader.name, m.clone()));
+                    m
+                }
+            };
+            compile(device, entry, &module)
+        });
+        if let Some(e) = scope.pop().await {
+            return Err(Error::Wgpu {
+                context: "compiling the stages' shaders".into(),
+                message: e.to_string(),
+            });
+        }
+        Ok(Self { kernels })
+    }
+}
+
+fn compile(device: &wgpu::Device, entry: &'static Entry, module: &wgpu::ShaderModule) -> Compiled {
+    let label = entry.label();
+    let entries: Vec<_> = entry.bindings.iter().map(layout_entry).collect();
+    let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some(&label),
+        entries: &entries,
+    });
+    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(&label),
+        bind_group_layouts: &[Some(&layout)],
+        immediate_size: 0,
+    });
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some(&label),
+        layout: Some(&pipeline_layout),
+        module,
+        entry_point: Some(entry.function),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    Compiled {
+        entry,
+        layout,
+        pipeline,
+    }
+}
