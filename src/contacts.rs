@@ -4,7 +4,6 @@ use crate::types::{GpuEdgeEdge, GpuVertexFace, ADJACENT_BIT};
 
 /// Two distinct triangles (a < b) whose boxes, each inflated by h/2, overlap.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct TrianglePair {
     pub a: u32,
     pub b: u32,
@@ -14,7 +13,6 @@ pub struct TrianglePair {
 
 /// A vertex within h of a triangle it is not part of.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct VertexFace {
     pub vertex: u32,
     pub face: u32,
@@ -25,7 +23,6 @@ pub struct VertexFace {
 
 /// Two edges sharing no vertex within h of each other. Each edge is (low, high); `a < b`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct EdgeEdge {
     pub a: [u32; 2],
     pub b: [u32; 2],
@@ -37,7 +34,6 @@ pub struct EdgeEdge {
 
 /// Contacts of one frame, sorted ascending by indices, without duplicates.
 #[derive(Clone, Debug, Default, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Contacts {
     pub triangle_pairs: Vec<TrianglePair>,
     pub vertex_face: Vec<VertexFace>,
