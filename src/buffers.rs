@@ -11,7 +11,10 @@ use crate::stages::Res;
 #[derive(Clone, Debug)]
 pub struct PositionBuffer {
     pub buffer: Buffer,
-    /// First position, in f32 words from the start of the buffer.
+    /// The bound range of `buffer` (an engine's buffer may be larger than a binding can be).
+    pub binding_offset: u64,
+    pub binding_size: u64,
+    /// First position, in f32 words from the start of the bound range.
     pub offset_words: u32,
     /// Words between consecutive positions (3 for packed `[f32; 3]`, 4 for `vec4`, ...).
     pub stride_words: u32,
@@ -40,10 +43,14 @@ pub struct Buffers {
     pub pairs: Buffer,
     pub vertex_face: Buffer,
     pub edge_edge: Buffer,
+    /// The same records in canonical order (`canonical_order`); pairs only when read back.
+    pub pairs_sorted: Buffer,
+    pub vertex_face_sorted: Buffer,
+    pub edge_edge_sorted: Buffer,
+    pub buckets: Buffer,
+    pub block_sums: Buffer,
     pub counters: Buffer,
     pub args: Buffer,
-    /// MAP_READ copy of the counters, written at the end of every frame.
-    pub counters_readback: Buffer,
 }
 
 fn storage(device: &wgpu::Device, label: &str, size: u64) -> Buffer {
@@ -79,11 +86,14 @@ impl Buffers {
         let st = U::STORAGE | U::COPY_SRC | U::COPY_DST;
         let positions = positions.unwrap_or_else(|| PositionBuffer {
             buffer: storage(device, "selvedge.positions", s.positions),
+            binding_offset: 0,
+            binding_size: s.positions,
             offset_words: 0,
             stride_words: 3,
             owned: true,
         });
-        let (pairs, vertex_face, edge_edge) = Self::outputs(device, &s);
+        let [pairs, vertex_face, edge_edge, pairs_sorted, vertex_face_sorted, edge_edge_sorted] =
+            Self::outputs(device, &s);
         Self {
             params: device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("selvedge.params"),
@@ -117,6 +127,11 @@ impl Buffers {
             pairs,
             vertex_face,
             edge_edge,
+            pairs_sorted,
+            vertex_face_sorted,
+            edge_edge_sorted,
+            buckets: storage(device, "selvedge.buckets", s.buckets),
+            block_sums: storage(device, "selvedge.block_sums", s.block_sums),
             counters: storage(device, "selvedge.counters", s.counters),
             args: device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("selvedge.args"),
@@ -124,27 +139,32 @@ impl Buffers {
                 usage: U::STORAGE | U::INDIRECT,
                 mapped_at_creation: false,
             }),
-            counters_readback: crate::gpu::staging(
-                device,
-                "selvedge.counters_readback",
-                s.counters,
-            ),
             sizes,
         }
     }
 
-    fn outputs(device: &wgpu::Device, s: &BufferSizes) -> (Buffer, Buffer, Buffer) {
-        (
+    fn outputs(device: &wgpu::Device, s: &BufferSizes) -> [Buffer; 6] {
+        [
             storage(device, "selvedge.pairs", s.pairs),
             storage(device, "selvedge.vertex_face", s.vf),
             storage(device, "selvedge.edge_edge", s.ee),
-        )
+            storage(device, "selvedge.pairs_sorted", s.pairs_sorted),
+            storage(device, "selvedge.vertex_face_sorted", s.vf_sorted),
+            storage(device, "selvedge.edge_edge_sorted", s.ee_sorted),
+        ]
     }
 
     /// Replaces the contact outputs with larger ones (after an overflow).
     pub fn regrow_outputs(&mut self, device: &wgpu::Device, sizes: BufferSizes) {
         self.sizes = sizes;
-        (self.pairs, self.vertex_face, self.edge_edge) = Self::outputs(device, &sizes);
+        [
+            self.pairs,
+            self.vertex_face,
+            self.edge_edge,
+            self.pairs_sorted,
+            self.vertex_face_sorted,
+            self.edge_edge_sorted,
+        ] = Self::outputs(device, &sizes);
     }
 
     /// The buffer a binding names; `parity` picks the ping-pong side for `Keys`/`NextKeys`.
@@ -163,7 +183,11 @@ impl Buffers {
                 offset: 0,
                 size: wgpu::BufferSize::new(std::mem::size_of::<crate::types::PassParams>() as u64),
             },
-            Res::Positions => whole(&self.positions.buffer),
+            Res::Positions => wgpu::BufferBinding {
+                buffer: &self.positions.buffer,
+                offset: self.positions.binding_offset,
+                size: wgpu::BufferSize::new(self.positions.binding_size),
+            },
             Res::Triangles => whole(&self.triangles),
             Res::TriEdges => whole(&self.tri_edges),
             Res::VertexOwner => whole(&self.vertex_owner),
@@ -180,6 +204,11 @@ impl Buffers {
             Res::Pairs => whole(&self.pairs),
             Res::VertexFace => whole(&self.vertex_face),
             Res::EdgeEdge => whole(&self.edge_edge),
+            Res::PairsSorted => whole(&self.pairs_sorted),
+            Res::VertexFaceSorted => whole(&self.vertex_face_sorted),
+            Res::EdgeEdgeSorted => whole(&self.edge_edge_sorted),
+            Res::Buckets => whole(&self.buckets),
+            Res::BlockSums => whole(&self.block_sums),
             Res::Counters => whole(&self.counters),
             Res::Args => whole(&self.args),
         }

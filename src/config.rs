@@ -36,6 +36,9 @@ pub struct Config {
     /// Levels per dispatch (same results; [`Schedule::PER_LEVEL`] can be faster on software
     /// adapters, where a workgroup barrier costs more than a dispatch).
     pub schedule: Schedule,
+    /// Also order the triangle pairs on the GPU and read them back in [`Detector::detect`](crate::Detector::detect)
+    /// (`Contacts::triangle_pairs`); off by default, since most callers want contacts only.
+    pub read_pairs: bool,
 }
 
 impl Config {
@@ -47,6 +50,7 @@ impl Config {
             ownership: true,
             rebuild_factor: Some(2.0),
             schedule: Schedule::default(),
+            read_pairs: false,
         }
     }
 }

@@ -48,61 +48,100 @@ pub struct RawContacts {
     pub edge_edge: Vec<GpuEdgeEdge>,
 }
 
+fn pair(p: [u32; 2]) -> TrianglePair {
+    TrianglePair {
+        a: p[0],
+        b: p[1] & !ADJACENT_BIT,
+        adjacent: p[1] & ADJACENT_BIT != 0,
+    }
+}
+
+fn vertex_face(c: &GpuVertexFace) -> VertexFace {
+    VertexFace {
+        vertex: c.v,
+        face: c.f,
+        distance: c.dist,
+        barycentric: c.bary,
+    }
+}
+
+fn edge_edge(c: &GpuEdgeEdge) -> EdgeEdge {
+    EdgeEdge {
+        a: c.a,
+        b: c.b,
+        distance: c.dist,
+        s: c.s,
+        t: c.t,
+    }
+}
+
+/// Records of type `T` packed in `bytes` (any alignment: a mapped GPU range), each read once.
+fn records<T: bytemuck::Pod, U>(bytes: &[u8], f: impl Fn(T) -> U) -> Vec<U> {
+    bytes
+        .chunks_exact(std::mem::size_of::<T>())
+        .map(|c| f(bytemuck::pod_read_unaligned(c)))
+        .collect()
+}
+
 impl RawContacts {
-    /// How many records repeat an earlier one's indices (zero with R-triangle ownership).
-    pub fn duplicates(&self) -> usize {
-        let c = self.clone().into_contacts();
-        self.pairs.len() + self.vertex_face.len() + self.edge_edge.len()
-            - (c.triangle_pairs.len() + c.vertex_face.len() + c.edge_edge.len())
+    /// Pairs, vertex-face and edge-edge records as the GPU lays them out.
+    pub fn from_gpu_bytes(bytes: [&[u8]; 3]) -> Self {
+        Self {
+            pairs: records(bytes[0], |p: [u32; 2]| p),
+            vertex_face: records(bytes[1], |c: GpuVertexFace| c),
+            edge_edge: records(bytes[2], |c: GpuEdgeEdge| c),
+        }
     }
 
-    /// Sorted, duplicates (same indices) removed.
-    pub fn into_contacts(self) -> Contacts {
-        let mut triangle_pairs: Vec<TrianglePair> = self
-            .pairs
-            .iter()
-            .map(|p| TrianglePair {
-                a: p[0],
-                b: p[1] & !ADJACENT_BIT,
-                adjacent: p[1] & ADJACENT_BIT != 0,
-            })
-            .collect();
-        triangle_pairs.sort_unstable();
-        triangle_pairs.dedup_by_key(|p| (p.a, p.b));
-        let mut vertex_face: Vec<VertexFace> = self
-            .vertex_face
-            .iter()
-            .map(|c| VertexFace {
-                vertex: c.v,
-                face: c.f,
-                distance: c.dist,
-                barycentric: c.bary,
-            })
-            .collect();
-        vertex_face.sort_unstable_by_key(|c| (c.vertex, c.face));
-        vertex_face.dedup_by_key(|c| (c.vertex, c.face));
-        let mut edge_edge: Vec<EdgeEdge> = self
-            .edge_edge
-            .iter()
-            .map(|c| EdgeEdge {
-                a: c.a,
-                b: c.b,
-                distance: c.dist,
-                s: c.s,
-                t: c.t,
-            })
-            .collect();
-        edge_edge.sort_unstable_by_key(|c| (c.a, c.b));
-        edge_edge.dedup_by_key(|c| (c.a, c.b));
-        Contacts {
-            triangle_pairs,
-            vertex_face,
-            edge_edge,
+    /// How many records repeat an earlier one's indices (zero with R-triangle ownership: a
+    /// duplicate is a bug, and the tests count them rather than hide them).
+    pub fn duplicates(&self) -> usize {
+        let c = self.clone().into_contacts();
+        fn repeats<K: PartialEq>(keys: &[K]) -> usize {
+            keys.windows(2).filter(|w| w[0] == w[1]).count()
         }
+        repeats(&c.pair_keys()) + repeats(&c.vf_keys()) + repeats(&c.ee_keys())
+    }
+
+    /// Sorted into canonical order on the host (the CPU path's output; the GPU orders its own).
+    /// Duplicates are kept: [`Contacts::is_canonical`] tells.
+    pub fn into_contacts(self) -> Contacts {
+        let mut c = Contacts {
+            triangle_pairs: self.pairs.into_iter().map(pair).collect(),
+            vertex_face: self.vertex_face.iter().map(vertex_face).collect(),
+            edge_edge: self.edge_edge.iter().map(edge_edge).collect(),
+        };
+        c.sort();
+        c
     }
 }
 
 impl Contacts {
+    /// Lists already in canonical order on the GPU, converted as they are (no sort, no dedup).
+    pub fn from_gpu_bytes(bytes: [&[u8]; 3]) -> Self {
+        Self {
+            triangle_pairs: records(bytes[0], pair),
+            vertex_face: records(bytes[1], |c: GpuVertexFace| vertex_face(&c)),
+            edge_edge: records(bytes[2], |c: GpuEdgeEdge| edge_edge(&c)),
+        }
+    }
+
+    /// Sorts every list into canonical order on the host (duplicates kept).
+    pub fn sort(&mut self) {
+        self.triangle_pairs.sort_unstable_by_key(|p| (p.a, p.b));
+        self.vertex_face
+            .sort_unstable_by_key(|c| (c.vertex, c.face));
+        self.edge_edge.sort_unstable_by_key(|c| (c.a, c.b));
+    }
+
+    /// Every list strictly ascending by its indices: sorted, and no record twice.
+    pub fn is_canonical(&self) -> bool {
+        fn ascending<K: Ord>(keys: &[K]) -> bool {
+            keys.windows(2).all(|w| w[0] < w[1])
+        }
+        ascending(&self.pair_keys()) && ascending(&self.vf_keys()) && ascending(&self.ee_keys())
+    }
+
     pub fn pair_keys(&self) -> Vec<(u32, u32)> {
         self.triangle_pairs.iter().map(|p| (p.a, p.b)).collect()
     }

@@ -41,6 +41,8 @@ pub enum Error {
         needed: u64,
         capacity: u64,
     },
+    #[error("a record counter passed 2^32 - 1 in one frame: the scene is past what one detector counts (lower the thickness or split the mesh)")]
+    CountOverflow,
     #[error("no GPU adapter found{0}. On Debian/Ubuntu install the software Vulkan driver: apt-get install mesa-vulkan-drivers")]
     NoAdapter(String),
     #[error("requesting a device failed: {0}")]

@@ -113,6 +113,30 @@ pub fn poll_wait(device: &wgpu::Device) -> Result<()> {
         .map_err(|e| Error::Poll(e.to_string()))
 }
 
+/// Maps `buffer[..size]` of every part for reading, with one wait for all of them (one round
+/// trip). Parts of size 0 are skipped. The caller reads the mapped ranges, then unmaps.
+///
+/// # Errors
+/// [`Error::Map`] if a mapping fails (device lost), [`Error::Poll`].
+pub async fn map_read(device: &wgpu::Device, parts: &[(&wgpu::Buffer, u64)]) -> Result<()> {
+    let mut pending = Vec::new();
+    for &(buffer, size) in parts.iter().filter(|p| p.1 > 0) {
+        let (tx, rx) = futures_channel::oneshot::channel();
+        buffer
+            .slice(..size)
+            .map_async(wgpu::MapMode::Read, move |r| {
+                let _ = tx.send(r);
+            });
+        pending.push(rx);
+    }
+    poll_wait(device)?;
+    for rx in pending {
+        rx.await
+            .map_err(|_| Error::Poll("map callback dropped".into()))??;
+    }
+    Ok(())
+}
+
 /// Maps `buffer[..size]` for reading and copies it out.
 ///
 /// # Errors

@@ -48,7 +48,7 @@ pub mod validate;
 
 pub use config::{Config, OverflowPolicy, PassMode};
 pub use contacts::{Contacts, EdgeEdge, RawContacts, TrianglePair, VertexFace};
-pub use detector::{Counts, Detector, OutputBuffers, VertexBuffer};
+pub use detector::{Counts, Detector, FrameId, OutputBuffers, VertexBuffer};
 pub use error::{Error, Result};
 pub use mesh::Mesh;
 pub use pipelines::Pipelines;

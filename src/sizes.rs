@@ -15,6 +15,8 @@ pub const WG_NARROW: u32 = 64;
 pub const SUBTREE_SLOTS: u32 = 1024;
 /// Levels one refit dispatch climbs: a workgroup of [`WG_WIDE`] threads halves 256 -> 1.
 pub const REFIT_SPAN: u32 = 9;
+/// Buckets one `canonical_order` scan workgroup handles (keep in sync with WGSL SCAN_BLOCK).
+pub const SCAN_BLOCK: u32 = 1024;
 /// Depth bound of the traversal stack (keep in sync with traverse.wgsl STACK).
 pub const TRAVERSE_STACK: u32 = 32;
 
@@ -290,13 +292,46 @@ pub struct BufferSizes {
     pub pairs: u64,
     pub vf: u64,
     pub ee: u64,
+    /// `canonical_order`'s outputs: the records in canonical order (pairs only when read back).
+    pub pairs_sorted: u64,
+    pub vf_sorted: u64,
+    pub ee_sorted: u64,
+    /// `canonical_order`'s histogram (K + 2V buckets) and its scan's block sums.
+    pub buckets: u64,
+    pub block_sums: u64,
     pub counters: u64,
     pub args: u64,
     pub pass_table: u64,
 }
 
-/// Output capacities, in records.
+/// The grids of `canonical_order`'s fixed-size dispatches (its per-record ones are indirect).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct OrderPlan {
+    /// One workgroup per [`SCAN_BLOCK`] buckets (`scan_blocks`, `scan_add`).
+    pub blocks: Dispatch,
+    /// One thread per bucket (`sort_segments`).
+    pub buckets: Dispatch,
+}
+
+impl OrderPlan {
+    /// K pair buckets, V vertex-face and V edge-edge buckets.
+    pub fn new(triangles: u32, vertices: u32) -> Self {
+        let buckets = triangles + 2 * vertices;
+        Self {
+            blocks: Dispatch {
+                slot: 0,
+                groups: fold_groups(buckets, SCAN_BLOCK),
+            },
+            buckets: Dispatch {
+                slot: 0,
+                groups: fold_groups(buckets, WG_WIDE),
+            },
+        }
+    }
+}
+
+/// Output capacities, in records.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Capacities {
     pub pairs: u32,
     pub vertex_face: u32,
@@ -327,9 +362,11 @@ impl BufferSizes {
         shape: &TreeShape,
         caps: &Capacities,
         plan: &Plan,
+        sort_pairs: bool,
     ) -> Self {
         let k = shape.triangles as u64;
         let v = num_vertices as u64;
+        let buckets = k + 2 * v;
         Self {
             positions: nz(12 * v),
             triangles: nz(12 * k),
@@ -347,8 +384,14 @@ impl BufferSizes {
             pairs: nz(8 * caps.pairs as u64),
             vf: nz(24 * caps.vertex_face as u64),
             ee: nz(32 * caps.edge_edge as u64),
+            pairs_sorted: nz(if sort_pairs { 8 * caps.pairs as u64 } else { 0 }),
+            vf_sorted: nz(24 * caps.vertex_face as u64),
+            ee_sorted: nz(32 * caps.edge_edge as u64),
+            buckets: nz(4 * buckets),
+            block_sums: nz(4 * buckets.div_ceil(SCAN_BLOCK as u64)),
             counters: (4 * NUM_COUNTERS as u64).next_multiple_of(16),
-            args: 16,
+            // narrow_phase's indirect grid at word 0, canonical_order's at word 4.
+            args: 32,
             pass_table: (plan.table.len().max(1) as u64) * PASS_SLOT,
         }
     }
@@ -364,6 +407,8 @@ impl BufferSizes {
             + self.centroids
             + 2 * self.keys
             + self.node_bounds
+            + self.buckets
+            + self.block_sums
             + self.node_axis
             + self.node_range
             + self.leaf_tri
@@ -372,7 +417,14 @@ impl BufferSizes {
     }
 
     pub fn output_bytes(&self) -> u64 {
-        self.pairs + self.vf + self.ee + self.counters + self.args
+        self.pairs
+            + self.vf
+            + self.ee
+            + self.pairs_sorted
+            + self.vf_sorted
+            + self.ee_sorted
+            + self.counters
+            + self.args
     }
 
     /// The largest single binding and its name, for the device-limit check.
@@ -386,6 +438,7 @@ impl BufferSizes {
             ("pairs", self.pairs),
             ("vertex_face", self.vf),
             ("edge_edge", self.ee),
+            ("buckets", self.buckets),
         ]
         .into_iter()
         .max_by_key(|x| x.1)

@@ -14,7 +14,8 @@ pub struct Params {
     pub pos_offset: u32,
     pub pos_stride: u32,
     pub ownership: u32,
-    pub _pad0: u32,
+    /// 1: `canonical_order` also orders the triangle pairs (the caller reads them).
+    pub sort_pairs: u32,
     pub half_h: f32,
     pub h2: f32,
     pub pad_rel: f32,
@@ -94,6 +95,13 @@ pub const C_VISITS: usize = 4;
 pub const NUM_COUNTERS: usize = 5;
 /// Bits of the flags counter.
 pub const FLAG_NONFINITE: u32 = 1;
+/// A record counter passed 2^32 - 1 (its count is wrong).
+pub const FLAG_WRAPPED: u32 = 2;
+/// The visit counter passed 2^32 - 1.
+pub const FLAG_VISITS_WRAPPED: u32 = 4;
+/// `canonical_order` left a list out of order (an adapter ended its loops early): the host
+/// sorts what it read.
+pub const FLAG_UNORDERED: u32 = 8;
 
 /// Box pad relative to |coordinate| + h/2: 16 f32 ulps, so rounding in the box and in the
 /// narrow phase's distances never drops a pair the exact test would keep.

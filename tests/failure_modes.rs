@@ -207,6 +207,7 @@ fn pair_explosion_regrows_to_brute_force_or_reports_exact_count() {
     );
     let mut det = detector(&mesh, Config::new(h));
     let got = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+    assert!(got.is_canonical(), "dense contacts: ordered on the GPU");
     assert!(validate::compare_with_oracle(&got, &oracle, band).is_exact());
     let mut det = detector(
         &mesh,

@@ -218,6 +218,7 @@ fn ownership_tests_each_feature_pair_once() {
                 ..Config::new(h)
             },
         );
+        let all = dedup(all);
         validate::contacts_unique(&owned_raw).unwrap();
         assert!(
             all_raw.duplicates() > 0,
@@ -304,7 +305,10 @@ fn engine_vertex_buffer_with_stride() {
             num_vertices: mesh.num_vertices(),
         },
         &mesh.triangles,
-        Config::new(h),
+        Config {
+            read_pairs: true,
+            ..Config::new(h)
+        },
     )
     .unwrap();
     let got = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();

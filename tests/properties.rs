@@ -45,6 +45,6 @@ proptest! {
         let (raw, owned) = gpu_contacts(&mesh, Config::new(h));
         let (_, all) = gpu_contacts(&mesh, Config { ownership: false, ..Config::new(h) });
         prop_assert_eq!(raw.duplicates(), 0);
-        prop_assert!(owned.same_sets(&all));
+        prop_assert!(owned.same_sets(&dedup(all)));
     }
 }

@@ -63,7 +63,8 @@ fn every_stage_file_is_named_after_its_stage() {
             "subtree",
             "refit",
             "traverse",
-            "narrow_phase"
+            "narrow_phase",
+            "canonical_order"
         ]
     );
     for shader in shaders() {

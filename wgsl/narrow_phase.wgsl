@@ -20,6 +20,16 @@
 const WG: u32 = 64u;
 const MAX_X: u32 = 65535u;
 
+// counters[c] += n, flagging a wrap past 2^32 - 1 so a count is never silently small. Returns
+// the old value, the first slot reserved. (Here, not in shared/types.wgsl: it names `counters`.)
+fn count_add(c: u32, n: u32, flag: u32) -> u32 {
+    let old = atomicAdd(&counters[c], n);
+    if (old > 0xffffffffu - n) {
+        atomicOr(&counters[C_FLAGS], flag);
+    }
+    return old;
+}
+
 @compute @workgroup_size(1)
 fn prepare() {
     let n = min(atomicLoad(&counters[C_PAIRS]), params.cap_pairs);
@@ -135,7 +145,7 @@ fn segment_segment(p1: vec3<f32>, q1: vec3<f32>, p2: vec3<f32>, q2: vec3<f32>) -
 }
 
 fn emit_vf(v: u32, f: u32, r: vec4<f32>) {
-    let slot = atomicAdd(&counters[C_VF], 1u);
+    let slot = count_add(C_VF, 1u, FLAG_WRAPPED);
     if (slot < params.cap_vf) {
         vf[slot] = VertexFace(v, f, sqrt(r.x), r.y, r.z, r.w);
     }
@@ -155,7 +165,7 @@ fn emit_ee(a0: u32, a1: u32, b0: u32, b1: u32, r: vec3<f32>) {
         s = t;
         t = x;
     }
-    let slot = atomicAdd(&counters[C_EE], 1u);
+    let slot = count_add(C_EE, 1u, FLAG_WRAPPED);
     if (slot < params.cap_ee) {
         ee[slot] = EdgeEdge(ea.x, ea.y, eb.x, eb.y, sqrt(r.x), s, t, 0u);
     }

@@ -17,11 +17,21 @@ const STACK: u32 = 32u;
 // per BATCH pairs, not per pair (a leaf of dense cloth finds a dozen or more).
 const BATCH: u32 = 8u;
 
+// counters[c] += n, flagging a wrap past 2^32 - 1 so a count is never silently small. Returns
+// the old value, the first slot reserved. (Here, not in shared/types.wgsl: it names `counters`.)
+fn count_add(c: u32, n: u32, flag: u32) -> u32 {
+    let old = atomicAdd(&counters[c], n);
+    if (old > 0xffffffffu - n) {
+        atomicOr(&counters[C_FLAGS], flag);
+    }
+    return old;
+}
+
 fn flush(batch: ptr<function, array<vec2<u32>, BATCH>>, nb: u32) {
     if (nb == 0u) {
         return;
     }
-    let base = atomicAdd(&counters[C_PAIRS], nb);
+    let base = count_add(C_PAIRS, nb, FLAG_WRAPPED);
     for (var j = 0u; j < nb; j++) {
         if (base + j < params.cap_pairs) {
             pairs[base + j] = (*batch)[j];
@@ -85,5 +95,5 @@ fn main(
         n = stack[sp];
     }
     flush(&batch, nb);
-    atomicAdd(&counters[C_VISITS], visits);
+    count_add(C_VISITS, visits, FLAG_VISITS_WRAPPED);
 }

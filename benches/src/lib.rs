@@ -255,6 +255,7 @@ impl Ctx {
             mesh,
             Config {
                 ownership,
+                read_pairs: true,
                 ..Config::new(h)
             },
         )
@@ -800,20 +801,10 @@ fn speed_accuracy(ctx: &Ctx, anim: &dyn Animation, report: &mut Report) -> Resul
             for (f, p) in positions.iter().enumerate().skip(1) {
                 det.set_positions(&ctx.queue, p)?;
                 let t0 = Instant::now();
-                let mut encoder = ctx.device.create_command_encoder(&Default::default());
                 if rebuild {
-                    det.record_build(&mut encoder, PassMode::Fused, None);
+                    det.request_rebuild();
                 }
-                det.record_frame(&mut encoder, None);
-                ctx.queue.submit([encoder.finish()]);
-                let raw = match pollster::block_on(det.read_raw(&ctx.device, &ctx.queue)) {
-                    Ok(r) => r,
-                    Err(selvedge::Error::Overflow { .. }) => {
-                        pollster::block_on(det.detect_raw(&ctx.device, &ctx.queue))?
-                    }
-                    Err(e) => return Err(e.into()),
-                };
-                let c = raw.into_contacts();
+                let c = pollster::block_on(det.detect(&ctx.device, &ctx.queue))?;
                 times.push(t0.elapsed());
                 found.push(keys(&c));
                 if rel_h == 0.5 && rebuild {

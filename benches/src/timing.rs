@@ -89,8 +89,10 @@ pub async fn time_gpu(
             det.record_build(e, build_mode, p)
         })
         .await?;
-        let (fwall, fpasses) =
-            timed(device, queue, &mut profiler, |e, p| det.record_frame(e, p)).await?;
+        let (fwall, fpasses) = timed(device, queue, &mut profiler, |e, p| {
+            det.record_frame(e, p);
+        })
+        .await?;
         if i < warmup {
             continue;
         }

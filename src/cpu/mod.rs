@@ -4,6 +4,7 @@
 
 pub mod bitonic_sort;
 pub mod brute_force;
+pub mod canonical_order;
 pub mod centroid_aabb;
 pub mod longest_axis;
 pub mod narrow_phase;

@@ -27,10 +27,15 @@ impl Bound {
         pass.dispatch_workgroups(d.groups[0], d.groups[1], 1);
     }
 
-    /// A dispatch whose grid the GPU wrote into `args` .
-    pub fn dispatch_indirect(&self, pass: &mut wgpu::ComputePass<'_>, args: &wgpu::Buffer) {
+    /// A dispatch whose grid the GPU wrote into `args` at byte `offset`.
+    pub fn dispatch_indirect(
+        &self,
+        pass: &mut wgpu::ComputePass<'_>,
+        args: &wgpu::Buffer,
+        offset: u64,
+    ) {
         self.bind(pass, 0, 0);
-        pass.dispatch_workgroups_indirect(args, 0);
+        pass.dispatch_workgroups_indirect(args, offset);
     }
 }
 

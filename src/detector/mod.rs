@@ -7,17 +7,19 @@ mod bind;
 mod policy;
 mod readback;
 mod record;
+mod ring;
 
 use std::sync::Arc;
 
 pub use readback::Counts;
+pub use ring::FrameId;
 
 use crate::buffers::{Buffers, PositionBuffer};
 use crate::config::Config;
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::pipelines::Pipelines;
-use crate::sizes::{BufferSizes, Capacities, Plan, TreeShape};
+use crate::sizes::{BufferSizes, Capacities, OrderPlan, Plan, TreeShape};
 use crate::stages::Kernels;
 use crate::topology::{check_positions, check_thickness, Topology};
 use crate::types::{Params, PAD_REL};
@@ -25,13 +27,17 @@ use bind::Bound;
 use policy::check_limits;
 
 /// The GPU outputs, for callers who keep results on the GPU. Record counts are in `counters`
-/// (u32 each: pairs, vertex_face, edge_edge, flags); records past capacity were not written.
+/// (u32 each: pairs, vertex_face, edge_edge, flags, visits); records past capacity were not
+/// written. The contact lists are in canonical order; `pairs` is the traversal's (unordered)
+/// candidate list. Bind groups over these buffers stay valid while `generation` does not
+/// change ([`Detector::grow`] replaces them).
 pub struct OutputBuffers<'a> {
     pub pairs: &'a wgpu::Buffer,
     pub vertex_face: &'a wgpu::Buffer,
     pub edge_edge: &'a wgpu::Buffer,
     pub counters: &'a wgpu::Buffer,
     pub capacities: Capacities,
+    pub generation: u64,
 }
 
 /// Positions in an engine's vertex buffer: f32 triples at `offset_bytes + i * stride_bytes`.
@@ -48,6 +54,7 @@ pub struct Detector {
     pipelines: Arc<Pipelines>,
     topology: Topology,
     plan: Plan,
+    order: OrderPlan,
     params: Params,
     config: Config,
     capacities: Capacities,
@@ -55,8 +62,22 @@ pub struct Detector {
     /// Every entry point with this detector's bind groups.
     kernels: Kernels<Bound>,
     built: bool,
-    /// Staging for [`Detector::read_raw`], grown on demand.
-    readback: Option<wgpu::Buffer>,
+    /// The device, for buffers the per-frame path may need to add (the counters ring).
+    device: wgpu::Device,
+    /// Counter readback slots, one per frame in flight.
+    ring: Vec<ring::Slot>,
+    /// Frames recorded so far (the last one's [`FrameId`]).
+    frames: u64,
+    /// The last counters read, and their frame.
+    last_counts: Option<(FrameId, Counts)>,
+    /// Grow-only staging per list (pairs, vertex-face, edge-edge) for record readback.
+    staging: [Option<wgpu::Buffer>; 3],
+    /// Which staging buffers are mapped now.
+    mapped: [bool; 3],
+    second_trips: usize,
+    host_sorts: usize,
+    /// Bumped whenever the output buffers are replaced (bind groups over them go stale).
+    generation: u64,
     /// Traversal cost of the first frame after the last build (None until measured).
     visits_at_build: Option<u32>,
     rebuilds: usize,
@@ -123,10 +144,26 @@ impl Detector {
                 vertex_buffer.size()
             )));
         }
+        // Bind only the range the positions span, from an aligned start: the rest of the
+        // engine's buffer may be larger than a binding can be.
+        let align = u64::from(device.limits().min_storage_buffer_offset_alignment);
+        let start = offset_bytes / align * align;
+        let range = needed.saturating_sub(start).max(16).next_multiple_of(4);
+        let limit = device.limits().max_storage_buffer_binding_size;
+        if range > limit {
+            return Err(Error::DeviceLimit {
+                what: "the engine vertex buffer's position range",
+                limit: "max_storage_buffer_binding_size",
+                needed: range,
+                available: limit,
+            });
+        }
         let topology = Topology::new(num_vertices, triangles)?;
         let pos = PositionBuffer {
             buffer: vertex_buffer.clone(),
-            offset_words: (offset_bytes / 4) as u32,
+            binding_offset: start,
+            binding_size: range.min(vertex_buffer.size() - start),
+            offset_words: ((offset_bytes - start) / 4) as u32,
             stride_words: (stride_bytes / 4) as u32,
             owned: false,
         };
@@ -153,6 +190,7 @@ impl Detector {
             &shape,
             &capacities,
             &plan,
+            config.read_pairs,
         );
         check_limits(device, &sizes)?;
         let buffers = Buffers::new(
@@ -173,6 +211,7 @@ impl Detector {
             pos_offset: pos.offset_words,
             pos_stride: pos.stride_words,
             ownership: config.ownership as u32,
+            sort_pairs: config.read_pairs as u32,
             half_h: config.thickness * 0.5,
             h2: config.thickness * config.thickness,
             pad_rel: PAD_REL,
@@ -182,17 +221,29 @@ impl Detector {
             ..Default::default()
         };
         queue.write_buffer(&buffers.params, 0, bytemuck::bytes_of(&params));
+        let order = OrderPlan::new(shape.triangles, topology.num_vertices);
         Ok(Self {
             pipelines,
             topology,
             plan,
+            order,
             params,
             config,
             capacities,
             buffers,
             kernels,
             built: false,
-            readback: None,
+            device: device.clone(),
+            ring: (0..ring::RING_START)
+                .map(|_| ring::Slot::new(device))
+                .collect(),
+            frames: 0,
+            last_counts: None,
+            staging: [None, None, None],
+            mapped: [false; 3],
+            second_trips: 0,
+            host_sorts: 0,
+            generation: 0,
             visits_at_build: None,
             rebuilds: 0,
         })
@@ -264,11 +315,16 @@ impl Detector {
     pub fn outputs(&self) -> OutputBuffers<'_> {
         OutputBuffers {
             pairs: &self.buffers.pairs,
-            vertex_face: &self.buffers.vertex_face,
-            edge_edge: &self.buffers.edge_edge,
+            vertex_face: &self.buffers.vertex_face_sorted,
+            edge_edge: &self.buffers.edge_edge_sorted,
             counters: &self.buffers.counters,
             capacities: self.capacities,
+            generation: self.generation,
         }
+    }
+    /// Bumped each time [`Detector::grow`] replaces the output buffers.
+    pub fn generation(&self) -> u64 {
+        self.generation
     }
     /// Internal buffers, for stage tests and validators.
     pub fn buffers(&self) -> &Buffers {

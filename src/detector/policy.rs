@@ -7,11 +7,20 @@ use crate::sizes::{BufferSizes, Capacities};
 use crate::types::FLAG_NONFINITE;
 
 impl Detector {
-    pub(super) fn check(&self, c: &Counts) -> Result<()> {
+    /// The error a frame's counts amount to, if any: non-finite positions, a counter wrap,
+    /// or the first list that overflowed (pairs first: after a pair overflow the contact
+    /// counts are only lower bounds, [`Counts::contacts_exact`]).
+    ///
+    /// # Errors
+    /// [`Error::NonFiniteOnGpu`], [`Error::CountOverflow`], [`Error::Overflow`].
+    pub fn check(&self, c: &Counts) -> Result<()> {
         if c.flags & FLAG_NONFINITE != 0 {
             return Err(Error::NonFiniteOnGpu);
         }
-        let caps = &self.capacities;
+        if c.wrapped() {
+            return Err(Error::CountOverflow);
+        }
+        let caps = &c.capacities;
         for (what, needed, capacity) in [
             ("triangle pairs", c.pairs, caps.pairs),
             ("vertex-face contacts", c.vertex_face, caps.vertex_face),
@@ -28,13 +37,15 @@ impl Detector {
         Ok(())
     }
 
-    /// Grows the outputs to hold `c` (with headroom) and rebuilds the bind groups that use them.
-    pub(super) fn regrow(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        c: &Counts,
-    ) -> Result<()> {
+    /// Grows the outputs to hold `c` (with a quarter of headroom) and rebuilds this detector's
+    /// bind groups over them. Returns whether anything grew; when it did, [`Detector::generation`]
+    /// is bumped: bind groups an engine made over [`Detector::outputs`] point at dropped
+    /// buffers and must be made again. After a pair overflow the contact counts are lower
+    /// bounds, so the next frame may still overflow them (grow again).
+    ///
+    /// # Errors
+    /// [`Error::DeviceLimit`] when the grown outputs would pass the device's limits.
+    pub fn grow(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, c: &Counts) -> Result<bool> {
         let grow = |need: u32, cap: u32| {
             if need > cap {
                 need.saturating_add(need / 4).max(cap)
@@ -47,12 +58,16 @@ impl Detector {
             vertex_face: grow(c.vertex_face, self.capacities.vertex_face),
             edge_edge: grow(c.edge_edge, self.capacities.edge_edge),
         };
+        if caps == self.capacities {
+            return Ok(false);
+        }
         let sizes = BufferSizes::new(
             self.topology.num_vertices,
             self.topology.edges.len() as u32,
             &self.plan.shape,
             &caps,
             &self.plan,
+            self.config.read_pairs,
         );
         check_limits(device, &sizes)?;
         self.buffers.regrow_outputs(device, sizes);
@@ -62,7 +77,8 @@ impl Detector {
         self.params.cap_ee = caps.edge_edge;
         queue.write_buffer(&self.buffers.params, 0, bytemuck::bytes_of(&self.params));
         self.kernels = bind::bind_all(device, &self.pipelines, &self.buffers);
-        Ok(())
+        self.generation += 1;
+        Ok(true)
     }
 
     /// Feeds the rebuild policy one frame's traversal cost.
@@ -84,6 +100,17 @@ impl Detector {
             self.rebuilds += 1;
         }
         stale
+    }
+
+    /// Marks the tree stale: [`Detector::detect`] rebuilds it first (callers who record frames
+    /// themselves record a build).
+    pub fn request_rebuild(&mut self) {
+        self.built = false;
+    }
+
+    /// Whether the tree must be (re)built before the next frame.
+    pub fn needs_build(&self) -> bool {
+        !self.built
     }
 
     /// How many rebuilds the policy has asked for so far.

@@ -1,15 +1,15 @@
-//! Counters and records from the GPU to the host, and [`Detector::detect`], the one-call frame.
+//! Counters and records from the GPU to the host, and [`Detector::detect`], the one-call frame:
+//! one submission and one wait in the steady state, reading only what the caller asked for.
 
 use super::Detector;
 use crate::config::{OverflowPolicy, PassMode};
 use crate::contacts::{Contacts, RawContacts};
 use crate::error::{Error, Result};
-use crate::gpu::read_buffer;
-use crate::types::{
-    GpuEdgeEdge, GpuVertexFace, C_EE, C_FLAGS, C_PAIRS, C_VF, C_VISITS, NUM_COUNTERS,
-};
+use crate::gpu::map_read;
+use crate::sizes::Capacities;
+use crate::types::{FLAG_UNORDERED, FLAG_VISITS_WRAPPED, FLAG_WRAPPED};
 
-/// Counter values after a frame.
+/// Counter values after a frame, with the capacities it ran with.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Counts {
     pub pairs: u32,
@@ -18,31 +18,64 @@ pub struct Counts {
     pub flags: u32,
     /// Nodes the traversal tested (its cost; grows as a refitted tree goes stale).
     pub visits: u32,
+    pub capacities: Capacities,
 }
 
-impl Detector {
-    /// Counters of the last submitted frame.
-    ///
-    /// # Errors
-    /// Mapping errors (device lost).
-    pub async fn counts(&self, device: &wgpu::Device) -> Result<Counts> {
-        let bytes = read_buffer(
-            device,
-            &self.buffers.counters_readback,
-            4 * NUM_COUNTERS as u64,
-        )
-        .await?;
-        let c: &[u32] = bytemuck::cast_slice(&bytes);
-        Ok(Counts {
-            pairs: c[C_PAIRS],
-            vertex_face: c[C_VF],
-            edge_edge: c[C_EE],
-            flags: c[C_FLAGS],
-            visits: c[C_VISITS],
-        })
+impl Counts {
+    /// Whether any list needed more room than it had (see [`Detector::grow`]).
+    pub fn overflowed(&self) -> bool {
+        let c = &self.capacities;
+        self.pairs > c.pairs || self.vertex_face > c.vertex_face || self.edge_edge > c.edge_edge
     }
 
-    /// Reads back the records of the last submitted frame (unsorted, as written).
+    /// Whether `vertex_face` and `edge_edge` are exact. After a pair overflow the narrow phase
+    /// saw only the pairs that fit, so they are lower bounds; after a counter wrap nothing is.
+    pub fn contacts_exact(&self) -> bool {
+        self.pairs <= self.capacities.pairs && !self.wrapped()
+    }
+
+    /// A record counter passed 2^32 - 1: the counts are meaningless (and reported as an error).
+    pub fn wrapped(&self) -> bool {
+        self.flags & FLAG_WRAPPED != 0
+    }
+
+    /// The traversal's cost, saturated at `u32::MAX` when its counter wrapped.
+    pub fn visits(&self) -> u32 {
+        if self.flags & FLAG_VISITS_WRAPPED != 0 {
+            u32::MAX
+        } else {
+            self.visits
+        }
+    }
+}
+
+fn bytes_of(view: &Option<wgpu::BufferView>) -> &[u8] {
+    view.as_deref().unwrap_or(&[])
+}
+
+/// Records to copy per list (pairs, vertex-face, edge-edge).
+type Lens = [u64; 3];
+const RECORD_BYTES: Lens = [8, 24, 32];
+
+impl Detector {
+    /// Counters of the last recorded frame (waits for them; cached once read).
+    ///
+    /// # Errors
+    /// Mapping errors (device lost); no frame recorded yet.
+    pub async fn counts(&mut self, device: &wgpu::Device) -> Result<Counts> {
+        let frame = self.last_frame();
+        if let Some((f, c)) = self.last_counts {
+            if f == frame {
+                return Ok(c);
+            }
+        }
+        let c = self.wait_counts(device, frame).await?;
+        self.last_counts = Some((frame, c));
+        Ok(c)
+    }
+
+    /// The records of the last frame as the narrow phase wrote them (unordered; for A/B
+    /// checks and throughput measurements).
     ///
     /// # Errors
     /// [`Error::Overflow`] (the exact count needed), [`Error::NonFiniteOnGpu`], mapping errors.
@@ -52,72 +85,35 @@ impl Detector {
         queue: &wgpu::Queue,
     ) -> Result<RawContacts> {
         let c = self.counts(device).await?;
-        self.read_records(device, queue, c).await
-    }
-
-    /// The records of the last frame, given its counters (read once by the caller).
-    async fn read_records(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        c: Counts,
-    ) -> Result<RawContacts> {
         self.check(&c)?;
+        let lens = [c.pairs, c.vertex_face, c.edge_edge].map(u64::from);
+        let mut encoder = device.create_command_encoder(&Default::default());
         let b = &self.buffers;
-        let parts = [
-            (&b.pairs, 8 * c.pairs as u64),
-            (&b.vertex_face, 24 * c.vertex_face as u64),
-            (&b.edge_edge, 32 * c.edge_edge as u64),
-        ];
-        let total: u64 = parts.iter().map(|p| p.1).sum();
-        // Grow-only staging, so steady-state readback allocates nothing either.
-        if self.readback.as_ref().is_none_or(|r| r.size() < total) {
-            self.readback = Some(crate::gpu::staging(
-                device,
-                "selvedge.readback",
-                total.next_power_of_two(),
-            ));
-        }
-        let stage = self.readback.as_ref().expect("staging");
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("selvedge.readback"),
-        });
-        let mut offset = 0;
-        for (buf, size) in parts {
-            if size > 0 {
-                encoder.copy_buffer_to_buffer(buf, 0, stage, offset, size);
-            }
-            offset += size;
-        }
+        let raw = [&b.pairs, &b.vertex_face, &b.edge_edge].map(Clone::clone);
+        self.copy_records(device, &mut encoder, raw, lens);
         queue.submit([encoder.finish()]);
-        let bytes = read_buffer(device, stage, offset).await?;
-        let (p, rest) = bytes.split_at(parts[0].1 as usize);
-        let (vf, ee) = rest.split_at(parts[1].1 as usize);
-        Ok(RawContacts {
-            pairs: bytemuck::pod_collect_to_vec::<u8, [u32; 2]>(p),
-            vertex_face: bytemuck::pod_collect_to_vec::<u8, GpuVertexFace>(vf),
-            edge_edge: bytemuck::pod_collect_to_vec::<u8, GpuEdgeEdge>(ee),
-        })
+        self.map_staging(device, lens).await?;
+        let views = self.staged_bytes(lens)?;
+        let raw = RawContacts::from_gpu_bytes(views.each_ref().map(bytes_of));
+        drop(views);
+        self.unmap_staging();
+        Ok(raw)
     }
 
-    /// Everything in one call: builds if needed, runs a frame, reads back canonical contacts;
-    /// on overflow grows and reruns (or errors, per [`OverflowPolicy`]). One submission per try.
+    /// Everything in one call: builds if needed, runs a frame, and reads back the contacts
+    /// (and the triangle pairs with [`Config::read_pairs`](crate::Config::read_pairs)) in
+    /// canonical order, as the GPU ordered them. On overflow grows and reruns (or errors, per
+    /// [`OverflowPolicy`]).
+    ///
+    /// # Performance
+    /// One submission and one wait: the records are copied in the frame's own submission,
+    /// sized from the previous frame's counts with a quarter of headroom; only when that
+    /// guess was short does a second trip fetch the rest. Each record is copied once on the
+    /// host, straight from the mapped buffer.
     ///
     /// # Errors
-    /// As [`Detector::read_raw`].
+    /// As [`Detector::read_raw`], plus [`Error::CountOverflow`] past 2^32 - 1 records.
     pub async fn detect(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Contacts> {
-        Ok(self.detect_raw(device, queue).await?.into_contacts())
-    }
-
-    /// [`Detector::detect`] without sorting (for throughput measurements and A/B checks).
-    ///
-    /// # Errors
-    /// As [`Detector::read_raw`].
-    pub async fn detect_raw(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-    ) -> Result<RawContacts> {
         loop {
             // wgpu errors of this call (a lost device, say) come back as errors, not panics.
             let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
@@ -127,7 +123,10 @@ impl Detector {
             if !self.built {
                 self.record_build(&mut encoder, PassMode::Fused, None);
             }
-            self.record_frame(&mut encoder, None);
+            let frame = self.record_frame(&mut encoder, None);
+            let guess = self.guess();
+            let sorted = self.sorted_outputs();
+            self.copy_records(device, &mut encoder, sorted, guess);
             queue.submit([encoder.finish()]);
             if let Some(e) = scope.pop().await {
                 return Err(Error::Wgpu {
@@ -135,16 +134,152 @@ impl Detector {
                     message: e.to_string(),
                 });
             }
-            let c = self.counts(device).await?;
-            match self.read_records(device, queue, c).await {
+            self.map_counts(frame);
+            self.map_staging(device, guess).await?;
+            let c = self.wait_counts(device, frame).await?;
+            self.last_counts = Some((frame, c));
+            match self.check(&c) {
                 Err(Error::Overflow { .. }) if self.config.overflow == OverflowPolicy::Regrow => {
-                    self.regrow(device, queue, &c)?;
+                    self.unmap_staging();
+                    self.grow(device, queue, &c)?;
+                    continue;
                 }
-                r => {
-                    if r.is_ok() {
-                        self.observe_visits(c.visits);
-                    }
-                    return r;
+                Err(e) => {
+                    self.unmap_staging();
+                    return Err(e);
+                }
+                Ok(()) => {}
+            }
+            let need = self.wanted(&c);
+            if need.iter().zip(&guess).any(|(n, g)| n > g) {
+                // The guess was short: a second trip for the whole lists.
+                self.unmap_staging();
+                let mut encoder = device.create_command_encoder(&Default::default());
+                let sorted = self.sorted_outputs();
+                self.copy_records(device, &mut encoder, sorted, need);
+                queue.submit([encoder.finish()]);
+                self.map_staging(device, need).await?;
+                self.second_trips += 1;
+            }
+            let views = self.staged_bytes(need)?;
+            let mut contacts = Contacts::from_gpu_bytes(views.each_ref().map(bytes_of));
+            drop(views);
+            self.unmap_staging();
+            if c.flags & FLAG_UNORDERED != 0 {
+                // The adapter cut canonical_order short (see its shader): order it here.
+                contacts.sort();
+                self.host_sorts += 1;
+            }
+            self.observe_visits(c.visits());
+            return Ok(contacts);
+        }
+    }
+
+    /// How many `detect` calls had to order their results on the host because the adapter
+    /// cut the GPU ordering short (never on a discrete GPU; on lavapipe for segments of more
+    /// than ~5,000 records).
+    pub fn host_sorts(&self) -> usize {
+        self.host_sorts
+    }
+
+    /// How many `detect` calls needed a second round trip (their first guess was short).
+    pub fn second_trips(&self) -> usize {
+        self.second_trips
+    }
+
+    fn sorted_outputs(&self) -> [wgpu::Buffer; 3] {
+        let b = &self.buffers;
+        [&b.pairs_sorted, &b.vertex_face_sorted, &b.edge_edge_sorted].map(Clone::clone)
+    }
+
+    /// Records of each list the caller gets from `c` (pairs only on request).
+    fn wanted(&self, c: &Counts) -> Lens {
+        let pairs = if self.config.read_pairs { c.pairs } else { 0 };
+        [pairs, c.vertex_face, c.edge_edge].map(u64::from)
+    }
+
+    /// This frame's guess: the last frame's counts plus a quarter, within the capacities (a
+    /// first frame reads one record per triangle of each list).
+    fn guess(&self) -> Lens {
+        let caps = self.capacities;
+        let caps = [caps.pairs, caps.vertex_face, caps.edge_edge].map(u64::from);
+        let last = match self.last_counts {
+            Some((_, c)) => self.wanted(&c),
+            None => {
+                let k = u64::from(self.plan.shape.triangles);
+                let pairs = if self.config.read_pairs { k } else { 0 };
+                [pairs, k, k]
+            }
+        };
+        std::array::from_fn(|i| {
+            let want = if i == 0 && !self.config.read_pairs {
+                0
+            } else {
+                last[i] + last[i] / 4 + 64
+            };
+            want.min(caps[i])
+        })
+    }
+
+    /// Copies the first `lens` records of each source into the grow-only staging buffers.
+    fn copy_records(
+        &mut self,
+        device: &wgpu::Device,
+        encoder: &mut wgpu::CommandEncoder,
+        sources: [wgpu::Buffer; 3],
+        lens: Lens,
+    ) {
+        for i in 0..3 {
+            let bytes = lens[i] * RECORD_BYTES[i];
+            if bytes == 0 {
+                continue;
+            }
+            if self.staging[i].as_ref().is_none_or(|s| s.size() < bytes) {
+                // Never past the source, which the device limits already bound.
+                let size = bytes.next_power_of_two().min(sources[i].size());
+                self.staging[i] = Some(crate::gpu::staging(device, "selvedge.readback", size));
+            }
+            let staging = self.staging[i].as_ref().expect("staging");
+            encoder.copy_buffer_to_buffer(&sources[i], 0, staging, 0, bytes);
+        }
+    }
+
+    async fn map_staging(&mut self, device: &wgpu::Device, lens: Lens) -> Result<()> {
+        let parts: Vec<_> = (0..3)
+            .filter(|&i| lens[i] > 0)
+            .map(|i| {
+                (
+                    self.staging[i].as_ref().expect("staging"),
+                    lens[i] * RECORD_BYTES[i],
+                )
+            })
+            .collect();
+        // Marked before the wait: a failed mapping is still unmapped (a no-op) afterwards.
+        self.mapped = lens.map(|n| n > 0);
+        map_read(device, &parts).await
+    }
+
+    /// The mapped bytes of the first `lens` records of each list.
+    fn staged_bytes(&self, lens: Lens) -> Result<[Option<wgpu::BufferView>; 3]> {
+        let view = |i: usize| -> Result<Option<wgpu::BufferView>> {
+            let bytes = lens[i] * RECORD_BYTES[i];
+            let Some(s) = self.staging[i].as_ref().filter(|_| bytes > 0) else {
+                return Ok(None);
+            };
+            let v = s
+                .slice(..bytes)
+                .get_mapped_range()
+                .map_err(|e| Error::Poll(e.to_string()))?;
+            Ok(Some(v))
+        };
+        Ok([view(0)?, view(1)?, view(2)?])
+    }
+
+    fn unmap_staging(&mut self) {
+        for (s, mapped) in self.staging.iter().zip(&mut self.mapped) {
+            if std::mem::take(mapped) {
+                if let Some(s) = s {
+                    s.unmap();
                 }
             }
         }

@@ -1,10 +1,13 @@
 //! Recording into the caller's encoder: the only place that lists the stages in order.
 
+use super::ring::{FrameId, COUNTERS_BYTES};
 use super::Detector;
 use crate::config::PassMode;
 use crate::profile::Profiler;
 use crate::sizes::{fold_groups, Dispatch, SortStep, WG_TRAVERSE, WG_WIDE};
-use crate::types::NUM_COUNTERS;
+
+/// Byte offset of `canonical_order`'s indirect grid in the args buffer (WGSL ARGS = word 4).
+const ORDER_ARGS: u64 = 16;
 
 /// A compute pass labelled `label`, timestamped when a profiler is given and has room.
 fn begin(
@@ -127,15 +130,18 @@ impl Detector {
     }
 
     /// Records one frame: refit (chunks of levels, deepest first), traversal, narrow
-    /// phase, and a copy of the counters for [`Detector::counts`]. Allocates nothing.
+    /// phase, the canonical ordering of the records, and a copy of the counters into a ring
+    /// slot of their own (read with [`Detector::map_counts`] + [`Detector::try_counts`], or
+    /// [`Detector::counts`]). Allocates nothing, unless more frames are in flight than the ring
+    /// has slots (it then grows by one).
     ///
     /// # Panics
     /// If [`Detector::record_build`] was never recorded.
     pub fn record_frame(
-        &self,
+        &mut self,
         encoder: &mut wgpu::CommandEncoder,
         mut profiler: Option<&mut Profiler>,
-    ) {
+    ) -> FrameId {
         assert!(
             self.built,
             "record_build must be recorded before record_frame"
@@ -164,15 +170,32 @@ impl Detector {
                     groups: [1, 1],
                 };
                 kn.narrow_prepare.dispatch(&mut pass, 0, one);
-                kn.narrow_phase.dispatch_indirect(&mut pass, &b.args);
+                kn.narrow_phase.dispatch_indirect(&mut pass, &b.args, 0);
+            }
+            let order = &self.order;
+            encoder.clear_buffer(&b.buckets, 0, None);
+            {
+                let mut pass = begin(encoder, "selvedge.canonical_order", &mut profiler);
+                let one = Dispatch {
+                    slot: 0,
+                    groups: [1, 1],
+                };
+                kn.order_prepare.dispatch(&mut pass, 0, one);
+                kn.order_count
+                    .dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
+                kn.scan_blocks.dispatch(&mut pass, 0, order.blocks);
+                kn.scan_sums.dispatch(&mut pass, 0, one);
+                kn.scan_add.dispatch(&mut pass, 0, order.blocks);
+                kn.order_scatter
+                    .dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
+                kn.sort_segments.dispatch(&mut pass, 0, order.buckets);
+                kn.check_order
+                    .dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
             }
         }
-        encoder.copy_buffer_to_buffer(
-            &b.counters,
-            0,
-            &b.counters_readback,
-            0,
-            4 * NUM_COUNTERS as u64,
-        );
+        let device = self.device.clone();
+        let slot = self.claim_slot(&device);
+        encoder.copy_buffer_to_buffer(&self.buffers.counters, 0, &slot, 0, COUNTERS_BYTES);
+        self.last_frame()
     }
 }

@@ -4,6 +4,7 @@
 //! every entry point; `Detector::record_*` orders them. Stage modules never call each other.
 
 pub mod bitonic_sort;
+pub mod canonical_order;
 pub mod centroid_aabb;
 pub mod longest_axis;
 pub mod narrow_phase;
@@ -40,6 +41,11 @@ pub enum Res {
     Pairs,
     VertexFace,
     EdgeEdge,
+    PairsSorted,
+    VertexFaceSorted,
+    EdgeEdgeSorted,
+    Buckets,
+    BlockSums,
     Counters,
     Args,
 }
@@ -109,6 +115,14 @@ pub struct Kernels<T> {
     pub traverse: T,
     pub narrow_prepare: T,
     pub narrow_phase: T,
+    pub order_prepare: T,
+    pub order_count: T,
+    pub scan_blocks: T,
+    pub scan_sums: T,
+    pub scan_add: T,
+    pub order_scatter: T,
+    pub sort_segments: T,
+    pub check_order: T,
 }
 
 impl<T> Kernels<T> {
@@ -128,6 +142,14 @@ impl<T> Kernels<T> {
             &self.traverse,
             &self.narrow_prepare,
             &self.narrow_phase,
+            &self.order_prepare,
+            &self.order_count,
+            &self.scan_blocks,
+            &self.scan_sums,
+            &self.scan_add,
+            &self.order_scatter,
+            &self.sort_segments,
+            &self.check_order,
         ]
         .into_iter()
     }
@@ -148,6 +170,14 @@ impl<T> Kernels<T> {
             traverse: f(&self.traverse),
             narrow_prepare: f(&self.narrow_prepare),
             narrow_phase: f(&self.narrow_phase),
+            order_prepare: f(&self.order_prepare),
+            order_count: f(&self.order_count),
+            scan_blocks: f(&self.scan_blocks),
+            scan_sums: f(&self.scan_sums),
+            scan_add: f(&self.scan_add),
+            order_scatter: f(&self.order_scatter),
+            sort_segments: f(&self.sort_segments),
+            check_order: f(&self.check_order),
         }
     }
 }
@@ -167,4 +197,12 @@ pub const KERNELS: Kernels<&'static Entry> = Kernels {
     traverse: &traverse::MAIN,
     narrow_prepare: &narrow_phase::PREPARE,
     narrow_phase: &narrow_phase::MAIN,
+    order_prepare: &canonical_order::PREPARE,
+    order_count: &canonical_order::COUNT,
+    scan_blocks: &canonical_order::SCAN_BLOCKS,
+    scan_sums: &canonical_order::SCAN_SUMS,
+    scan_add: &canonical_order::SCAN_ADD,
+    order_scatter: &canonical_order::SCATTER,
+    sort_segments: &canonical_order::SORT_SEGMENTS,
+    check_order: &canonical_order::CHECK_ORDER,
 };

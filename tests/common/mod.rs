@@ -39,17 +39,55 @@ pub fn gpu() -> &'static Gpu {
     })
 }
 
+/// A detector that also reads the triangle pairs back (the tests compare them); the
+/// contacts-only default path has tests of its own in tests/gpu.rs.
 pub fn detector(mesh: &Mesh, config: Config) -> Detector {
     let g = gpu();
+    let config = Config {
+        read_pairs: true,
+        ..config
+    };
     Detector::new(&g.device, &g.queue, g.pipelines.clone(), mesh, config).unwrap()
 }
 
-/// GPU contacts, raw (as written) and canonical.
+/// GPU contacts: raw (as the narrow phase wrote them) and as `detect` returns them, ordered on
+/// the GPU. Checks that order: strictly ascending (so no duplicates), and the same records the
+/// host gets by sorting the raw ones.
 pub fn gpu_contacts(mesh: &Mesh, config: Config) -> (RawContacts, Contacts) {
     let g = gpu();
     let mut det = detector(mesh, config);
-    let raw = pollster::block_on(det.detect_raw(&g.device, &g.queue)).unwrap();
-    (raw.clone(), raw.into_contacts())
+    let found = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+    let raw = pollster::block_on(det.read_raw(&g.device, &g.queue)).unwrap();
+    let sorted = raw.clone().into_contacts();
+    if config.ownership {
+        assert!(found.is_canonical(), "GPU order is not canonical");
+        assert!(sorted == found, "canonical_order changed the records");
+    } else {
+        // Without ownership a contact is found once per pair that holds it: ties in the key.
+        assert_eq!(
+            sorted.pair_keys(),
+            found.pair_keys(),
+            "canonical_order: pairs"
+        );
+        assert_eq!(
+            sorted.vf_keys(),
+            found.vf_keys(),
+            "canonical_order: vertex-face"
+        );
+        assert_eq!(
+            sorted.ee_keys(),
+            found.ee_keys(),
+            "canonical_order: edge-edge"
+        );
+    }
+    (raw, found)
+}
+
+/// Each contact once (ownership off finds a contact once per pair that holds it).
+pub fn dedup(mut c: Contacts) -> Contacts {
+    c.vertex_face.dedup_by_key(|c| (c.vertex, c.face));
+    c.edge_edge.dedup_by_key(|c| (c.a, c.b));
+    c
 }
 
 pub fn cpu_contacts(mesh: &Mesh, h: f32, ownership: bool) -> (RawContacts, Contacts) {

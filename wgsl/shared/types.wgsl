@@ -10,7 +10,7 @@ struct Params {
     pos_offset: u32,    // first position, in f32 words, inside the position buffer
     pos_stride: u32,    // words between consecutive positions (3 for packed [f32; 3])
     ownership: u32,     // 1: R-triangle ownership; 0: every triangle tests all its features
-    _pad0: u32,
+    sort_pairs: u32,    // 1: canonical_order also orders the triangle pairs (they are read back)
     half_h: f32,        // box inflation h/2
     h2: f32,            // h^2, the narrow-phase acceptance threshold
     pad_rel: f32,       // extra outward rounding relative to |coordinate| (see refit)
@@ -71,6 +71,10 @@ const C_FLAGS: u32 = 3u;
 const C_VISITS: u32 = 4u;  // nodes the traversal tested: the tree's cost, for the rebuild policy
 // bits of counters[C_FLAGS]
 const FLAG_NONFINITE: u32 = 1u;
+const FLAG_WRAPPED: u32 = 2u;         // a record counter passed 2^32 - 1: its count is wrong
+const FLAG_VISITS_WRAPPED: u32 = 4u;  // the visit counter passed 2^32 - 1
+const FLAG_UNORDERED: u32 = 8u;       // canonical_order left a list out of order (see there)
+
 // bit of a pair's second index: the two triangles share a vertex
 const ADJACENT_BIT: u32 = 0x80000000u;
 

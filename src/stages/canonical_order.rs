@@ -1,0 +1,103 @@
+//! `wgsl/canonical_order.wgsl`: the frame's records reordered on the GPU into canonical order
+//! (a counting sort by the major key, then a heap sort per key), so the host sorts nothing.
+
+use super::{b, Access::*, Binding, Entry, Res::*};
+use crate::shaders::{stage_shader, Shader};
+use crate::sizes::WG_WIDE;
+
+pub const SHADER: Shader = stage_shader!("canonical_order");
+
+const SCAN: &[Binding] = &[
+    b(0, Params, Uniform),
+    b(5, Buckets, ReadWrite),
+    b(6, BlockSums, ReadWrite),
+];
+
+pub const PREPARE: Entry = Entry {
+    shader: &SHADER,
+    function: "prepare",
+    workgroup_size: 1,
+    bindings: &[
+        b(0, Params, Uniform),
+        b(1, Counters, ReadWrite),
+        b(10, Args, ReadWrite),
+    ],
+};
+
+pub const COUNT: Entry = Entry {
+    shader: &SHADER,
+    function: "count",
+    workgroup_size: WG_WIDE,
+    bindings: &[
+        b(0, Params, Uniform),
+        b(1, Counters, ReadWrite),
+        b(2, Pairs, Read),
+        b(3, VertexFace, Read),
+        b(4, EdgeEdge, Read),
+        b(5, Buckets, ReadWrite),
+    ],
+};
+
+pub const SCAN_BLOCKS: Entry = Entry {
+    shader: &SHADER,
+    function: "scan_blocks",
+    workgroup_size: WG_WIDE,
+    bindings: SCAN,
+};
+
+pub const SCAN_SUMS: Entry = Entry {
+    shader: &SHADER,
+    function: "scan_sums",
+    workgroup_size: WG_WIDE,
+    bindings: &[b(0, Params, Uniform), b(6, BlockSums, ReadWrite)],
+};
+
+pub const SCAN_ADD: Entry = Entry {
+    shader: &SHADER,
+    function: "scan_add",
+    workgroup_size: WG_WIDE,
+    bindings: SCAN,
+};
+
+pub const SCATTER: Entry = Entry {
+    shader: &SHADER,
+    function: "scatter",
+    workgroup_size: WG_WIDE,
+    bindings: &[
+        b(0, Params, Uniform),
+        b(1, Counters, ReadWrite),
+        b(2, Pairs, Read),
+        b(3, VertexFace, Read),
+        b(4, EdgeEdge, Read),
+        b(5, Buckets, ReadWrite),
+        b(7, PairsSorted, ReadWrite),
+        b(8, VertexFaceSorted, ReadWrite),
+        b(9, EdgeEdgeSorted, ReadWrite),
+    ],
+};
+
+pub const CHECK_ORDER: Entry = Entry {
+    shader: &SHADER,
+    function: "check_order",
+    workgroup_size: WG_WIDE,
+    bindings: &[
+        b(0, Params, Uniform),
+        b(1, Counters, ReadWrite),
+        b(7, PairsSorted, ReadWrite),
+        b(8, VertexFaceSorted, ReadWrite),
+        b(9, EdgeEdgeSorted, ReadWrite),
+    ],
+};
+
+pub const SORT_SEGMENTS: Entry = Entry {
+    shader: &SHADER,
+    function: "sort_segments",
+    workgroup_size: WG_WIDE,
+    bindings: &[
+        b(0, Params, Uniform),
+        b(5, Buckets, ReadWrite),
+        b(7, PairsSorted, ReadWrite),
+        b(8, VertexFaceSorted, ReadWrite),
+        b(9, EdgeEdgeSorted, ReadWrite),
+    ],
+};

@@ -1,0 +1,268 @@
+//! The path an engine takes: contacts only by default, ordered on the GPU, frames in flight
+//! with counters read without stalling, explicit growth with a generation number, and typed
+//! errors at WebGPU's default limits. (The rebuild policy from recorded frames:
+//! tests/gpu.rs `rebuild_policy_for_callers_who_record_frames`.)
+
+mod common;
+
+use common::*;
+use selvedge::low_level::types::{FLAG_WRAPPED, NONE};
+use selvedge::{Capacities, Config, Counts, Error, OverflowPolicy, PassMode};
+use selvedge_scenes as scene;
+
+fn fold(triangles: usize) -> (selvedge::Mesh, f32) {
+    let mesh = scene::folded_cloth(triangles, 5);
+    let h = 0.5 * scene::median_edge_length(&mesh);
+    (mesh, h)
+}
+
+/// A detector on the contacts-only default config (common::detector reads pairs too).
+fn default_detector(mesh: &selvedge::Mesh, config: Config) -> selvedge::Detector {
+    let g = gpu();
+    selvedge::Detector::new(&g.device, &g.queue, g.pipelines.clone(), mesh, config).unwrap()
+}
+
+#[test]
+fn contacts_only_by_default_in_canonical_order_in_one_trip() {
+    let g = gpu();
+    let (mesh, h) = fold(3_000);
+    let mut det = default_detector(&mesh, Config::new(h));
+    let (_, cpu) = cpu_contacts(&mesh, h, true);
+    for frame in 0..3 {
+        let got = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+        assert!(
+            got.triangle_pairs.is_empty(),
+            "pairs are read only on request"
+        );
+        assert!(got.is_canonical(), "frame {frame}: not in canonical order");
+        assert_eq!(got.vf_keys(), cpu.vf_keys(), "frame {frame}");
+        assert_eq!(got.ee_keys(), cpu.ee_keys(), "frame {frame}");
+        assert!(!got.vertex_face.is_empty() && !got.edge_edge.is_empty());
+    }
+    // The first frame guesses one record per triangle; the scene has more edge-edge contacts
+    // than that, so only the first frame takes a second trip.
+    assert!(cpu.edge_edge.len() > mesh.num_triangles());
+    assert_eq!(det.second_trips(), 1, "steady frames take one round trip");
+}
+
+#[test]
+fn frames_in_flight_are_read_without_stalling() {
+    let g = gpu();
+    let (mesh, h) = fold(2_000);
+    let mut det = default_detector(&mesh, Config::new(h));
+    let expect = {
+        pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+        pollster::block_on(det.counts(&g.device)).unwrap()
+    };
+    // Five frames recorded and submitted back to back, none read in between (the ring holds
+    // three to start with and grows for the rest).
+    let frames: Vec<_> = (0..5)
+        .map(|_| {
+            let mut encoder = g.device.create_command_encoder(&Default::default());
+            let f = det.record_frame(&mut encoder, None);
+            g.queue.submit([encoder.finish()]);
+            det.map_counts(f);
+            f
+        })
+        .collect();
+    let mut got = vec![None; frames.len()];
+    for _ in 0..10_000 {
+        for (i, &f) in frames.iter().enumerate() {
+            if got[i].is_none() {
+                got[i] = det.try_counts(&g.device, f).unwrap();
+            }
+        }
+        if got.iter().all(Option::is_some) {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(1));
+    }
+    for (i, c) in got.iter().enumerate() {
+        let c = c.expect("counters never arrived");
+        assert_eq!(c, expect, "frame {i}");
+    }
+    // A frame read once is gone: asking again is an error, not stale data.
+    assert!(det.try_counts(&g.device, frames[0]).is_err());
+}
+
+#[test]
+fn the_engine_grows_outputs_and_sees_a_new_generation() {
+    let g = gpu();
+    let (mesh, h) = fold(3_000);
+    let tiny = Capacities {
+        pairs: 100,
+        vertex_face: 10,
+        edge_edge: 10,
+    };
+    let config = Config {
+        capacities: Some(tiny),
+        overflow: OverflowPolicy::Error,
+        ..Config::new(h)
+    };
+    let mut det = default_detector(&mesh, config);
+    let mut encoder = g.device.create_command_encoder(&Default::default());
+    det.record_build(&mut encoder, PassMode::Fused, None);
+    g.queue.submit([encoder.finish()]);
+    let generation = det.generation();
+    let mut grows = 0;
+    let last = loop {
+        let mut encoder = g.device.create_command_encoder(&Default::default());
+        let f = det.record_frame(&mut encoder, None);
+        g.queue.submit([encoder.finish()]);
+        let c = pollster::block_on(det.wait_counts(&g.device, f)).unwrap();
+        if !c.overflowed() {
+            break c;
+        }
+        if c.pairs > c.capacities.pairs {
+            assert!(
+                !c.contacts_exact(),
+                "after a pair overflow contacts are lower bounds"
+            );
+            assert!(matches!(
+                det.check(&c),
+                Err(Error::Overflow {
+                    what: "triangle pairs",
+                    ..
+                })
+            ));
+        }
+        assert!(det.grow(&g.device, &g.queue, &c).unwrap());
+        grows += 1;
+        assert!(grows <= 3, "growing never converged");
+    };
+    assert!(last.contacts_exact());
+    assert!(
+        det.generation() > generation,
+        "outputs replaced: generation bumped"
+    );
+    assert_eq!(det.outputs().generation, det.generation());
+    // The grown outputs hold what detect finds (same counts, nothing lost).
+    let found = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+    assert_eq!(found.vertex_face.len() as u32, last.vertex_face);
+    assert_eq!(found.edge_edge.len() as u32, last.edge_edge);
+    // Nothing left to grow.
+    assert!(!det.grow(&g.device, &g.queue, &last).unwrap());
+}
+
+#[test]
+fn wrapped_counters_are_an_error_never_a_small_count() {
+    let (mesh, h) = fold(500);
+    let det = default_detector(&mesh, Config::new(h));
+    let c = Counts {
+        vertex_face: 3,
+        flags: FLAG_WRAPPED,
+        capacities: Capacities::for_triangles(500),
+        ..Default::default()
+    };
+    assert!(c.wrapped() && !c.contacts_exact());
+    assert!(matches!(det.check(&c), Err(Error::CountOverflow)));
+}
+
+/// An engine vertex buffer bigger than a binding may be: selvedge binds only the positions'
+/// range; a range past `max_storage_buffer_binding_size` (WebGPU default: 128 MiB) is a typed
+/// error naming the limit, not a wgpu panic.
+#[test]
+fn engine_buffers_past_the_binding_limit() {
+    let g = gpu();
+    // A device with WebGPU's default limits, like a browser's.
+    let adapter = pollster::block_on(selvedge::gpu::select_adapter(Some("llvmpipe"))).unwrap();
+    let (device, queue) = pollster::block_on(selvedge::gpu::request_device(
+        &adapter,
+        selvedge::gpu::LimitsChoice::Default,
+    ))
+    .unwrap();
+    let limit = device.limits().max_storage_buffer_binding_size;
+    assert_eq!(limit, 128 << 20);
+    let pipelines =
+        std::sync::Arc::new(pollster::block_on(selvedge::Pipelines::new(&device)).unwrap());
+    let (mesh, h) = fold(400);
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("engine.big"),
+        size: limit + (8 << 20),
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    // Positions near the end of the big buffer: works, only their range is bound.
+    let offset = limit;
+    queue.write_buffer(&buffer, offset, bytemuck::cast_slice(&mesh.positions));
+    let vb = |offset_bytes, stride_bytes| selvedge::VertexBuffer {
+        buffer: &buffer,
+        offset_bytes,
+        stride_bytes,
+        num_vertices: mesh.num_vertices(),
+    };
+    let mut det = selvedge::Detector::with_vertex_buffer(
+        &device,
+        &queue,
+        pipelines.clone(),
+        vb(offset, 12),
+        &mesh.triangles,
+        Config::new(h),
+    )
+    .unwrap();
+    let found = pollster::block_on(det.detect(&device, &queue)).unwrap();
+    let (_, cpu) = cpu_contacts(&mesh, h, true);
+    assert_eq!(found.vf_keys(), cpu.vf_keys());
+    assert_eq!(found.ee_keys(), cpu.ee_keys());
+    // A stride that spreads the positions over more than the limit: a typed error.
+    let stride = ((limit + (4 << 20)) / (mesh.num_vertices() as u64 - 1)).next_multiple_of(4);
+    let e = selvedge::Detector::with_vertex_buffer(
+        &device,
+        &queue,
+        pipelines,
+        vb(0, stride),
+        &mesh.triangles,
+        Config::new(h),
+    )
+    .err()
+    .expect("past the binding limit");
+    assert!(
+        matches!(
+            e,
+            Error::DeviceLimit {
+                limit: "max_storage_buffer_binding_size",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let _ = (g, NONE);
+}
+
+/// One vertex shared by every triangle of a tiny fan, with h larger than the fan: its
+/// edge-edge bucket holds ~160k records, more than lavapipe lets one invocation sort (it ends
+/// loops after 65,535 iterations). The GPU flags the order it could not finish and the host
+/// sorts: the result is canonical either way, never silently out of order.
+#[test]
+fn a_bucket_too_long_for_the_adapter_is_ordered_on_the_host() {
+    let g = gpu();
+    let n = 400u32;
+    let mut positions = vec![[0.0f32, 0.0, 0.0]];
+    for i in 0..n {
+        let a = i as f32 / n as f32 * std::f32::consts::TAU;
+        positions.push([1e-3 * a.cos(), 1e-3 * a.sin(), 1e-4 * (3.0 * a).sin()]);
+    }
+    let triangles: Vec<[u32; 3]> = (0..n).map(|i| [0, 1 + i, 1 + (i + 1) % n]).collect();
+    let mesh = selvedge::Mesh::new(positions, triangles);
+    let h = 0.01;
+    let mut det = default_detector(&mesh, Config::new(h));
+    let found = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+    let (_, cpu) = cpu_contacts(&mesh, h, true);
+    assert!(cpu.edge_edge.len() > 100_000, "{} EE", cpu.edge_edge.len());
+    assert!(found.is_canonical());
+    assert_eq!(found.vf_keys(), cpu.vf_keys());
+    assert_eq!(found.ee_keys(), cpu.ee_keys());
+    eprintln!(
+        "fan: {} EE in one bucket; host sorts on {}: {}",
+        cpu.edge_edge.len(),
+        g.info.name,
+        det.host_sorts()
+    );
+    if g.info.name.contains("llvmpipe") {
+        assert_eq!(
+            det.host_sorts(),
+            1,
+            "lavapipe cuts the sort: the fallback must fire"
+        );
+    }
+}

@@ -1,0 +1,357 @@
+// canonical_order: the frame's records reordered on the GPU into the canonical order the API
+// promises (triangle pairs by (a, b), vertex-face by (v, f), edge-edge by (a, b) as vertex
+// pairs), so the host reads them as they are and sorts nothing. A counting sort by the major
+// key, then a heap sort of each key's (short) segment by the rest of the key:
+// `prepare` (1 thread): the indirect grid for `count` and `scatter` (records, clamped to
+//   capacity; pairs only when params.sort_pairs).
+// `count` (one thread per record): buckets[major] += 1. Buckets: K pair buckets (by a), V
+//   vertex-face buckets (by v), V edge-edge buckets (by the lower vertex of edge a).
+// `scan_blocks`, `scan_sums`, `scan_add`: exclusive prefix sum over all buckets at once (blocks
+//   of 1024, then the block sums in one workgroup, then each block's offset added).
+// `scatter` (one thread per record): record -> sorted list at atomicAdd(buckets[major], 1); the
+//   buckets then hold each segment's end, the previous bucket its start.
+// `sort_segments` (one thread per bucket): heap sort of its segment (O(n log n) whatever n).
+// `check_order` (one thread per record): flags FLAG_UNORDERED if a record does not follow its
+//   predecessor. Some adapters end long loops early (lavapipe stops an invocation after 65,535
+//   loop iterations in all, so a segment of more than ~5,000 records stays partly unsorted
+//   there); the host then sorts what it read instead of returning a wrong order.
+// Keys are unique (R-triangle ownership reports each contact once), so the order is total and
+// the result deterministic. Mirrored in src/cpu/canonical_order.rs.
+
+@group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(1) var<storage, read_write> counters: array<atomic<u32>>;
+@group(0) @binding(2) var<storage, read> pairs: array<vec2<u32>>;
+@group(0) @binding(3) var<storage, read> vf: array<VertexFace>;
+@group(0) @binding(4) var<storage, read> ee: array<EdgeEdge>;
+@group(0) @binding(5) var<storage, read_write> buckets: array<atomic<u32>>;
+@group(0) @binding(6) var<storage, read_write> block_sums: array<u32>;
+@group(0) @binding(7) var<storage, read_write> pairs_sorted: array<vec2<u32>>;
+@group(0) @binding(8) var<storage, read_write> vf_sorted: array<VertexFace>;
+@group(0) @binding(9) var<storage, read_write> ee_sorted: array<EdgeEdge>;
+@group(0) @binding(10) var<storage, read_write> args: array<u32>;
+
+const WG: u32 = 256u;
+const MAX_X: u32 = 65535u;
+// Buckets one scan workgroup handles: 4 per thread.
+const SCAN_BLOCK: u32 = 1024u;
+// First word of this stage's indirect grid in `args` (narrow_phase uses 0..3).
+const ARGS: u32 = 4u;
+
+// Records of each list this frame (clamped to capacity: past it nothing was written).
+fn record_counts() -> vec3<u32> {
+    let np = select(0u, min(atomicLoad(&counters[C_PAIRS]), params.cap_pairs), params.sort_pairs != 0u);
+    let nvf = min(atomicLoad(&counters[C_VF]), params.cap_vf);
+    let nee = min(atomicLoad(&counters[C_EE]), params.cap_ee);
+    return vec3<u32>(np, nvf, nee);
+}
+
+fn num_buckets() -> u32 {
+    return params.num_tris + 2u * params.num_verts;
+}
+
+fn num_blocks() -> u32 {
+    return (num_buckets() + SCAN_BLOCK - 1u) / SCAN_BLOCK;
+}
+
+@compute @workgroup_size(1)
+fn prepare() {
+    let n = record_counts();
+    let groups = (n.x + n.y + n.z + WG - 1u) / WG;
+    args[ARGS] = min(groups, MAX_X);
+    args[ARGS + 1u] = select(0u, (groups + MAX_X - 1u) / MAX_X, groups > 0u);
+    args[ARGS + 2u] = 1u;
+}
+
+// Record i of the three lists taken end to end: its bucket and its index in its own list.
+fn locate(i: u32, n: vec3<u32>) -> vec2<u32> {
+    if (i < n.x) {
+        return vec2<u32>(pairs[i].x, i);
+    }
+    if (i < n.x + n.y) {
+        let j = i - n.x;
+        return vec2<u32>(params.num_tris + vf[j].v, j);
+    }
+    let j = i - n.x - n.y;
+    return vec2<u32>(params.num_tris + params.num_verts + ee[j].a0, j);
+}
+
+@compute @workgroup_size(256)
+fn count(
+    @builtin(local_invocation_id) lid: vec3<u32>,
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+) {
+    let i = linear_workgroup(wid, nwg) * WG + lid.x;
+    let n = record_counts();
+    if (i >= n.x + n.y + n.z) {
+        return;
+    }
+    atomicAdd(&buckets[locate(i, n).x], 1u);
+}
+
+var<workgroup> wg_sums: array<u32, 256>;
+
+// Exclusive scan of 4 values per thread across the workgroup; returns the thread's 4 results
+// and leaves the workgroup total in wg_sums[255] + the last thread's inclusive sum.
+fn scan_workgroup(lid: u32, v: vec4<u32>) -> vec4<u32> {
+    let local = vec4<u32>(0u, v.x, v.x + v.y, v.x + v.y + v.z);
+    let total = local.w + v.w;
+    wg_sums[lid] = total;
+    workgroupBarrier();
+    // Hillis-Steele inclusive scan of the thread totals.
+    for (var d = 1u; d < WG; d *= 2u) {
+        var add = 0u;
+        if (lid >= d) {
+            add = wg_sums[lid - d];
+        }
+        workgroupBarrier();
+        wg_sums[lid] += add;
+        workgroupBarrier();
+    }
+    let before = wg_sums[lid] - total;
+    return local + vec4<u32>(before);
+}
+
+fn load_bucket(i: u32) -> u32 {
+    if (i < num_buckets()) {
+        return atomicLoad(&buckets[i]);
+    }
+    return 0u;
+}
+
+fn store_bucket(i: u32, v: u32) {
+    if (i < num_buckets()) {
+        atomicStore(&buckets[i], v);
+    }
+}
+
+@compute @workgroup_size(256)
+fn scan_blocks(
+    @builtin(local_invocation_id) lid: vec3<u32>,
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+) {
+    let block = linear_workgroup(wid, nwg);
+    let base = block * SCAN_BLOCK + 4u * lid.x;
+    let v = vec4<u32>(load_bucket(base), load_bucket(base + 1u), load_bucket(base + 2u), load_bucket(base + 3u));
+    let r = scan_workgroup(lid.x, v);
+    store_bucket(base, r.x);
+    store_bucket(base + 1u, r.y);
+    store_bucket(base + 2u, r.z);
+    store_bucket(base + 3u, r.w);
+    if (lid.x == WG - 1u && block < num_blocks()) {
+        block_sums[block] = r.w + v.w;
+    }
+}
+
+// One workgroup: the block sums, 1024 at a time with a running carry.
+@compute @workgroup_size(256)
+fn scan_sums(@builtin(local_invocation_id) lid: vec3<u32>) {
+    let blocks = num_blocks();
+    var carry = 0u;
+    for (var start = 0u; start < blocks; start += SCAN_BLOCK) {
+        var v = vec4<u32>(0u);
+        for (var c = 0u; c < 4u; c++) {
+            let i = start + 4u * lid.x + c;
+            if (i < blocks) {
+                v[c] = block_sums[i];
+            }
+        }
+        let r = scan_workgroup(lid.x, v);
+        let chunk_total = wg_sums[WG - 1u];
+        for (var c = 0u; c < 4u; c++) {
+            let i = start + 4u * lid.x + c;
+            if (i < blocks) {
+                block_sums[i] = carry + r[c];
+            }
+        }
+        carry += chunk_total;
+        workgroupBarrier();
+    }
+}
+
+@compute @workgroup_size(256)
+fn scan_add(
+    @builtin(local_invocation_id) lid: vec3<u32>,
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+) {
+    let block = linear_workgroup(wid, nwg);
+    if (block >= num_blocks()) {
+        return;
+    }
+    let add = block_sums[block];
+    for (var c = 0u; c < 4u; c++) {
+        let i = block * SCAN_BLOCK + 4u * lid.x + c;
+        if (i < num_buckets()) {
+            atomicAdd(&buckets[i], add);
+        }
+    }
+}
+
+@compute @workgroup_size(256)
+fn scatter(
+    @builtin(local_invocation_id) lid: vec3<u32>,
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+) {
+    let i = linear_workgroup(wid, nwg) * WG + lid.x;
+    let n = record_counts();
+    if (i >= n.x + n.y + n.z) {
+        return;
+    }
+    let at = locate(i, n);
+    // Slots are global over the three lists end to end; each list starts at its base.
+    let slot = atomicAdd(&buckets[at.x], 1u);
+    if (i < n.x) {
+        pairs_sorted[slot] = pairs[at.y];
+    } else if (i < n.x + n.y) {
+        vf_sorted[slot - n.x] = vf[at.y];
+    } else {
+        ee_sorted[slot - n.x - n.y] = ee[at.y];
+    }
+}
+
+// Lists: 0 pairs, 1 vertex-face, 2 edge-edge. Within a segment the major key is equal, so
+// records compare by the rest of the key.
+fn less(list: u32, i: u32, j: u32) -> bool {
+    if (list == 0u) {
+        return (pairs_sorted[i].y & ~ADJACENT_BIT) < (pairs_sorted[j].y & ~ADJACENT_BIT);
+    }
+    if (list == 1u) {
+        return vf_sorted[i].f < vf_sorted[j].f;
+    }
+    let a = ee_sorted[i];
+    let b = ee_sorted[j];
+    return a.a1 < b.a1 || (a.a1 == b.a1 && (a.b0 < b.b0 || (a.b0 == b.b0 && a.b1 < b.b1)));
+}
+
+fn swap(list: u32, i: u32, j: u32) {
+    if (list == 0u) {
+        let t = pairs_sorted[i];
+        pairs_sorted[i] = pairs_sorted[j];
+        pairs_sorted[j] = t;
+    } else if (list == 1u) {
+        let t = vf_sorted[i];
+        vf_sorted[i] = vf_sorted[j];
+        vf_sorted[j] = t;
+    } else {
+        let t = ee_sorted[i];
+        ee_sorted[i] = ee_sorted[j];
+        ee_sorted[j] = t;
+    }
+}
+
+// Max-heap sift-down of node `root` within [base, base + n).
+fn sift_down(list: u32, base: u32, start: u32, n: u32) {
+    var root = start;
+    loop {
+        let child = 2u * root + 1u;
+        if (child >= n) {
+            break;
+        }
+        var big = child;
+        if (child + 1u < n && less(list, base + child, base + child + 1u)) {
+            big = child + 1u;
+        }
+        if (!less(list, base + root, base + big)) {
+            break;
+        }
+        swap(list, base + root, base + big);
+        root = big;
+    }
+}
+
+fn heap_sort(list: u32, base: u32, n: u32) {
+    for (var s = n / 2u; s > 0u; s--) {
+        sift_down(list, base, s - 1u, n);
+    }
+    for (var end = n; end > 1u; end--) {
+        swap(list, base, base + end - 1u);
+        sift_down(list, base, 0u, end - 1u);
+    }
+}
+
+fn segment_end(b: u32) -> u32 {
+    return atomicLoad(&buckets[b]);
+}
+
+@compute @workgroup_size(256)
+fn sort_segments(
+    @builtin(local_invocation_id) lid: vec3<u32>,
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+) {
+    let b = linear_workgroup(wid, nwg) * WG + lid.x;
+    if (b >= num_buckets()) {
+        return;
+    }
+    let k = params.num_tris;
+    let v = params.num_verts;
+    let start = select(0u, segment_end(b - 1u), b > 0u);
+    let end = segment_end(b);
+    if (end - start < 2u) {
+        return;
+    }
+    // Each list's base in the global slot numbering: the end of the list before it.
+    var list = 0u;
+    var base = 0u;
+    if (b >= k + v) {
+        list = 2u;
+        base = segment_end(k + v - 1u);
+    } else if (b >= k) {
+        list = 1u;
+        base = select(0u, segment_end(k - 1u), k > 0u);
+    }
+    heap_sort(list, start - base, end - start);
+}
+
+// Whether record i + 1 of `list` may follow record i: strictly greater with ownership (each
+// contact once), not smaller without it (a contact repeats once per pair holding it).
+fn in_order(list: u32, i: u32) -> bool {
+    var a = vec4<u32>();
+    var b = vec4<u32>();
+    if (list == 0u) {
+        a = vec4<u32>(pairs_sorted[i].x, pairs_sorted[i].y & ~ADJACENT_BIT, 0u, 0u);
+        b = vec4<u32>(pairs_sorted[i + 1u].x, pairs_sorted[i + 1u].y & ~ADJACENT_BIT, 0u, 0u);
+    } else if (list == 1u) {
+        a = vec4<u32>(vf_sorted[i].v, vf_sorted[i].f, 0u, 0u);
+        b = vec4<u32>(vf_sorted[i + 1u].v, vf_sorted[i + 1u].f, 0u, 0u);
+    } else {
+        let x = ee_sorted[i];
+        let y = ee_sorted[i + 1u];
+        a = vec4<u32>(x.a0, x.a1, x.b0, x.b1);
+        b = vec4<u32>(y.a0, y.a1, y.b0, y.b1);
+    }
+    for (var c = 0u; c < 4u; c++) {
+        if (a[c] != b[c]) {
+            return a[c] < b[c];
+        }
+    }
+    return params.ownership == 0u;
+}
+
+@compute @workgroup_size(256)
+fn check_order(
+    @builtin(local_invocation_id) lid: vec3<u32>,
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+) {
+    let i = linear_workgroup(wid, nwg) * WG + lid.x;
+    let n = record_counts();
+    var list = 0u;
+    var j = i;
+    var len = n.x;
+    if (i >= n.x + n.y) {
+        list = 2u;
+        j = i - n.x - n.y;
+        len = n.z;
+    } else if (i >= n.x) {
+        list = 1u;
+        j = i - n.x;
+        len = n.y;
+    }
+    if (j + 1u < len && !in_order(list, j)) {
+        atomicOr(&counters[C_FLAGS], FLAG_UNORDERED);
+    }
+}
