@@ -106,80 +106,168 @@ fn tree_of(mesh: &Mesh) -> (Vec<[u32; 2]>, Vec<u32>) {
     )
 }
 
+/// The spacing of f32 numbers at |x| (one ulp).
+fn ulp(x: f32) -> f64 {
+    let x = x.abs();
+    (f32::from_bits(x.to_bits() + 1) - x) as f64
+}
+
+/// A cloth moved by a large offset, in f32 as stored: at 1e6 the coordinates are quantized to
+/// 1/16, coarser than h. What each assertion claims, and at which offsets:
+/// 1. GPU == CPU mirror exactly (pairs with adjacency, VF and EE index sets), every offset;
+/// 2. the broad phase keeps every pair whose exact f64 box gap (of the stored positions) is
+///    <= h, no band (the conservative pad), and reports none beyond h + δ_box, with
+///    δ_box = 2 · (PAD_REL · (M + h/2) + 2 ulp(M + h)), M the largest |coordinate|, every offset;
+/// 3. the f32 distance body is within δ = 16 ulp(M) of the f64 oracle on every candidate the
+///    oracle lists, every offset. Where δ comes from: the body rebuilds its candidate points in
+///    absolute coordinates, an edge point a + (b - a)·t at ~1.5 ulp(M) per coordinate, the
+///    interior point Σ wᵢ·xᵢ at ~5.5 (three products, two sums, Σ wᵢ off 1 by a few ε), i.e.
+///    <= 10 ulp(M) as a vector; differences of nearby coordinates are exact and the dot products
+///    and sqrt cost ~2 ε·d, d <= h + δ_box. 16 leaves margin. It is not a bound for edges
+///    crossing at angles below ~1e-3 (known_bug_nearly_parallel_crossing_edges): this is
+///    checked on every candidate rather than assumed;
+/// 4. the detector's VF and EE sets are exactly what the f32 body accepts over every candidate
+///    (nothing lost by the broad phase, nothing extra), every offset;
+/// 5. against the f64 oracle, only where δ < h (offsets 0 and 1e3): every contact with
+///    distance <= h - δ is found and every reported one has distance <= h + δ. At 1e5 and 1e6
+///    δ >= h and f32 cannot resolve h at all: the claim is skipped there, and says so.
 #[test]
 fn large_offsets_lose_nothing_the_narrow_phase_accepts() {
+    use cpu::narrow_phase::f32x::{point_triangle, segment_segment};
+    use selvedge::low_level::types::PAD_REL;
+    use std::collections::{HashMap, HashSet};
     let base = scene::folded_cloth(1500, 5);
     let h = 0.5 * scene::median_edge_length(&base);
+    let mut claimed = vec![];
     for offset in [0.0f32, 1e3, 1e5, 1e6] {
         let mut mesh = base.clone();
         for p in &mut mesh.positions {
             p.iter_mut().for_each(|x| *x += offset);
         }
         let topo = Topology::new(mesh.num_vertices(), &mesh.triangles).unwrap();
+        let m = mesh
+            .positions
+            .iter()
+            .flatten()
+            .fold(0.0f32, |a, x| a.max(x.abs()));
+        let delta = 16.0 * ulp(m);
+        let delta_box = 2.0 * ((PAD_REL * (m + 0.5 * h)) as f64 + 2.0 * ulp(m + h));
+        let (hd, at) = (h as f64, format!("offset {offset:e}"));
+
+        // 1. GPU == CPU mirror.
         let (_, g) = gpu_contacts(&mesh, Config::new(h));
         let (_, c) = cpu_contacts(&mesh, h, true);
-        assert_eq!(g.triangle_pairs, c.triangle_pairs, "offset {offset}");
-        // Every candidate the f32 narrow phase accepts (tested exhaustively, without the tree)
-        // must have been found: the broad phase's inflation is conservative enough.
-        let accepted = f32_exhaustive(&mesh, &topo, h);
-        let found_vf: std::collections::HashSet<_> = g.vf_keys().into_iter().collect();
-        let found_ee: std::collections::HashSet<_> = g.ee_keys().into_iter().collect();
-        let lost = accepted.0.iter().filter(|k| !found_vf.contains(*k)).count()
-            + accepted.1.iter().filter(|k| !found_ee.contains(*k)).count();
-        assert_eq!(
-            lost, 0,
-            "offset {offset}: broad phase lost contacts the narrow phase accepts"
+        assert!(g.same_sets(&c), "{at}: GPU and CPU mirror differ");
+
+        // The oracle over every candidate the f32 paths could report: pairs within h + δ_box,
+        // contacts within h + δ (3. checks that δ holds on all of them).
+        let wide = delta.max(delta_box);
+        let o = brute_force::contacts(&mesh, &topo, hd, wide);
+
+        // 2. Pairs.
+        let found: HashSet<(u32, u32)> = g.pair_keys().into_iter().collect();
+        let lost = o
+            .pairs
+            .iter()
+            .filter(|(k, gap)| *gap <= hd && !found.contains(k))
+            .count();
+        assert_eq!(lost, 0, "{at}: pairs within h lost by the broad phase");
+        let gaps: HashMap<_, _> = o.pairs.iter().copied().collect();
+        let mut worst_pair = f64::NEG_INFINITY;
+        for k in &found {
+            let gap = *gaps.get(k).unwrap_or_else(|| {
+                panic!(
+                    "{at}: pair {k:?} reported beyond h + δ_box = {:e}",
+                    hd + delta_box
+                )
+            });
+            worst_pair = worst_pair.max(gap - hd);
+        }
+
+        // 3. The f32 body against the oracle, on every candidate.
+        let v = |i: u32| glam::Vec3::from_array(mesh.positions[i as usize]);
+        let mut worst_err = 0.0f64;
+        let mut accepted_vf = HashSet::new();
+        let mut accepted_ee = HashSet::new();
+        for &((p, f), d) in &o.vertex_face {
+            let t = topo.triangles[f as usize];
+            let d2 = point_triangle(v(p), v(t[0]), v(t[1]), v(t[2])).0;
+            worst_err = worst_err.max((d2.sqrt() as f64 - d).abs());
+            if d2 <= h * h {
+                accepted_vf.insert((p, f));
+            }
+        }
+        for &(k, d) in &o.edge_edge {
+            let d2 = segment_segment(v(k[0]), v(k[1]), v(k[2]), v(k[3])).0;
+            worst_err = worst_err.max((d2.sqrt() as f64 - d).abs());
+            if d2 <= h * h {
+                accepted_ee.insert(k);
+            }
+        }
+        assert!(
+            worst_err <= delta,
+            "{at}: the f32 body is {worst_err:e} from the oracle, beyond δ = {delta:e}"
         );
-        // Against the f64 oracle: what f32 gets wrong at this offset (reported, not asserted
-        // beyond the band, which scales with the offset).
-        let band = validate::band(&mesh.positions, h);
-        let oracle = brute_force::contacts(&mesh, &topo, h as f64, band);
-        let cmp = validate::compare_with_oracle(&g, &oracle, band);
-        let tight = validate::compare_with_oracle(
-            &g,
-            &oracle,
-            64.0 * f32::EPSILON as f64 * (1.0 + h as f64),
+
+        // 4. Exactly what the f32 body accepts.
+        let found_vf: HashSet<(u32, u32)> = g.vf_keys().into_iter().collect();
+        let found_ee: HashSet<[u32; 4]> = g.ee_keys().into_iter().collect();
+        assert!(
+            found_vf == accepted_vf,
+            "{at}: VF set != what the f32 body accepts"
         );
+        assert!(
+            found_ee == accepted_ee,
+            "{at}: EE set != what the f32 body accepts"
+        );
+
+        // 5. Against the oracle, where f32 resolves h (contacts only: pairs are 2.).
+        let (mut gc, mut oc) = (g.clone(), o.clone());
+        gc.triangle_pairs.clear();
+        oc.pairs.clear();
+        let cmp = validate::compare_with_oracle(&gc, &oc, delta);
+        let verdict = if delta < hd {
+            assert!(
+                cmp.is_exact(),
+                "{at}: {} missing, {} extra with δ = {delta:e} (first: {:?} {:?})",
+                cmp.missing.len(),
+                cmp.extra.len(),
+                cmp.missing.first(),
+                cmp.extra.first()
+            );
+            claimed.push(offset);
+            format!(
+                "{} sure contacts all found, none beyond h + δ, {} within δ of h",
+                cmp.sure, cmp.borderline
+            )
+        } else {
+            format!(
+                "δ >= h, f32 cannot resolve h here: no claim (it would read {} missing, {} extra)",
+                cmp.missing.len(),
+                cmp.extra.len()
+            )
+        };
         eprintln!(
-            "offset {offset:e}: {} pairs, {} VF, {} EE; vs f64 with a unit-scale band: {} missing, {} extra; with the offset-scaled band δ={band:.2e}: {} missing, {} extra",
+            "offset {offset:e}: M = {m:e}, h = {h:.3e}, ulp(M) = {:.2e}, δ = {delta:.2e}, δ_box = {delta_box:.2e}\n  \
+             {} pairs, {} VF, {} EE, GPU == CPU mirror\n  \
+             pairs: none with gap <= h lost; worst reported gap h {worst_pair:+.2e} (bound h + δ_box)\n  \
+             f32 body vs oracle over {} VF + {} EE candidates: worst {worst_err:.2e} = {:.2} ulp(M) (bound δ = 16 ulp(M))\n  \
+             VF, EE sets == what the f32 body accepts over every candidate\n  \
+             vs oracle: {verdict}",
+            ulp(m),
             g.triangle_pairs.len(),
             g.vertex_face.len(),
             g.edge_edge.len(),
-            tight.missing.len(),
-            tight.extra.len(),
-            cmp.missing.len(),
-            cmp.extra.len()
+            o.vertex_face.len(),
+            o.edge_edge.len(),
+            worst_err / ulp(m),
         );
-        assert!(cmp.is_exact(), "offset {offset}: outside the stated band");
     }
-}
-
-type F32Sets = (Vec<(u32, u32)>, Vec<[u32; 4]>);
-
-/// The f32 narrow phase over every candidate within h + band of the f64 oracle.
-fn f32_exhaustive(mesh: &Mesh, topo: &Topology, h: f32) -> F32Sets {
-    use cpu::narrow_phase::f32x::{point_triangle, segment_segment};
-    let v = |i: u32| glam::Vec3::from_array(mesh.positions[i as usize]);
-    // Any candidate f32 could accept: f32's error on these distances is far below h (the
-    // differences of nearby coordinates are exact), so h past the threshold is generous.
-    let wide = h as f64;
-    let o = brute_force::contacts(mesh, topo, h as f64, wide);
-    let vf = o
-        .vertex_face
-        .iter()
-        .filter(|((p, f), _)| {
-            let t = topo.triangles[*f as usize];
-            point_triangle(v(*p), v(t[0]), v(t[1]), v(t[2])).0 <= h * h
-        })
-        .map(|x| x.0)
-        .collect();
-    let ee = o
-        .edge_edge
-        .iter()
-        .filter(|(k, _)| segment_segment(v(k[0]), v(k[1]), v(k[2]), v(k[3])).0 <= h * h)
-        .map(|x| x.0)
-        .collect();
-    (vf, ee)
+    assert_eq!(
+        claimed,
+        vec![0.0, 1e3],
+        "the oracle claim must hold where δ < h"
+    );
 }
 
 #[test]
@@ -544,4 +632,53 @@ fn regression_proptest_vertex_on_collinear_triangle() {
             );
         }
     }
+}
+
+/// Found by the independent oracle (tests/oracle.rs): two edges crossing at a small angle θ.
+/// The shared distance body solves segment–segment with the Gram denominator a·e − b², which in
+/// f32 is rounding noise once θ is below ~sqrt(f32::EPSILON) ≈ 3.5e-4; the interior candidate is
+/// then lost and the distance returned is an endpoint's, up to θ·L/2 (here 1e-4) instead of 0,
+/// far outside the 64-ulp band. The f32 mirror and the WGSL port share the body, so both miss
+/// the contact. Ignored until the body (src/cpu/narrow_phase.rs and wgsl/narrow_phase.wgsl
+/// together) computes the denominator and s from cross products, as the oracle does.
+#[test]
+#[ignore = "known bug in the shared f32 segment-segment body (nearly parallel edges): fix narrow_phase.rs + narrow_phase.wgsl together"]
+fn known_bug_nearly_parallel_crossing_edges() {
+    let theta = 2e-4f64;
+    let (c, s) = (0.5 * theta.cos(), 0.5 * theta.sin());
+    // Edge (0, 1) on the x axis with its triangle above (z > 0); edge (3, 4) through the origin
+    // at angle θ with its triangle below: the two triangles meet only where the edges cross.
+    let mesh = Mesh::new(
+        vec![
+            [-0.5, 0.0, 0.0],
+            [0.5, 0.0, 0.0],
+            [0.0, 0.0, 0.5],
+            [-c as f32, -s as f32, 0.0],
+            [c as f32, s as f32, 0.0],
+            [0.0, 0.0, -0.5],
+        ],
+        vec![[0, 1, 2], [3, 4, 5]],
+    );
+    let h = 1e-5;
+    let topo = Topology::new(mesh.num_vertices(), &mesh.triangles).unwrap();
+    let p = brute_force::positions_f64(&mesh);
+    let exact = brute_force::ee_distance(&p, [0, 1], [3, 4]);
+    let v = |i: usize| glam::Vec3::from_array(mesh.positions[i]);
+    let f32_body = cpu::narrow_phase::f32x::segment_segment(v(0), v(1), v(3), v(4))
+        .0
+        .sqrt();
+    eprintln!("edges crossing at θ = {theta:e}: f64 oracle {exact:e}, shared f32 body {f32_body:e}, h = {h}");
+    let oracle = brute_force::contacts(&mesh, &topo, h as f64, 0.0);
+    assert_eq!(
+        oracle.edge_edge.iter().map(|e| e.0).collect::<Vec<_>>(),
+        vec![[0, 1, 3, 4]],
+        "the only contact within h is the crossing"
+    );
+    for (who, c) in [
+        ("gpu", gpu_contacts(&mesh, Config::new(h)).1),
+        ("cpu", cpu_contacts(&mesh, h, true).1),
+    ] {
+        eprintln!("{who}: edge-edge contacts {:?}", c.ee_keys());
+    }
+    check_against_oracle("nearly parallel crossing edges", &mesh, h);
 }

@@ -425,15 +425,21 @@ fn snapshot_contacts_of_a_4x4_fold() {
     insta::assert_snapshot!(dump);
 }
 
-fn external(path: &str) -> Option<Mesh> {
+/// A real mesh from `../shared/data/external` (always present in CI): a missing file fails the
+/// test rather than skipping it, so a test over real frames can never pass on no data.
+fn external(path: &str) -> Mesh {
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../shared/data/external")
         .join(path);
-    if !p.exists() {
-        eprintln!("skipping: {} not found", p.display());
-        return None;
-    }
-    Some(selvedge_scenes::mesh_io::load_mesh(&p).unwrap().mesh)
+    assert!(
+        p.exists(),
+        "real-frame test data missing: {} not found (the external data set must be at \
+         ../shared/data/external next to the repository; see its README)",
+        p.display()
+    );
+    selvedge_scenes::mesh_io::load_mesh(&p)
+        .unwrap_or_else(|e| panic!("loading {}: {e}", p.display()))
+        .mesh
 }
 
 #[test]
@@ -443,7 +449,7 @@ fn real_frames_small() {
         ("ipc-toolkit-tests-data/bunny.ply", 0.3),
         ("ipc-toolkit-tests-data/two-cubes-close.ply", 0.5),
     ] {
-        let Some(mesh) = external(path) else { continue };
+        let mesh = external(path);
         let h = scene::median_edge_length(&mesh) * rel_h;
         check_against_oracle(path, &mesh, h);
     }
@@ -460,7 +466,7 @@ fn real_frames_large() {
             0.1,
         ),
     ] {
-        let Some(mesh) = external(path) else { continue };
+        let mesh = external(path);
         let h = scene::median_edge_length(&mesh) * rel_h;
         check_against_oracle(path, &mesh, h);
     }

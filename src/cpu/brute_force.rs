@@ -1,13 +1,18 @@
 //! The f64 oracle: every triangle pair, vertex–face and edge–edge pair tested exactly against h,
 //! independent of the BVH. Candidates are culled only by an exact test (an x-sorted sweep: a
 //! pair further than h apart on x cannot be within h), so the result is the O(n^2) answer.
+//!
+//! Its distances come from [`distance`], a formulation of its own (not the shared body the f32
+//! mirror and the WGSL use), so agreement between them tests that body too.
 
 use glam::DVec3;
 use rayon::prelude::*;
 
-use super::narrow_phase::f64x::{point_triangle, segment_segment};
+pub mod distance;
+
 use crate::mesh::Mesh;
 use crate::topology::Topology;
+use distance::{point_triangle, segment_segment};
 
 /// Everything within `h + band`, with its exact measure (box gap or distance) in f64.
 #[derive(Clone, Debug, Default)]
@@ -77,18 +82,16 @@ pub fn positions_f64(mesh: &Mesh) -> Vec<DVec3> {
         .collect()
 }
 
-/// Exact distance from vertex `v` to triangle `t`.
+/// Distance from vertex `v` to triangle `t`, in f64 ([`distance::point_triangle`]).
 pub fn vf_distance(p: &[DVec3], v: u32, t: [u32; 3]) -> f64 {
     let at = |i: u32| p[i as usize];
-    point_triangle(at(v), at(t[0]), at(t[1]), at(t[2])).0.sqrt()
+    point_triangle(at(v), at(t[0]), at(t[1]), at(t[2]))
 }
 
-/// Exact distance between edges `a` and `b`.
+/// Distance between edges `a` and `b`, in f64 ([`distance::segment_segment`]).
 pub fn ee_distance(p: &[DVec3], a: [u32; 2], b: [u32; 2]) -> f64 {
     let at = |i: u32| p[i as usize];
     segment_segment(at(a[0]), at(a[1]), at(b[0]), at(b[1]))
-        .0
-        .sqrt()
 }
 
 /// All contacts within `h + band`.

@@ -1,5 +1,6 @@
 //! CPU mirror of `wgsl/narrow_phase.wgsl` (keep the two in sync). The distance functions are
-//! generated for f32 (the mirror) and f64 (the brute-force oracle) from one body.
+//! generated for f32 (the mirror) and f64 (checks) from one body; the brute-force oracle has its
+//! own (`brute_force::distance`).
 
 use rayon::prelude::*;
 
