@@ -79,7 +79,7 @@ pub async fn time_gpu(
     warmup: usize,
     runs: usize,
 ) -> Result<GpuTimes> {
-    let passes_needed = 8 + 4 * det.plan().levels.len() as u32;
+    let passes_needed = 9 + 4 * det.plan().levels.len() as u32;
     let mut profiler = Profiler::new(device, queue, passes_needed);
     let has_timestamps = profiler.is_some();
     let mut per: BTreeMap<&'static str, Vec<Duration>> = BTreeMap::new();

@@ -18,8 +18,8 @@ fuzz_target!(|data: &[u8]| {
     let positions: Vec<[f32; 3]> = floats.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
     let rest = &data[(5 + 12 * nv).min(data.len())..];
     let triangles: Vec<[u32; 3]> = rest.chunks_exact(3).map(|c| [c[0] as u32, c[1] as u32, c[2] as u32]).collect();
-    let Ok(()) = selvedge::topology::check_thickness(h) else { return };
-    let Ok(()) = selvedge::topology::check_positions(&positions) else { return };
+    let Ok(()) = selvedge::check_thickness(h) else { return };
+    let Ok(()) = selvedge::check_positions(&positions) else { return };
     let Ok(topo) = Topology::new(positions.len(), &triangles) else { return };
     // Keep magnitudes where f32 is meaningful for the oracle comparison: squared distances
     // underflow below ~1e-19 (the README's resolution limit), and the band is unit-scaled.

@@ -272,18 +272,22 @@ pub async fn run_scene(
         &gpu.queue,
         gpu.pipelines.clone(),
         &mesh,
-        config(h),
+        // The page shows the triangle pairs too.
+        Config {
+            read_pairs: true,
+            ..config(h)
+        },
     )
     .map_err(|e| e.to_string())?;
-    // Two passes before the levels, four per level, the subtree, three per frame.
-    let passes = 8 + 4 * det.plan().levels.len() as u32;
+    // Two passes before the levels, four per level, the subtree, four per frame.
+    let passes = 9 + 4 * det.plan().levels.len() as u32;
     let mut profiler = Profiler::new(&gpu.device, &gpu.queue, passes);
     let build = submit_profiled(gpu, &mut profiler, "the profiled build", |e, p| {
         det.record_build(e, PassMode::PerStage, p)
     })
     .await?;
     let frame = submit_profiled(gpu, &mut profiler, "the profiled frame", |e, p| {
-        det.record_frame(e, p)
+        det.record_frame(e, p);
     })
     .await?;
     let stages = profiler.is_some().then(|| {
