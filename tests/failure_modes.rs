@@ -124,7 +124,7 @@ fn ulp(x: f32) -> f64 {
 ///    interior point Σ wᵢ·xᵢ at ~5.5 (three products, two sums, Σ wᵢ off 1 by a few ε), i.e.
 ///    <= 10 ulp(M) as a vector; differences of nearby coordinates are exact and the dot products
 ///    and sqrt cost ~2 ε·d, d <= h + δ_box. 16 leaves margin. It is not a bound for edges
-///    crossing at angles below ~1e-3 (known_bug_nearly_parallel_crossing_edges): this is
+///    crossing at angles below ~1e-3 (nearly_parallel_crossing_edges, fixed): this is
 ///    checked on every candidate rather than assumed;
 /// 4. the detector's VF and EE sets are exactly what the f32 body accepts over every candidate
 ///    (nothing lost by the broad phase, nothing extra), every offset;
@@ -640,11 +640,10 @@ fn regression_proptest_vertex_on_collinear_triangle() {
 /// f32 is rounding noise once θ is below ~sqrt(f32::EPSILON) ≈ 3.5e-4; the interior candidate is
 /// then lost and the distance returned is an endpoint's, up to θ·L/2 (here 1e-4) instead of 0,
 /// far outside the 64-ulp band. The f32 mirror and the WGSL port share the body, so both miss
-/// the contact. Ignored until the body (src/cpu/narrow_phase.rs and wgsl/narrow_phase.wgsl
-/// together) computes the denominator and s from cross products, as the oracle does.
+/// the contact. Fixed: the body (src/cpu/narrow_phase.rs and wgsl/narrow_phase.wgsl together)
+/// computes the denominator and s from cross products, as the oracle does.
 #[test]
-#[ignore = "known bug in the shared f32 segment-segment body (nearly parallel edges): fix narrow_phase.rs + narrow_phase.wgsl together"]
-fn known_bug_nearly_parallel_crossing_edges() {
+fn nearly_parallel_crossing_edges() {
     let theta = 2e-4f64;
     let (c, s) = (0.5 * theta.cos(), 0.5 * theta.sin());
     // Edge (0, 1) on the x axis with its triangle above (z > 0); edge (3, 4) through the origin

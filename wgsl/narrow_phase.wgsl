@@ -110,9 +110,12 @@ fn segment_segment(p1: vec3<f32>, q1: vec3<f32>, p2: vec3<f32>, q2: vec3<f32>) -
     if (a > 0.0 && e > 0.0) {
         let b = dot(d1, d2);
         let c = dot(d1, r);
-        let denom = a * e - b * b;
+        // |d1 x d2|^2, not a e - b^2: the Gram form cancels to rounding noise for nearly
+        // parallel edges and loses the crossing (tests/oracle.rs).
+        let n = cross(d1, d2);
+        let denom = dot(n, n);
         if (denom > 0.0) {
-            let s = clamp((b * f - c * e) / denom, 0.0, 1.0);
+            let s = clamp(dot(cross(-r, d2), n) / denom, 0.0, 1.0);
             let t = clamp((b * s + f) / e, 0.0, 1.0);
             let s2 = clamp((b * t - c) / a, 0.0, 1.0);
             let d = dist2(p1 + d1 * s2, p2 + d2 * t);

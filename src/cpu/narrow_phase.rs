@@ -75,9 +75,12 @@ macro_rules! distance_functions {
                 if a > 0.0 && e > 0.0 {
                     let b = d1.dot(d2);
                     let c = d1.dot(r);
-                    let denom = a * e - b * b;
+                    // |d1 x d2|^2, not a e - b^2: the Gram form cancels to rounding noise
+                    // for nearly parallel edges and loses the crossing (tests/oracle.rs).
+                    let n = d1.cross(d2);
+                    let denom = n.dot(n);
                     if denom > 0.0 {
-                        let s = ((b * f - c * e) / denom).clamp(0.0, 1.0);
+                        let s = ((-r).cross(d2).dot(n) / denom).clamp(0.0, 1.0);
                         let t = ((b * s + f) / e).clamp(0.0, 1.0);
                         let s2 = ((b * t - c) / a).clamp(0.0, 1.0);
                         let d = dist2(p1 + d1 * s2, p2 + d2 * t);

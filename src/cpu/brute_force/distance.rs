@@ -23,13 +23,12 @@
 //! primitive, so a common offset costs nothing beyond rounding those differences (none for
 //! f32 inputs, whose differences are exact in f64).
 //!
-//! Comparing the two (tests/oracle.rs) found one real weakness, in the shared body: its
-//! segment–segment denominator `a·e - b²` cancels for nearly parallel segments, which costs
-//! ~ε·size/sin θ in the distance and, once sin θ < sqrt(ε), drops the interior candidate for an
-//! endpoint one up to θ·size/2 too far. In f64 that is below 1e-9 of the size; in f32 (the
-//! mirror and the WGSL) it is hundreds of ulps for edges crossing at ~1e-3 rad
-//! (tests/failure_modes.rs `known_bug_nearly_parallel_crossing_edges`). The cross-product form
-//! used here costs ~ε·size at any angle.
+//! Comparing the two (tests/oracle.rs) found one real weakness in the shared body, since fixed:
+//! its segment–segment denominator was `a·e - b²`, which cancels for nearly parallel segments
+//! (~ε·size/sin θ in the distance; once sin θ < sqrt(ε) the interior candidate was dropped for
+//! an endpoint one up to θ·size/2 too far: hundreds of f32 ulps for edges crossing at ~1e-3
+//! rad, tests/failure_modes.rs `nearly_parallel_crossing_edges`). The shared body now uses
+//! |d1 × d2|² as well; the oracle keeps its own region logic.
 
 use glam::DVec3;
 
