@@ -134,14 +134,18 @@ async fn run(adapter: Option<String>) -> selvedge::Result<()> {
     let mut cpu = selvedge::cpu::CpuPipeline::new(&topo, &positions, true);
     let (raw, _) = cpu.frame(&topo, &positions, h);
     let expected = raw.into_contacts();
+    let same = found.vf_keys() == expected.vf_keys() && found.ee_keys() == expected.ee_keys();
     println!(
-        "last frame: {} VF, {} EE; CPU path {} VF, {} EE; rebuilds {}; same: {}",
+        "last frame: {} VF, {} EE; CPU path {} VF, {} EE; rebuilds {}; same: {same}",
         found.vertex_face.len(),
         found.edge_edge.len(),
         expected.vertex_face.len(),
         expected.edge_edge.len(),
         det.rebuilds_requested(),
-        found.vf_keys() == expected.vf_keys() && found.ee_keys() == expected.ee_keys()
     );
+    if !same {
+        eprintln!("GPU and CPU path disagree");
+        std::process::exit(1);
+    }
     Ok(())
 }

@@ -253,8 +253,9 @@ impl Plan {
 
     /// Dispatches a frame records (for reports and tests).
     pub fn frame_dispatches(&self) -> usize {
-        // refit chunks, traverse, narrow_phase prepare + indirect main.
-        self.refit.len() + 3
+        // refit chunks, traverse, narrow_phase prepare + indirect main, and canonical_order's
+        // prepare, count, three scan steps, scatter, sort_segments and check_order.
+        self.refit.len() + 3 + 8
     }
 
     /// Levels built one dispatch per stage: all of them, or those above `subtree`'s.
