@@ -55,8 +55,13 @@ pub fn soak(
         ..Default::default()
     };
     let check_every = check_every.max(1);
-    // Steady state from the second checked frame on (the first frames free upload staging).
-    let baseline = check_every.min(frames.saturating_sub(1));
+    // Steady state once the motion has gone back and forth once: every size the outputs and
+    // the grow-only readback staging need has been seen, so from then on nothing may grow.
+    let baseline = if frames > 2 * period {
+        2 * period
+    } else {
+        check_every.min(frames.saturating_sub(1))
+    };
     let t0 = Instant::now();
     for f in 0..frames {
         // Back and forth so the motion never stops.
@@ -81,7 +86,9 @@ pub fn soak(
             let mut cpu = CpuPipeline::new(&topo, &positions, true);
             let (raw, _) = cpu.frame(&topo, &positions, h);
             report.checked_frames += 1;
-            if !raw.into_contacts().same_sets(&got) {
+            // detect reads contacts only (the default, as an engine runs it).
+            let want = raw.into_contacts();
+            if want.vf_keys() != got.vf_keys() || want.ee_keys() != got.ee_keys() {
                 report.mismatches += 1;
                 report.first_mismatch.get_or_insert(f);
             }

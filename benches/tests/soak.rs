@@ -8,6 +8,13 @@ fn soak(frames: u32) {
     let r = selvedge_bench::soak::soak(&device, &queue, pipelines, 1500, frames, 50).unwrap();
     eprintln!("soak: {r:?}");
     assert_eq!(r.mismatches, 0);
+    assert!(r.checked_frames > 0);
+    // wgpu's counters must be on (the `counters` feature), or the flat-memory checks below
+    // compare zeros.
+    assert!(
+        r.gpu_buffers_first > 0 && r.gpu_bytes_first > 0,
+        "wgpu counters read 0: {r:?}"
+    );
     assert!(
         r.gpu_buffers_last <= r.gpu_buffers_first,
         "buffers allocated during the soak: {r:?}"
