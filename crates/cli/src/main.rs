@@ -198,7 +198,12 @@ async fn default_job(filter: Option<&str>) -> Res<()> {
     );
     let (adapter, device, queue, pipelines) = selvedge_bench::device::open(filter).await?;
     println!("adapter: {}", gpu::describe(&adapter.get_info()));
-    let mut det = Detector::new(&device, &queue, pipelines, &mesh, Config::new(h))?;
+    // The job compares triangle pairs too.
+    let config = Config {
+        read_pairs: true,
+        ..Config::new(h)
+    };
+    let mut det = Detector::new(&device, &queue, pipelines, &mesh, config)?;
     let gpu_contacts = det.detect(&device, &queue).await?;
     let fused = timing::time_gpu(&mut det, &device, &queue, PassMode::Fused, 3, 20).await?;
     let split = timing::time_gpu(&mut det, &device, &queue, PassMode::PerStage, 2, 10).await?;
@@ -320,7 +325,12 @@ async fn contacts(
         let (adapter, device, queue, pipelines) = selvedge_bench::device::open(filter).await?;
         let info = adapter.get_info();
         println!("adapter: {}", gpu::describe(&info));
-        let mut det = Detector::new(&device, &queue, pipelines, mesh, Config::new(h))?;
+        // The JSON lists the triangle pairs too.
+        let config = Config {
+            read_pairs: true,
+            ..Config::new(h)
+        };
+        let mut det = Detector::new(&device, &queue, pipelines, mesh, config)?;
         let c = det.detect(&device, &queue).await?;
         let t = timing::time_gpu(&mut det, &device, &queue, PassMode::Fused, 1, 5).await?;
         println!(
