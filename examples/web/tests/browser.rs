@@ -203,7 +203,11 @@ async fn new_thickness_and_positions_without_rebuilding() {
         &g.queue,
         g.pipelines.clone(),
         &mesh,
-        Config::new(0.25 * edge),
+        // The test compares the triangle pairs too.
+        Config {
+            read_pairs: true,
+            ..Config::new(0.25 * edge)
+        },
     )
     .expect("detector");
     let first = det.detect(&g.device, &g.queue).await.expect("detect");
