@@ -9,7 +9,7 @@ fn main() {
         out: out.clone(),
         quick,
         data: Some(
-            std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data/external"),
+            std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/external"),
         ),
         ..Default::default()
     };

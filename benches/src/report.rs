@@ -1,12 +1,11 @@
-//! Writes a benchmark [`Report`] as Markdown, JSON and SVG charts (plotters).
+//! Writes a benchmark [`Report`] as Markdown, JSON and SVG charts ([`crate::report_charts`]).
 
 use std::fmt::Write as _;
 use std::path::Path;
 
-use plotters::prelude::*;
-
-use super::Report;
-use crate::error::{Error, Result};
+use crate::error::Result;
+use crate::report_charts::{scaling_chart, speed_accuracy_chart};
+use crate::rows::{Accuracy, FrameFigures, Report};
 
 /// `report.md`, `report.json`, `scaling.svg`, `speed_accuracy.svg` into `dir`.
 ///
@@ -36,7 +35,7 @@ fn f(x: f64) -> String {
     }
 }
 
-fn acc(a: &super::Accuracy) -> String {
+fn acc(a: &Accuracy) -> String {
     if a.missing == 0 && a.extra == 0 {
         format!(
             "exact vs {} ({} borderline, δ={:.1e})",
@@ -50,13 +49,35 @@ fn acc(a: &super::Accuracy) -> String {
     }
 }
 
-pub fn markdown(r: &Report) -> String {
-    let mut s = String::new();
+/// "median (min)" of a figure.
+fn mm(median: f64, min: f64) -> String {
+    format!("{} ({})", f(median), f(min))
+}
+
+/// The headline cells: detect wall, its runs and trips, GPU frame, its runs, CPU frame, ratio.
+fn lead(x: &FrameFigures) -> String {
+    format!(
+        "{} | {} | {:.2} | {} | {}×{} | {} ({}) | {:.1}×",
+        mm(x.detect_wall_ms, x.detect_wall_min_ms),
+        x.detect_runs,
+        x.round_trips,
+        mm(x.gpu_frame_ms, x.gpu_frame_min_ms),
+        x.gpu_rounds,
+        x.gpu_runs / x.gpu_rounds.max(1),
+        f(x.cpu_frame_ms),
+        x.cpu_frame_runs,
+        x.cpu_frame_ms / x.detect_wall_ms.max(1e-9),
+    )
+}
+
+const LEAD_HEAD: &str = "detect() wall, median (min) | detect runs | trips/detect | GPU frame, median (min) | GPU rounds×runs | CPU frame (runs) | CPU frame / detect";
+
+fn header(s: &mut String, r: &Report) {
     let a = &r.adapter;
     let _ = writeln!(s, "# selvedge benchmark — {}\n", a.name);
     let _ = writeln!(
         s,
-        "- adapter: **{}** ({}, {}), driver {} {}\n- date: {}\n- GPU times: {}\n- CPU path: rayon, {} threads on the same machine\n- scene: {}\n- medians of {} runs after warm-up",
+        "- adapter: **{}** ({}, {}), driver {} {}\n- date: {}\n- GPU times: {}\n- CPU path: rayon, {} threads on the same machine\n- scene: {}\n- sampling: warm-up {}; {} round(s), {} timed runs per measurement{} (fewer above 1M triangles: each row states its counts)",
         a.name,
         a.backend,
         a.device_type,
@@ -66,11 +87,99 @@ pub fn markdown(r: &Report) -> String {
         if a.timestamps { "timestamp queries (per compute pass)" } else { "host wall time (no timestamp queries)" },
         r.cpu_threads,
         r.scene,
-        r.runs
+        r.sampling.warmup,
+        r.sampling.rounds,
+        r.sampling.runs,
+        r.sampling
+            .max_s
+            .map_or(String::new(), |m| format!(", or as many as fit in {m:.0} s (at least 3)")),
     );
     for n in &r.notes {
         let _ = writeln!(s, "- note: {n}");
     }
+    if !r.sections.is_empty() {
+        let t: Vec<String> = r
+            .sections
+            .iter()
+            .map(|x| format!("{} {:.1} s", x.section, x.seconds))
+            .collect();
+        let _ = writeln!(s, "- sections: {}", t.join(", "));
+    }
+}
+
+/// What a caller pays: end-to-end `detect` beside the GPU frame, every scaling and Newton row.
+fn headline(s: &mut String, r: &Report) {
+    let _ = writeln!(s, "\n## Headline: what a caller pays per frame\n");
+    let _ = writeln!(s, "`detect()` end to end on a contacts-only detector (`Config::new(h)`: refit, traverse, narrow phase, canonical order, record copy and readback; one submission and one wait unless trips/detect > 1), host wall time of warm calls, beside the GPU time of the same frame from timestamps. Medians with the minimum in brackets; runs stated per row. All times in ms.\n");
+    let _ = writeln!(
+        s,
+        "| scene | triangles | {LEAD_HEAD} | contacts | accuracy |\n|---|---:|---:|---:|---:|---:|---|---:|---:|---:|---|"
+    );
+    for x in &r.newton {
+        let _ = writeln!(
+            s,
+            "| Newton: {} | {} | {} | {} | {} |",
+            x.scene,
+            x.triangles,
+            lead(&x.frame),
+            x.vertex_face + x.edge_edge,
+            acc(&x.accuracy)
+        );
+    }
+    for x in &r.scaling {
+        let _ = writeln!(
+            s,
+            "| folded cloth | {} | {} | {} | {} |",
+            x.triangles,
+            lead(&x.frame),
+            x.contacts,
+            acc(&x.accuracy)
+        );
+    }
+}
+
+fn newton(s: &mut String, r: &Report) {
+    if r.newton.is_empty() && r.published.is_empty() {
+        return;
+    }
+    let _ = writeln!(s, "\n## Newton's two-sheet scenes\n");
+    let _ = writeln!(s, "Two 256 × 256-vertex sheets at 0.01 spacing, 0.006 apart, h = 0.012 (`scene::two_sheets(256, 0.01, 0.006)`, every cell split along its (i, j)–(i+1, j+1) diagonal; the other diagonal gives the same counts), and 1024 copies of the 16 × 16 version a sheet's width apart (`scene::sheet_copies(16, 1024, 0.01, 0.006)`). Check values: Newton's counts. Frame passes are GPU medians (timestamps).\n");
+    let _ = writeln!(s, "| scene | triangles | {LEAD_HEAD} | refit | traverse | narrow | canonical order | build GPU | vertex-face | edge-edge | Newton's counts | GPU = Newton | CPU path = Newton | accuracy | Newton's ms (H100) |\n|---|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---|---|---:|");
+    for x in &r.newton {
+        let p = |l: &str| {
+            x.passes
+                .iter()
+                .find(|(n, _)| n == l)
+                .map_or(0.0, |(_, t)| *t)
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} / {} | {} | {} | {} | {} |",
+            x.scene,
+            x.triangles,
+            lead(&x.frame),
+            f(p("selvedge.refit")),
+            f(p("selvedge.traverse")),
+            f(p("selvedge.narrow_phase")),
+            f(p("selvedge.canonical_order")),
+            f(x.gpu_build_ms),
+            x.vertex_face,
+            x.edge_edge,
+            x.check_vertex_face,
+            x.check_edge_edge,
+            if x.matches_check { "yes" } else { "**no**" },
+            if x.cpu_matches_check { "yes" } else { "**no**" },
+            acc(&x.accuracy),
+            f(x.newton_ms)
+        );
+    }
+    let _ = writeln!(s, "\nPeers' own figures (quoted, not measured here; another card and date — compare with care):\n");
+    for p in &r.published {
+        let _ = writeln!(s, "- {}: {} — {}, {}", p.what, p.figures, p.card, p.date);
+    }
+}
+
+fn paper(s: &mut String, r: &Report) {
     let _ = writeln!(
         s,
         "\n## The paper's Tables 1–3 (build, refit, traversal), GPU vs CPU path\n"
@@ -115,31 +224,63 @@ pub fn markdown(r: &Report) -> String {
             p.triangles, p.fingerprint_gpu, p.fingerprint_cpu
         );
     }
+}
+
+fn scaling(s: &mut String, r: &Report) {
     let _ = writeln!(s, "\n## Scaling\n\n![scaling](scaling.svg)\n");
-    let _ = writeln!(s, "| triangles | build GPU | build wall | refit GPU | frame GPU (refit+traverse+narrow) | frame wall | CPU build | CPU frame | GPU/CPU frame | bytes/triangle | pairs | contacts | accuracy |");
+    let _ = writeln!(s, "GPU frame = refit + traverse + narrow phase + canonical order (timestamps); frame wall = the same frame submitted and waited for, without reading records back.\n");
+    let _ = writeln!(s, "| triangles | {LEAD_HEAD} | frame wall | build GPU | build wall | refit GPU | CPU build | bytes/triangle | pairs | contacts | accuracy |");
     let _ = writeln!(
         s,
-        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
+        "|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
     );
     for x in &r.scaling {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {:.1}× | {:.0} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {:.0} | {} | {} | {} |",
             x.triangles,
+            lead(&x.frame),
+            f(x.frame.gpu_frame_wall_ms),
             f(x.gpu_build_ms),
             f(x.gpu_build_wall_ms),
             f(x.gpu_refit_ms),
-            f(x.gpu_frame_ms),
-            f(x.gpu_frame_wall_ms),
             f(x.cpu_build_ms),
-            f(x.cpu_frame_ms),
-            x.cpu_frame_ms / x.gpu_frame_ms.max(1e-9),
             x.gpu_bytes_per_triangle,
             x.pairs,
             x.contacts,
             acc(&x.accuracy)
         );
     }
+    let rounds: Vec<String> = r
+        .scaling
+        .iter()
+        .filter(|x| x.frame.gpu_rounds > 1)
+        .map(|x| {
+            let m: Vec<String> = x.frame.gpu_round_medians_ms.iter().map(|t| f(*t)).collect();
+            format!(
+                "{}: [{}] (warm-up {} frames, {:.0} ms, {})",
+                x.triangles,
+                m.join(", "),
+                x.frame.warmup_frames,
+                x.frame.warmup_ms,
+                if x.frame.warmup_settled {
+                    "settled"
+                } else {
+                    "**not settled**"
+                }
+            )
+        })
+        .collect();
+    if !rounds.is_empty() {
+        let _ = writeln!(
+            s,
+            "\nGPU frame median per round (ms): {}",
+            rounds.join("; ")
+        );
+    }
+}
+
+fn stages(s: &mut String, r: &Report) {
     let _ = writeln!(s, "\n## Per-stage GPU time\n\nBuild stages from a pass-per-stage recording (each stage of each level in its own timed pass, so pass overhead is included); the real build records all levels in one pass (`fused`).\n");
     for st in &r.stages {
         let _ = writeln!(
@@ -170,49 +311,54 @@ pub fn markdown(r: &Report) -> String {
         }
         let _ = writeln!(s);
     }
-    if !r.real.is_empty() {
+}
+
+fn real(s: &mut String, r: &Report) {
+    if r.real.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "## Real frames (public CCD test suites), h = a tenth of the median edge\n"
+    );
+    let _ = writeln!(s, "| frame | triangles | h | {LEAD_HEAD} | build GPU | CPU build | pairs | contacts | accuracy |\n|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---|");
+    for x in &r.real {
         let _ = writeln!(
             s,
-            "## Real frames (public CCD test suites), h = a tenth of the median edge\n"
+            "| {} | {} | {:.5} | {} | {} | {} | {} | {} | {} |",
+            x.name,
+            x.triangles,
+            x.h,
+            lead(&x.frame),
+            f(x.gpu_build_ms),
+            f(x.cpu_build_ms),
+            x.pairs,
+            x.contacts,
+            acc(&x.accuracy)
         );
-        let _ = writeln!(s, "| frame | triangles | h | build GPU | frame GPU | frame wall | CPU build | CPU frame | GPU/CPU frame | pairs | contacts | accuracy |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
-        for x in &r.real {
-            let _ = writeln!(
-                s,
-                "| {} | {} | {:.5} | {} | {} | {} | {} | {} | {:.1}× | {} | {} | {} |",
-                x.name,
-                x.triangles,
-                x.h,
-                f(x.gpu_build_ms),
-                f(x.gpu_frame_ms),
-                f(x.gpu_frame_wall_ms),
-                f(x.cpu_build_ms),
-                f(x.cpu_frame_ms),
-                x.cpu_frame_ms / x.gpu_frame_ms.max(1e-9),
-                x.pairs,
-                x.contacts,
-                acc(&x.accuracy)
-            );
-        }
-        let _ = writeln!(s);
     }
+    let _ = writeln!(s);
+}
+
+fn speed_accuracy(s: &mut String, r: &Report) {
     let _ = writeln!(
         s,
         "## Speed against accuracy\n\n![speed vs accuracy](speed_accuracy.svg)\n"
     );
-    let _ = writeln!(s, "Recall against the f64 brute force at the frame times, and against the contacts present at any sub-step between frames (sub-steps of at most h/2 of vertex travel) (what a discrete method misses by tunneling). Extra = found contacts farther than h + δ.\n");
-    let _ = writeln!(s, "| scene | method | h | ms/frame | recall | recall (swept) | extra | true contacts |\n|---|---|---:|---:|---:|---:|---:|---:|");
+    let _ = writeln!(s, "Time per frame end to end: GPU = positions upload + `detect()` on a contacts-only detector; CPU path = build + frame + host sort; brute force = the f64 oracle. Recall against the f64 brute force at the frame times, and against the contacts present at any sub-step between frames (sub-steps of at most h/2 of vertex travel) (what a discrete method misses by tunneling). Extra = found contacts farther than h + δ. The brute force is the truth at the frame times, so it is not graded there (—, and no filled point in the chart); its swept recall is graded against the sub-steps.\n");
+    let _ = writeln!(s, "| scene | method | h | ms/frame (median of frames) | recall | recall (swept) | extra | true contacts |\n|---|---|---:|---:|---:|---:|---:|---:|");
     for p in &r.speed_accuracy {
         let _ = writeln!(
             s,
-            "| {} | {} | {:.4} | {} | {:.4} | {:.4} | {} | {} |",
+            "| {} | {} | {:.4} | {} ({}) | {} | {:.4} | {} | {} |",
             p.scene,
             p.method,
             p.h,
             f(p.ms_per_frame),
-            p.recall,
+            p.frames,
+            p.recall.map_or("—".into(), |x| format!("{x:.4}")),
             p.recall_swept,
-            p.extra,
+            p.extra.map_or("—".into(), |x| x.to_string()),
             p.true_contacts
         );
     }
@@ -230,7 +376,10 @@ pub fn markdown(r: &Report) -> String {
             x.refit_box_area / x.rebuild_box_area.max(1e-30)
         );
     }
-    let _ = writeln!(s, "\n## Peer: parry3d `Bvh` (CPU) on the same boxes\n\nBroad phase only (triangle pairs). parry3d: binned build + parallel self-traversal per frame. selvedge CPU: build + refit + traverse. selvedge GPU: refit + traverse per frame, and with a rebuild.\n");
+}
+
+fn peers(s: &mut String, r: &Report) {
+    let _ = writeln!(s, "\n## Peer: parry3d `Bvh` (CPU) on the same boxes\n\nBroad phase only (triangle pairs). parry3d: binned build + parallel self-traversal per frame (median of 4). selvedge CPU: build + refit + traverse. selvedge GPU: refit + traverse per frame, and with a rebuild.\n");
     let _ = writeln!(s, "| triangles | parry3d | selvedge CPU | selvedge GPU (refit) | selvedge GPU (rebuild) | parry / GPU refit | parry / GPU rebuild | same pairs | pairs |\n|---:|---:|---:|---:|---:|---:|---:|---|---:|");
     for p in &r.peers {
         let _ = writeln!(
@@ -247,153 +396,18 @@ pub fn markdown(r: &Report) -> String {
             p.pairs
         );
     }
+}
+
+pub fn markdown(r: &Report) -> String {
+    let mut s = String::new();
+    header(&mut s, r);
+    headline(&mut s, r);
+    newton(&mut s, r);
+    paper(&mut s, r);
+    scaling(&mut s, r);
+    stages(&mut s, r);
+    real(&mut s, r);
+    speed_accuracy(&mut s, r);
+    peers(&mut s, r);
     s
-}
-
-fn draw_err(e: impl std::fmt::Debug) -> Error {
-    Error::Draw(format!("{e:?}"))
-}
-
-fn scaling_chart(r: &Report, path: &Path) -> Result<()> {
-    let rows = &r.scaling;
-    if rows.is_empty() {
-        return Ok(());
-    }
-    let root = SVGBackend::new(path, (900, 600)).into_drawing_area();
-    root.fill(&WHITE).map_err(draw_err)?;
-    let xs: Vec<f64> = rows.iter().map(|x| x.triangles as f64).collect();
-    let col = |f: fn(&super::ScaleRow) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
-    let series: [(&str, Vec<f64>, RGBColor); 5] = [
-        ("GPU build", col(|x| x.gpu_build_ms), BLUE),
-        ("GPU refit", col(|x| x.gpu_refit_ms), CYAN),
-        ("GPU frame (detect)", col(|x| x.gpu_frame_ms), GREEN),
-        ("CPU build", col(|x| x.cpu_build_ms), RED),
-        ("CPU frame", col(|x| x.cpu_frame_ms), MAGENTA),
-    ];
-    let all: Vec<f64> = series
-        .iter()
-        .flat_map(|s| s.1.iter().copied())
-        .filter(|v| *v > 0.0)
-        .collect();
-    let (lo, hi) = (
-        all.iter().cloned().fold(f64::MAX, f64::min) * 0.5,
-        all.iter().cloned().fold(0.0, f64::max) * 2.0,
-    );
-    let (x0, x1) = (xs[0] * 0.8, xs[xs.len() - 1] * 1.25);
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            format!("selvedge scaling — {} ({})", r.adapter.name, r.date),
-            ("sans-serif", 18),
-        )
-        .margin(15)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d((x0..x1).log_scale(), (lo.max(1e-4)..hi).log_scale())
-        .map_err(draw_err)?;
-    chart
-        .configure_mesh()
-        .x_desc("triangles")
-        .y_desc("ms (median)")
-        .draw()
-        .map_err(draw_err)?;
-    for (name, ys, color) in series {
-        let pts: Vec<(f64, f64)> = xs.iter().copied().zip(ys).filter(|p| p.1 > 0.0).collect();
-        chart
-            .draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
-            .map_err(draw_err)?
-            .label(name)
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
-        chart
-            .draw_series(pts.into_iter().map(|p| Circle::new(p, 3, color.filled())))
-            .map_err(draw_err)?;
-    }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(draw_err)?;
-    root.present().map_err(draw_err)?;
-    Ok(())
-}
-
-fn speed_accuracy_chart(r: &Report, path: &Path) -> Result<()> {
-    let pts = &r.speed_accuracy;
-    if pts.is_empty() {
-        return Ok(());
-    }
-    let root = SVGBackend::new(path, (1000, 650)).into_drawing_area();
-    root.fill(&WHITE).map_err(draw_err)?;
-    let t_lo = pts
-        .iter()
-        .map(|p| p.ms_per_frame)
-        .fold(f64::MAX, f64::min)
-        .max(1e-3)
-        * 0.5;
-    let t_hi = pts.iter().map(|p| p.ms_per_frame).fold(0.0, f64::max) * 2.0;
-    let r_lo = pts
-        .iter()
-        .map(|p| p.recall_swept.min(p.recall))
-        .fold(1.0, f64::min)
-        .min(0.9)
-        - 0.02;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            format!("speed vs accuracy — {} (filled: recall at frame times; hollow: vs sub-steps between frames)", r.adapter.name),
-            ("sans-serif", 16),
-        )
-        .margin(15)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d((t_lo..t_hi).log_scale(), r_lo..1.01)
-        .map_err(draw_err)?;
-    chart
-        .configure_mesh()
-        .x_desc("time per frame (ms, median)")
-        .y_desc("recall vs f64 brute force")
-        .draw()
-        .map_err(draw_err)?;
-    let methods: Vec<String> = {
-        let mut m: Vec<String> = pts.iter().map(|p| p.method.clone()).collect();
-        m.dedup();
-        m.sort();
-        m.dedup();
-        m
-    };
-    for (i, m) in methods.iter().enumerate() {
-        let color = Palette99::pick(i).to_rgba();
-        let mine: Vec<_> = pts.iter().filter(|p| &p.method == m).collect();
-        chart
-            .draw_series(
-                mine.iter()
-                    .map(|p| Circle::new((p.ms_per_frame, p.recall), 5, color.filled())),
-            )
-            .map_err(draw_err)?
-            .label(m.clone())
-            .legend(move |(x, y)| Circle::new((x + 10, y), 5, color.filled()));
-        chart
-            .draw_series(mine.iter().map(|p| {
-                TriangleMarker::new(
-                    (p.ms_per_frame, p.recall_swept),
-                    6,
-                    ShapeStyle {
-                        color,
-                        filled: false,
-                        stroke_width: 2,
-                    },
-                )
-            }))
-            .map_err(draw_err)?;
-    }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(draw_err)?;
-    root.present().map_err(draw_err)?;
-    Ok(())
 }

@@ -81,7 +81,8 @@ pub fn soak(
             let mut cpu = CpuPipeline::new(&topo, &positions, true);
             let (raw, _) = cpu.frame(&topo, &positions, h);
             report.checked_frames += 1;
-            if !raw.into_contacts().same_sets(&got) {
+            // Contacts only: the detector reads no triangle pairs (`Config::read_pairs`).
+            if !crate::measure::same_contacts(&raw.into_contacts(), &got) {
                 report.mismatches += 1;
                 report.first_mismatch.get_or_insert(f);
             }

@@ -1,18 +1,26 @@
-//! Timing the GPU pipeline and the CPU path the same way for the CLI and the benchmarks: warm-up
-//! runs first, then medians. GPU times come from timestamp queries (per compute pass) where the
+//! Timing the GPU pipeline and the CPU path the same way for the CLI and the benchmarks.
+//!
+//! A GPU whose clocks are managed by its driver (a shared H100 under bursty submit-and-wait
+//! load) can run the same frame 4× slower in one process than in another. So on a hardware
+//! adapter the warm-up is sustained work: batches of frames recorded back to back into one
+//! submission, until the per-frame GPU time of a batch is within 5% of the previous batch's
+//! (at most ~2 s). The timed runs then come in rounds, and every figure is reported as the
+//! median and the minimum over all rounds, with the per-round medians beside them (a regime
+//! change shows there). On a software adapter (lavapipe) the warm-up stays one frame and
+//! there is one round. GPU times come from timestamp queries (per compute pass) where the
 //! device has them; host wall time (record + submit + wait) is measured beside them.
 
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
-use selvedge::cpu;
 use selvedge::gpu::poll_wait;
-use selvedge::low_level::sizes::{Plan, Schedule, TreeShape};
 use selvedge::Contacts;
 use selvedge::Profiler;
 use selvedge::Result;
-use selvedge::Topology;
 use selvedge::{Detector, PassMode};
+
+mod cpu;
+pub use cpu::{resident_bytes, run_cpu, time_cpu, CpuRuns, CpuSampling, CpuTimes};
 
 /// Median of a list of durations (zero for an empty list).
 pub fn median(mut xs: Vec<Duration>) -> Duration {
@@ -23,24 +31,138 @@ pub fn median(mut xs: Vec<Duration>) -> Duration {
     xs[xs.len() / 2]
 }
 
-/// Medians over the timed runs.
+/// How a measurement warms up and how its runs are taken.
+#[derive(Clone, Copy, Debug)]
+pub struct Sampling {
+    pub warmup: WarmUp,
+    /// Rounds of timed runs (back to back).
+    pub rounds: usize,
+    /// Timed runs in all (split evenly over the rounds, rounded up).
+    pub runs: usize,
+    /// Runs stop once a measurement has taken this long (after at least three): software
+    /// adapters, where a large mesh's frame takes a second.
+    pub max: Option<Duration>,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub enum WarmUp {
+    /// This many untimed frames, each submitted and waited for (software adapters).
+    Frames(usize),
+    /// Batches of back-to-back frames until the per-frame GPU time settles within
+    /// `tolerance` (relative) of the previous batch's, or `max` has passed.
+    Settle { tolerance: f64, max: Duration },
+}
+
+impl Sampling {
+    /// Sustained warm-up and three rounds on a hardware adapter; one warm-up frame and one
+    /// round on a software one (device type `Cpu`: no clocks to wait for, and every frame
+    /// costs real time).
+    pub fn for_adapter(info: &wgpu::AdapterInfo, runs: usize) -> Self {
+        if info.device_type == wgpu::DeviceType::Cpu {
+            Self {
+                warmup: WarmUp::Frames(1),
+                rounds: 1,
+                runs: runs.max(1),
+                max: Some(Duration::from_secs(8)),
+            }
+        } else {
+            Self {
+                warmup: WarmUp::Settle {
+                    tolerance: 0.05,
+                    max: Duration::from_secs(2),
+                },
+                rounds: 3,
+                runs: runs.max(3),
+                max: None,
+            }
+        }
+    }
+
+    /// The same warm-up and rounds with `runs` timed runs in all.
+    pub fn with_runs(self, runs: usize) -> Self {
+        Self {
+            runs: runs.max(self.rounds),
+            ..self
+        }
+    }
+
+    fn per_round(&self) -> usize {
+        self.runs.div_ceil(self.rounds.max(1)).max(1)
+    }
+
+    /// Whether a measurement that started at `t0` and has `done` runs should stop.
+    fn spent(&self, t0: Instant, done: usize) -> bool {
+        done >= 3 && self.max.is_some_and(|m| t0.elapsed() > m)
+    }
+}
+
+/// Median and minimum over every timed run, the count, and each round's median.
+#[derive(Clone, Debug, Default)]
+pub struct Stat {
+    pub median: Duration,
+    pub min: Duration,
+    pub runs: usize,
+    pub round_medians: Vec<Duration>,
+}
+
+impl Stat {
+    pub fn of(rounds: &[Vec<Duration>]) -> Self {
+        let all: Vec<Duration> = rounds.iter().flatten().copied().collect();
+        Self {
+            min: all.iter().copied().min().unwrap_or_default(),
+            runs: all.len(),
+            median: median(all),
+            round_medians: rounds.iter().map(|r| median(r.clone())).collect(),
+        }
+    }
+}
+
+/// What the warm-up did.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct WarmupLog {
+    pub frames: usize,
+    pub elapsed: Duration,
+    /// The last two batches agreed within the tolerance (always true for a fixed warm-up).
+    pub settled: bool,
+    /// Per-frame GPU time of the last batch (zero for a fixed warm-up).
+    pub last_frame: Duration,
+}
+
+/// The timed runs of [`time_gpu`].
 #[derive(Clone, Debug, Default)]
 pub struct GpuTimes {
-    /// GPU time per pass label (summed over passes with the same label in one run).
+    /// Median GPU time per pass label (summed over passes with the same label in one run).
     pub passes: BTreeMap<&'static str, Duration>,
-    /// GPU time of the whole build / frame (sum of its passes).
-    pub build_gpu: Duration,
-    pub frame_gpu: Duration,
+    /// GPU time of the whole build / frame (sum of its passes; zero without timestamps).
+    pub build_gpu: Stat,
+    pub frame_gpu: Stat,
     /// Host wall time: record + submit + wait.
-    pub build_wall: Duration,
-    pub frame_wall: Duration,
+    pub build_wall: Stat,
+    pub frame_wall: Stat,
     pub has_timestamps: bool,
-    pub runs: usize,
+    pub rounds: usize,
+    pub warmup: WarmupLog,
 }
 
 impl GpuTimes {
     pub fn pass(&self, label: &str) -> Duration {
         self.passes.get(label).copied().unwrap_or_default()
+    }
+    /// The frame's GPU time, or its host wall time where the device has no timestamps.
+    pub fn frame(&self) -> &Stat {
+        if self.has_timestamps {
+            &self.frame_gpu
+        } else {
+            &self.frame_wall
+        }
+    }
+    /// As [`GpuTimes::frame`], for the build.
+    pub fn build(&self) -> &Stat {
+        if self.has_timestamps {
+            &self.build_gpu
+        } else {
+            &self.build_wall
+        }
     }
 }
 
@@ -66,8 +188,96 @@ async fn timed(
     Ok((wall, passes))
 }
 
-/// Times `runs` builds and `runs` frames (after `warmup` of each) of a detector.
-/// `build_mode`: `Fused` for the real cost, `PerStage` for the per-stage breakdown.
+/// Frames per warm-up batch at most (4 timed passes each: 1,024 timestamp queries).
+const MAX_BATCH: usize = 128;
+/// A batch grows until it keeps the device busy this long.
+const BATCH_TARGET: Duration = Duration::from_millis(25);
+
+/// Warms the device up with `det`'s frames (see [`WarmUp`]). The detector must be built.
+///
+/// # Errors
+/// GPU errors from polling or mapping.
+pub async fn warm_up(
+    det: &mut Detector,
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    warmup: WarmUp,
+) -> Result<WarmupLog> {
+    let t0 = Instant::now();
+    let (tolerance, max) = match warmup {
+        WarmUp::Frames(n) => {
+            for _ in 0..n {
+                let mut encoder = device.create_command_encoder(&Default::default());
+                let f = det.record_frame(&mut encoder, None);
+                queue.submit([encoder.finish()]);
+                det.wait_counts(device, f).await?;
+            }
+            return Ok(WarmupLog {
+                frames: n,
+                elapsed: t0.elapsed(),
+                settled: true,
+                last_frame: Duration::ZERO,
+            });
+        }
+        WarmUp::Settle { tolerance, max } => (tolerance, max),
+    };
+    let mut profiler = Profiler::new(device, queue, 4 * MAX_BATCH as u32);
+    let mut log = WarmupLog::default();
+    let (mut batch, mut previous, mut batches) = (4usize, None::<Duration>, 0usize);
+    while t0.elapsed() < max {
+        let started = Instant::now();
+        let mut encoder = device.create_command_encoder(&Default::default());
+        let frames: Vec<_> = (0..batch)
+            .map(|_| det.record_frame(&mut encoder, profiler.as_mut()))
+            .collect();
+        if let Some(p) = profiler.as_ref() {
+            p.resolve(&mut encoder);
+        }
+        queue.submit([encoder.finish()]);
+        for f in frames {
+            // Frees the counters' ring slots (the first wait covers the whole batch).
+            det.wait_counts(device, f).await?;
+        }
+        let wall = started.elapsed();
+        let per_frame = match profiler.as_mut() {
+            Some(p) => {
+                // One frame per `refit` pass: sum each frame's passes.
+                let mut sums: Vec<Duration> = vec![];
+                for (label, d) in p.read(device).await? {
+                    if label == "selvedge.refit" || sums.is_empty() {
+                        sums.push(Duration::ZERO);
+                    }
+                    *sums.last_mut().expect("a frame") += d;
+                }
+                median(sums)
+            }
+            None => wall / batch as u32,
+        };
+        log.frames += batch;
+        batches += 1;
+        let settled = previous.is_some_and(|p| {
+            let (p, c) = (p.as_secs_f64(), per_frame.as_secs_f64());
+            (c - p).abs() <= tolerance * p.max(c)
+        });
+        previous = Some(per_frame);
+        log.last_frame = per_frame;
+        if settled && batches >= 3 {
+            log.settled = true;
+            break;
+        }
+        if wall < BATCH_TARGET && batch < MAX_BATCH {
+            batch *= 2;
+        }
+    }
+    log.elapsed = t0.elapsed();
+    Ok(log)
+}
+
+/// Times builds and frames of a detector: a warm-up per `sampling`, then rounds of runs, each
+/// run one build and one frame, each submitted and waited for.
+/// `build_mode`: `Fused` for the real cost, `PerStage` for the per-stage breakdown. Its frames'
+/// counters are read here, so [`Detector::read_raw`] after it has no frame to read: read the
+/// records of a `detect` before timing.
 ///
 /// # Errors
 /// GPU errors from polling or mapping.
@@ -76,150 +286,126 @@ pub async fn time_gpu(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     build_mode: PassMode,
-    warmup: usize,
-    runs: usize,
+    sampling: Sampling,
 ) -> Result<GpuTimes> {
     let passes_needed = 9 + 4 * det.plan().levels.len() as u32;
     let mut profiler = Profiler::new(device, queue, passes_needed);
     let has_timestamps = profiler.is_some();
+    // The first build (untimed) so that frames can warm up.
+    timed(device, queue, &mut None, |e, _| {
+        det.record_build(e, build_mode, None)
+    })
+    .await?;
+    let warmup = warm_up(det, device, queue, sampling.warmup).await?;
     let mut per: BTreeMap<&'static str, Vec<Duration>> = BTreeMap::new();
-    let (mut bw, mut fw, mut bg, mut fg) = (vec![], vec![], vec![], vec![]);
-    for i in 0..warmup + runs {
-        let (wall, passes) = timed(device, queue, &mut profiler, |e, p| {
-            det.record_build(e, build_mode, p)
-        })
-        .await?;
-        let (fwall, fpasses) = timed(device, queue, &mut profiler, |e, p| {
-            det.record_frame(e, p);
-        })
-        .await?;
-        if i < warmup {
-            continue;
+    let mut rounds: [Vec<Vec<Duration>>; 4] = Default::default();
+    let (t0, mut done) = (Instant::now(), 0);
+    for _ in 0..sampling.rounds {
+        let mut this: [Vec<Duration>; 4] = Default::default();
+        for _ in 0..sampling.per_round() {
+            if sampling.spent(t0, done) {
+                break;
+            }
+            done += 1;
+            let (bwall, bpasses) = timed(device, queue, &mut profiler, |e, p| {
+                det.record_build(e, build_mode, p)
+            })
+            .await?;
+            let mut frame = None;
+            let (fwall, fpasses) = timed(device, queue, &mut profiler, |e, p| {
+                frame = Some(det.record_frame(e, p));
+            })
+            .await?;
+            if let Some(f) = frame {
+                det.wait_counts(device, f).await?;
+            }
+            this[0].push(bpasses.iter().map(|p| p.1).sum());
+            this[1].push(fpasses.iter().map(|p| p.1).sum());
+            this[2].push(bwall);
+            this[3].push(fwall);
+            let mut sums: BTreeMap<&'static str, Duration> = BTreeMap::new();
+            for (l, d) in bpasses.into_iter().chain(fpasses) {
+                *sums.entry(l).or_default() += d;
+            }
+            for (l, d) in sums {
+                per.entry(l).or_default().push(d);
+            }
         }
-        bw.push(wall);
-        fw.push(fwall);
-        bg.push(passes.iter().map(|p| p.1).sum());
-        fg.push(fpasses.iter().map(|p| p.1).sum());
-        let mut sums: BTreeMap<&'static str, Duration> = BTreeMap::new();
-        for (l, d) in passes.into_iter().chain(fpasses) {
-            *sums.entry(l).or_default() += d;
-        }
-        for (l, d) in sums {
-            per.entry(l).or_default().push(d);
+        for (r, t) in rounds.iter_mut().zip(this) {
+            r.push(t);
         }
     }
+    let [bg, fg, bw, fw] = rounds.map(|r| Stat::of(&r));
     Ok(GpuTimes {
         passes: per.into_iter().map(|(l, v)| (l, median(v))).collect(),
-        build_gpu: median(bg),
-        frame_gpu: median(fg),
-        build_wall: median(bw),
-        frame_wall: median(fw),
+        build_gpu: bg,
+        frame_gpu: fg,
+        build_wall: bw,
+        frame_wall: fw,
         has_timestamps,
-        runs,
+        rounds: sampling.rounds,
+        warmup,
     })
 }
 
-/// Resident host memory of this process in bytes (Linux; 0 elsewhere).
-pub fn resident_bytes() -> u64 {
-    std::fs::read_to_string("/proc/self/statm")
-        .ok()
-        .and_then(|s| {
-            s.split_whitespace()
-                .nth(1)
-                .and_then(|p| p.parse::<u64>().ok())
-        })
-        .map_or(0, |pages| pages * 4096)
-}
-
-/// Medians of the CPU path, each run from scratch (build, then one frame).
+/// End-to-end [`Detector::detect`] wall time: what a caller pays per frame.
 #[derive(Clone, Debug, Default)]
-pub struct CpuRuns {
-    /// Per-stage medians (the pipeline's own stage timers).
-    pub stages: CpuTimes,
-    /// Host wall time of the build and of the frame.
-    pub build: Duration,
-    pub frame: Duration,
-    /// Contacts of the warm-up run.
+pub struct DetectTimes {
+    pub wall: Stat,
+    /// Submit-and-wait trips per call: 1 + the second trips the timed calls needed, per call.
+    pub round_trips: f64,
+    /// Calls that ordered their results on the host (the adapter cut the GPU ordering short),
+    /// per call.
+    pub host_sorts: f64,
+    pub warmup: WarmupLog,
+    /// The contacts of the last call.
     pub contacts: Contacts,
 }
 
-/// Wall time of each CPU stage.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct CpuTimes {
-    pub build: Duration,
-    pub r_triangle: Duration,
-    pub refit: Duration,
-    pub traverse: Duration,
-    pub narrow_phase: Duration,
-}
-
-/// One run of the CPU path from scratch, each stage timed: its contacts and stage times.
-pub fn run_cpu(topo: &Topology, positions: &[[f32; 3]], h: f32) -> (Contacts, CpuTimes) {
-    // The steps of `CpuPipeline::new` and `CpuPipeline::frame`, one clock reading between each.
-    let plan = Plan::new(TreeShape::new(topo.num_triangles()), Schedule::default());
-    let t0 = Instant::now();
-    let tree = cpu::build(positions, &topo.triangles, &plan);
-    let tb = Instant::now();
-    let owned = cpu::r_triangle::owned(
-        topo.num_vertices,
-        topo.edges.len(),
-        &topo.triangles,
-        &topo.tri_edges,
-        true,
-    );
-    let t1 = Instant::now();
-    let (nodes, _) = cpu::refit(positions, &topo.triangles, &tree, &plan, h);
-    let t2 = Instant::now();
-    let (pairs, _) = cpu::traverse::traverse(&nodes, &topo.triangles);
-    let t3 = Instant::now();
-    let (vertex_face, edge_edge) =
-        cpu::narrow_phase::narrow_phase(positions, &topo.triangles, &owned, &pairs, h * h);
-    let t4 = Instant::now();
-    let raw = selvedge::RawContacts {
-        pairs,
-        vertex_face,
-        edge_edge,
+/// Times `detect` on a built (or not yet built) detector: warm-up per `sampling` plus two
+/// untimed calls (the first also builds; both size the readback guess), then rounds of calls.
+///
+/// # Errors
+/// As [`Detector::detect`].
+pub async fn time_detect(
+    det: &mut Detector,
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    sampling: Sampling,
+) -> Result<DetectTimes> {
+    det.detect(device, queue).await?;
+    let warmup = match sampling.warmup {
+        w @ WarmUp::Settle { .. } => warm_up(det, device, queue, w).await?,
+        WarmUp::Frames(_) => WarmupLog {
+            frames: 1,
+            settled: true,
+            ..Default::default()
+        },
     };
-    let times = CpuTimes {
-        build: tb - t0,
-        r_triangle: t1 - tb,
-        refit: t2 - t1,
-        traverse: t3 - t2,
-        narrow_phase: t4 - t3,
-    };
-    (raw.into_contacts(), times)
-}
-
-/// Times the CPU path: one warm-up run (whose contacts are kept), then `runs` timed runs.
-pub fn time_cpu(topo: &Topology, positions: &[[f32; 3]], h: f32, runs: usize) -> CpuRuns {
-    let mut out = CpuRuns::default();
-    let (mut build, mut frame) = (vec![], vec![]);
-    let mut stages: [Vec<Duration>; 5] = Default::default();
-    for i in 0..runs + 1 {
-        let (contacts, c) = run_cpu(topo, positions, h);
-        if i == 0 {
-            out.contacts = contacts;
-            continue;
+    let mut contacts = det.detect(device, queue).await?;
+    let (trips0, sorts0) = (det.second_trips(), det.host_sorts());
+    let mut rounds = vec![];
+    let (started, mut done) = (Instant::now(), 0);
+    for _ in 0..sampling.rounds {
+        let mut this = vec![];
+        for _ in 0..sampling.per_round() {
+            if sampling.spent(started, done) {
+                break;
+            }
+            done += 1;
+            let t0 = Instant::now();
+            contacts = det.detect(device, queue).await?;
+            this.push(t0.elapsed());
         }
-        build.push(c.build + c.r_triangle);
-        frame.push(c.refit + c.traverse + c.narrow_phase);
-        for (v, d) in
-            stages
-                .iter_mut()
-                .zip([c.build, c.r_triangle, c.refit, c.traverse, c.narrow_phase])
-        {
-            v.push(d);
-        }
+        rounds.push(this);
     }
-    let [b, r, f, t, n] = stages.map(median);
-    out.stages = CpuTimes {
-        build: b,
-        r_triangle: r,
-        refit: f,
-        traverse: t,
-        narrow_phase: n,
-    };
-    out.build = median(build);
-    out.frame = median(frame);
-    out
+    let wall = Stat::of(&rounds);
+    let calls = wall.runs.max(1) as f64;
+    Ok(DetectTimes {
+        round_trips: 1.0 + (det.second_trips() - trips0) as f64 / calls,
+        host_sorts: (det.host_sorts() - sorts0) as f64 / calls,
+        wall,
+        warmup,
+        contacts,
+    })
 }

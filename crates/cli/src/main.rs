@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 use clap::{Parser, Subcommand};
 use selvedge::gpu;
 use selvedge::{Config, Contacts, Detector, Mesh, PassMode, Topology};
-use selvedge_bench::timing::{self, CpuTimes, GpuTimes};
+use selvedge_bench::timing::{self, CpuSampling, CpuTimes, GpuTimes, Sampling, Stat};
 use selvedge_scenes as scene;
 
 #[derive(Parser)]
@@ -72,6 +72,10 @@ enum Command {
         /// Folder of real frames (*.ply) to include.
         #[arg(long)]
         data: Option<PathBuf>,
+        /// Wall-time budget in seconds: sections (and sizes) left when it is spent are
+        /// skipped with a note in the report.
+        #[arg(long)]
+        budget_s: Option<f64>,
     },
     /// Soak: many frames of refit + detect on a moving scene; memory must stay flat and every
     /// checked frame equal the CPU path.
@@ -119,6 +123,7 @@ fn main() {
             max_oracle,
             quick,
             data,
+            budget_s,
         }) => {
             let opts = selvedge_bench::Options {
                 adapter: cli.adapter.clone(),
@@ -128,7 +133,7 @@ fn main() {
                 max_oracle,
                 quick,
                 data,
-                ..Default::default()
+                budget: budget_s.map(Duration::from_secs_f64),
             };
             selvedge_bench::run(opts)
                 .map(|_| println!("report written to {}", out.join("report.md").display()))
@@ -178,6 +183,16 @@ fn ms(d: Duration) -> String {
     format!("{:9.3} ms", d.as_secs_f64() * 1e3)
 }
 
+/// "median (min) over N runs".
+fn stat(s: &Stat) -> String {
+    format!(
+        "{} (min {}, {} runs)",
+        ms(s.median).trim_start(),
+        ms(s.min).trim_start(),
+        s.runs
+    )
+}
+
 fn counts(c: &Contacts) -> String {
     format!(
         "{} triangle pairs ({} adjacent), {} vertex-face, {} edge-edge",
@@ -197,26 +212,65 @@ async fn default_job(filter: Option<&str>) -> Res<()> {
         mesh.num_vertices()
     );
     let (adapter, device, queue, pipelines) = selvedge_bench::device::open(filter).await?;
-    println!("adapter: {}", gpu::describe(&adapter.get_info()));
+    let info = adapter.get_info();
+    println!("adapter: {}", gpu::describe(&info));
+    let sampling = Sampling::for_adapter(&info, 21);
     let mut det = Detector::new(&device, &queue, pipelines, &mesh, Config::new(h))?;
-    let gpu_contacts = det.detect(&device, &queue).await?;
-    let fused = timing::time_gpu(&mut det, &device, &queue, PassMode::Fused, 3, 20).await?;
-    let split = timing::time_gpu(&mut det, &device, &queue, PassMode::PerStage, 2, 10).await?;
+    let detect = timing::time_detect(&mut det, &device, &queue, sampling).await?;
+    let gpu_contacts =
+        selvedge_bench::measure::with_pairs(&mut det, &device, &queue, detect.contacts.clone())
+            .await?;
+    let fused = timing::time_gpu(&mut det, &device, &queue, PassMode::Fused, sampling).await?;
+    let split = timing::time_gpu(
+        &mut det,
+        &device,
+        &queue,
+        PassMode::PerStage,
+        sampling.with_runs(9),
+    )
+    .await?;
 
     let topo = Topology::new(mesh.num_vertices(), &mesh.triangles)?;
-    let cpu = timing::time_cpu(&topo, &mesh.positions, h, 5);
+    let cpu = timing::time_cpu(
+        &topo,
+        &mesh.positions,
+        h,
+        CpuSampling {
+            builds: 5,
+            frames: 21,
+            max: Duration::from_secs(10),
+        },
+    );
     print_table(&fused, &split, &cpu.stages);
     println!(
         "{:<34}{}   {}",
         "build (host wall / CPU)",
-        ms(fused.build_wall),
+        ms(fused.build_wall.median),
         ms(cpu.build)
     );
     println!(
         "{:<34}{}   {}",
         "frame (host wall / CPU)",
-        ms(fused.frame_wall),
-        ms(cpu.frame)
+        ms(fused.frame_wall.median),
+        ms(cpu.frame.median)
+    );
+    println!(
+        "\nend to end, what a caller pays per frame:\n  detect() wall (contacts only):  {}, {:.2} round trips per call\n  GPU frame (timestamps):         {}\n  CPU path frame:                 {}",
+        stat(&detect.wall),
+        detect.round_trips,
+        stat(fused.frame()),
+        stat(&cpu.frame)
+    );
+    println!(
+        "  warm-up: {} frames in {} ({}); GPU frame median per round: {}",
+        fused.warmup.frames,
+        ms(fused.warmup.elapsed).trim_start(),
+        if fused.warmup.settled {
+            "settled"
+        } else {
+            "not settled"
+        },
+        round_medians(fused.frame())
     );
     let cpu_contacts = cpu.contacts;
     println!("GPU: {}", counts(&gpu_contacts));
@@ -229,6 +283,15 @@ async fn default_job(filter: Option<&str>) -> Res<()> {
     }
 }
 
+fn round_medians(s: &Stat) -> String {
+    let m: Vec<String> = s
+        .round_medians
+        .iter()
+        .map(|d| format!("{:.3}", d.as_secs_f64() * 1e3))
+        .collect();
+    format!("[{}] ms", m.join(", "))
+}
+
 fn print_table(fused: &GpuTimes, split: &GpuTimes, c: &CpuTimes) {
     let src = if fused.has_timestamps {
         "GPU timestamps"
@@ -236,8 +299,8 @@ fn print_table(fused: &GpuTimes, split: &GpuTimes, c: &CpuTimes) {
         "no timestamps on this adapter"
     };
     println!(
-        "\nmedians of {} runs after warm-up ({src}; build stages from a pass-per-stage run)",
-        fused.runs
+        "\nmedians of {} runs in {} round(s) after warm-up ({src}; build stages from a pass-per-stage run)",
+        fused.frame_gpu.runs, fused.rounds
     );
     println!("{:<34}{:>12}   {:>12}", "stage", "GPU", "CPU path");
     let rows: [(&str, Duration, Option<Duration>); 10] = [
@@ -257,7 +320,7 @@ fn print_table(fused: &GpuTimes, split: &GpuTimes, c: &CpuTimes) {
         ),
         (
             "build (one fused pass for levels)",
-            fused.build_gpu,
+            fused.build_gpu.median,
             Some(c.build + c.r_triangle),
         ),
         ("refit", fused.pass("selvedge.refit"), Some(c.refit)),
@@ -277,8 +340,8 @@ fn print_table(fused: &GpuTimes, split: &GpuTimes, c: &CpuTimes) {
     }
     println!(
         "{:<34}{}   {}",
-        "frame (refit+traverse+narrow)",
-        ms(fused.frame_gpu),
+        "frame (refit+traverse+narrow+order)",
+        ms(fused.frame_gpu.median),
         ms(c.refit + c.traverse + c.narrow_phase)
     );
 }
@@ -320,16 +383,27 @@ async fn contacts(
         let (adapter, device, queue, pipelines) = selvedge_bench::device::open(filter).await?;
         let info = adapter.get_info();
         println!("adapter: {}", gpu::describe(&info));
+        let sampling = Sampling::for_adapter(&info, 6);
         let mut det = Detector::new(&device, &queue, pipelines, mesh, Config::new(h))?;
-        let c = det.detect(&device, &queue).await?;
-        let t = timing::time_gpu(&mut det, &device, &queue, PassMode::Fused, 1, 5).await?;
+        let d = timing::time_detect(&mut det, &device, &queue, sampling).await?;
+        // The pairs of the last `detect` (before `time_gpu` records frames of its own).
+        let c = selvedge_bench::measure::with_pairs(&mut det, &device, &queue, d.contacts.clone())
+            .await?;
+        let t = timing::time_gpu(&mut det, &device, &queue, PassMode::Fused, sampling).await?;
         println!(
             "GPU: build {} frame {} (GPU time{}); host wall build {} frame {}",
-            ms(t.build_gpu),
-            ms(t.frame_gpu),
+            ms(t.build_gpu.median),
+            ms(t.frame_gpu.median),
             if t.has_timestamps { "" } else { " unavailable" },
-            ms(t.build_wall),
-            ms(t.frame_wall)
+            ms(t.build_wall.median),
+            ms(t.frame_wall.median)
+        );
+        println!(
+            "GPU frame {}; detect() end to end {}, {:.2} round trips per call; GPU frame median per round {}",
+            stat(t.frame()),
+            stat(&d.wall),
+            d.round_trips,
+            round_medians(t.frame())
         );
         (info.name, c)
     };

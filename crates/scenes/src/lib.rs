@@ -11,8 +11,10 @@
 
 mod animation;
 pub mod mesh_io;
+pub mod newton;
 
 pub use animation::{Animation, Crumpling, FastFlap, FoldClosing};
+pub use newton::{sheet_copies, two_sheets, Diagonal};
 
 use glam::Vec3;
 use rand::{Rng, SeedableRng};
