@@ -86,9 +86,8 @@ pub fn soak(
             let mut cpu = CpuPipeline::new(&topo, &positions, true);
             let (raw, _) = cpu.frame(&topo, &positions, h);
             report.checked_frames += 1;
-            // detect reads contacts only (the default, as an engine runs it).
-            let want = raw.into_contacts();
-            if want.vf_keys() != got.vf_keys() || want.ee_keys() != got.ee_keys() {
+            // Contacts only: the detector reads no triangle pairs (`Config::read_pairs`).
+            if !crate::measure::same_contacts(&raw.into_contacts(), &got) {
                 report.mismatches += 1;
                 report.first_mismatch.get_or_insert(f);
             }
