@@ -62,16 +62,28 @@ fn prepare() {
     args[ARGS + 2u] = 1u;
 }
 
-// Record i of the three lists taken end to end: its bucket and its index in its own list.
-fn locate(i: u32, n: vec3<u32>) -> vec2<u32> {
+// Record i of the three lists taken end to end: its list (0 pairs, 1 vertex-face, 2 edge-edge),
+// its index in that list, and the list's length.
+fn list_of(i: u32, n: vec3<u32>) -> vec3<u32> {
     if (i < n.x) {
-        return vec2<u32>(pairs[i].x, i);
+        return vec3<u32>(0u, i, n.x);
     }
     if (i < n.x + n.y) {
-        let j = i - n.x;
+        return vec3<u32>(1u, i - n.x, n.y);
+    }
+    return vec3<u32>(2u, i - n.x - n.y, n.z);
+}
+
+// Record i's bucket and its index in its own list.
+fn locate(i: u32, n: vec3<u32>) -> vec2<u32> {
+    let at = list_of(i, n);
+    let j = at.y;
+    if (at.x == 0u) {
+        return vec2<u32>(pairs[j].x, j);
+    }
+    if (at.x == 1u) {
         return vec2<u32>(params.num_tris + vf[j].v, j);
     }
-    let j = i - n.x - n.y;
     return vec2<u32>(params.num_tris + params.num_verts + ee[j].a0, j);
 }
 
@@ -338,20 +350,8 @@ fn check_order(
     @builtin(num_workgroups) nwg: vec3<u32>,
 ) {
     let i = linear_workgroup(wid, nwg) * WG + lid.x;
-    let n = record_counts();
-    var list = 0u;
-    var j = i;
-    var len = n.x;
-    if (i >= n.x + n.y) {
-        list = 2u;
-        j = i - n.x - n.y;
-        len = n.z;
-    } else if (i >= n.x) {
-        list = 1u;
-        j = i - n.x;
-        len = n.y;
-    }
-    if (j + 1u < len && !in_order(list, j)) {
+    let at = list_of(i, record_counts());
+    if (at.y + 1u < at.z && !in_order(at.x, at.y)) {
         atomicOr(&counters[C_FLAGS], FLAG_UNORDERED);
     }
 }
