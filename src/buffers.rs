@@ -22,11 +22,23 @@ pub struct PositionBuffer {
     pub owned: bool,
 }
 
+impl PositionBuffer {
+    fn binding(&self) -> wgpu::BufferBinding<'_> {
+        wgpu::BufferBinding {
+            buffer: &self.buffer,
+            offset: self.binding_offset,
+            size: wgpu::BufferSize::new(self.binding_size),
+        }
+    }
+}
+
 pub struct Buffers {
     pub sizes: BufferSizes,
     pub params: Buffer,
     pub pass_table: Buffer,
     pub positions: PositionBuffer,
+    /// End-of-step positions (CCD; a 16-byte stand-in without it).
+    pub end_positions: PositionBuffer,
     pub triangles: Buffer,
     pub tri_edges: Buffer,
     pub vertex_owner: Buffer,
@@ -47,6 +59,9 @@ pub struct Buffers {
     pub pairs_sorted: Buffer,
     pub vertex_face_sorted: Buffer,
     pub edge_edge_sorted: Buffer,
+    /// CCD impacts as `ccd` writes them (unordered; the host sorts what it reads).
+    pub vertex_face_ccd: Buffer,
+    pub edge_edge_ccd: Buffer,
     pub buckets: Buffer,
     pub block_sums: Buffer,
     pub counters: Buffer,
@@ -78,21 +93,25 @@ impl Buffers {
         device: &wgpu::Device,
         sizes: BufferSizes,
         positions: Option<PositionBuffer>,
+        end_positions: Option<PositionBuffer>,
         triangles: &[u8],
         tri_edges: &[u8],
         pass_table: &[u8],
     ) -> Self {
         let s = sizes;
         let st = U::STORAGE | U::COPY_SRC | U::COPY_DST;
-        let positions = positions.unwrap_or_else(|| PositionBuffer {
-            buffer: storage(device, "selvedge.positions", s.positions),
+        let own = |label: &str, size: u64| PositionBuffer {
+            buffer: storage(device, label, size),
             binding_offset: 0,
-            binding_size: s.positions,
+            binding_size: size,
             offset_words: 0,
             stride_words: 3,
             owned: true,
-        });
-        let [pairs, vertex_face, edge_edge, pairs_sorted, vertex_face_sorted, edge_edge_sorted] =
+        };
+        let positions = positions.unwrap_or_else(|| own("selvedge.positions", s.positions));
+        let end_positions =
+            end_positions.unwrap_or_else(|| own("selvedge.end_positions", s.end_positions));
+        let [pairs, vertex_face, edge_edge, pairs_sorted, vertex_face_sorted, edge_edge_sorted, vertex_face_ccd, edge_edge_ccd] =
             Self::outputs(device, &s);
         Self {
             params: device.create_buffer(&wgpu::BufferDescriptor {
@@ -109,6 +128,7 @@ impl Buffers {
                 U::UNIFORM | U::COPY_DST,
             ),
             positions,
+            end_positions,
             triangles: init(device, "selvedge.triangles", triangles, s.triangles, st),
             tri_edges: init(device, "selvedge.tri_edges", tri_edges, s.tri_edges, st),
             vertex_owner: storage(device, "selvedge.vertex_owner", s.vertex_owner),
@@ -130,6 +150,8 @@ impl Buffers {
             pairs_sorted,
             vertex_face_sorted,
             edge_edge_sorted,
+            vertex_face_ccd,
+            edge_edge_ccd,
             buckets: storage(device, "selvedge.buckets", s.buckets),
             block_sums: storage(device, "selvedge.block_sums", s.block_sums),
             counters: storage(device, "selvedge.counters", s.counters),
@@ -143,7 +165,7 @@ impl Buffers {
         }
     }
 
-    fn outputs(device: &wgpu::Device, s: &BufferSizes) -> [Buffer; 6] {
+    fn outputs(device: &wgpu::Device, s: &BufferSizes) -> [Buffer; 8] {
         [
             storage(device, "selvedge.pairs", s.pairs),
             storage(device, "selvedge.vertex_face", s.vf),
@@ -151,6 +173,8 @@ impl Buffers {
             storage(device, "selvedge.pairs_sorted", s.pairs_sorted),
             storage(device, "selvedge.vertex_face_sorted", s.vf_sorted),
             storage(device, "selvedge.edge_edge_sorted", s.ee_sorted),
+            storage(device, "selvedge.vertex_face_ccd", s.vf_ccd),
+            storage(device, "selvedge.edge_edge_ccd", s.ee_ccd),
         ]
     }
 
@@ -164,6 +188,8 @@ impl Buffers {
             self.pairs_sorted,
             self.vertex_face_sorted,
             self.edge_edge_sorted,
+            self.vertex_face_ccd,
+            self.edge_edge_ccd,
         ] = Self::outputs(device, &sizes);
     }
 
@@ -183,11 +209,8 @@ impl Buffers {
                 offset: 0,
                 size: wgpu::BufferSize::new(std::mem::size_of::<crate::types::PassParams>() as u64),
             },
-            Res::Positions => wgpu::BufferBinding {
-                buffer: &self.positions.buffer,
-                offset: self.positions.binding_offset,
-                size: wgpu::BufferSize::new(self.positions.binding_size),
-            },
+            Res::Positions => self.positions.binding(),
+            Res::EndPositions => self.end_positions.binding(),
             Res::Triangles => whole(&self.triangles),
             Res::TriEdges => whole(&self.tri_edges),
             Res::VertexOwner => whole(&self.vertex_owner),
@@ -207,6 +230,8 @@ impl Buffers {
             Res::PairsSorted => whole(&self.pairs_sorted),
             Res::VertexFaceSorted => whole(&self.vertex_face_sorted),
             Res::EdgeEdgeSorted => whole(&self.edge_edge_sorted),
+            Res::VertexFaceCcd => whole(&self.vertex_face_ccd),
+            Res::EdgeEdgeCcd => whole(&self.edge_edge_ccd),
             Res::Buckets => whole(&self.buckets),
             Res::BlockSums => whole(&self.block_sums),
             Res::Counters => whole(&self.counters),

@@ -39,6 +39,11 @@ pub struct Config {
     /// Also order the triangle pairs on the GPU and read them back in [`Detector::detect`](crate::Detector::detect)
     /// (`Contacts::triangle_pairs`); off by default, since most callers want contacts only.
     pub read_pairs: bool,
+    /// Continuous collision detection over a step: boxes swept from the start positions to
+    /// the end positions ([`Detector::write_end_positions`](crate::Detector::write_end_positions)
+    /// or [`Detector::with_vertex_buffers`](crate::Detector::with_vertex_buffers)) and the `ccd`
+    /// stage's earliest impacts within h (`Contacts::vertex_face_ccd`/`edge_edge_ccd`).
+    pub ccd: bool,
 }
 
 impl Config {
@@ -51,6 +56,7 @@ impl Config {
             rebuild_factor: Some(2.0),
             schedule: Schedule::default(),
             read_pairs: false,
+            ccd: false,
         }
     }
 }

@@ -1,6 +1,6 @@
 //! Contact records as the caller reads them, in a canonical order.
 
-use crate::types::{GpuEdgeEdge, GpuVertexFace, ADJACENT_BIT};
+use crate::types::{GpuEdgeEdge, GpuEdgeEdgeCcd, GpuVertexFace, GpuVertexFaceCcd, ADJACENT_BIT};
 
 /// Two distinct triangles (a < b) whose boxes, each inflated by h/2, overlap.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -32,12 +32,37 @@ pub struct EdgeEdge {
     pub t: f32,
 }
 
-/// Contacts of one frame, sorted ascending by indices, without duplicates.
+/// A vertex that may come within h of a face it is not part of during the step (CCD): `t` in
+/// [0, 1] is never after the earliest such time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VertexFaceCcd {
+    pub vertex: u32,
+    pub face: u32,
+    pub t: f32,
+    /// Weights of the face's vertices at the closest point at time t.
+    pub barycentric: [f32; 3],
+}
+
+/// Two edges sharing no vertex that may come within h of each other during the step (CCD);
+/// edges as in [`EdgeEdge`], `s`/`u` the closest-point parameters at time t.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EdgeEdgeCcd {
+    pub a: [u32; 2],
+    pub b: [u32; 2],
+    pub t: f32,
+    pub s: f32,
+    pub u: f32,
+}
+
+/// Contacts of one frame, sorted ascending by indices, without duplicates. With CCD the
+/// proximity lists are those at the start of the step and the `_ccd` lists the impacts over it.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Contacts {
     pub triangle_pairs: Vec<TrianglePair>,
     pub vertex_face: Vec<VertexFace>,
     pub edge_edge: Vec<EdgeEdge>,
+    pub vertex_face_ccd: Vec<VertexFaceCcd>,
+    pub edge_edge_ccd: Vec<EdgeEdgeCcd>,
 }
 
 /// Records as the pipeline wrote them (any order).
@@ -46,7 +71,13 @@ pub struct RawContacts {
     pub pairs: Vec<[u32; 2]>,
     pub vertex_face: Vec<GpuVertexFace>,
     pub edge_edge: Vec<GpuEdgeEdge>,
+    pub vertex_face_ccd: Vec<GpuVertexFaceCcd>,
+    pub edge_edge_ccd: Vec<GpuEdgeEdgeCcd>,
 }
+
+/// Bytes of each list as the GPU lays it out: pairs, vertex-face, edge-edge and the two CCD
+/// lists.
+pub type ListBytes<'a> = [&'a [u8]; 5];
 
 fn pair(p: [u32; 2]) -> TrianglePair {
     TrianglePair {
@@ -75,6 +106,25 @@ fn edge_edge(c: &GpuEdgeEdge) -> EdgeEdge {
     }
 }
 
+fn vertex_face_ccd(c: GpuVertexFaceCcd) -> VertexFaceCcd {
+    VertexFaceCcd {
+        vertex: c.v,
+        face: c.f,
+        t: c.t,
+        barycentric: c.bary,
+    }
+}
+
+fn edge_edge_ccd(c: GpuEdgeEdgeCcd) -> EdgeEdgeCcd {
+    EdgeEdgeCcd {
+        a: c.a,
+        b: c.b,
+        t: c.t,
+        s: c.s,
+        u: c.u,
+    }
+}
+
 /// Records of type `T` packed in `bytes` (any alignment: a mapped GPU range), each read once.
 fn records<T: bytemuck::Pod, U>(bytes: &[u8], f: impl Fn(T) -> U) -> Vec<U> {
     bytes
@@ -84,12 +134,14 @@ fn records<T: bytemuck::Pod, U>(bytes: &[u8], f: impl Fn(T) -> U) -> Vec<U> {
 }
 
 impl RawContacts {
-    /// Pairs, vertex-face and edge-edge records as the GPU lays them out.
-    pub fn from_gpu_bytes(bytes: [&[u8]; 3]) -> Self {
+    /// Every list's records as the GPU lays them out.
+    pub fn from_gpu_bytes(bytes: ListBytes<'_>) -> Self {
         Self {
             pairs: records(bytes[0], |p: [u32; 2]| p),
             vertex_face: records(bytes[1], |c: GpuVertexFace| c),
             edge_edge: records(bytes[2], |c: GpuEdgeEdge| c),
+            vertex_face_ccd: records(bytes[3], |c: GpuVertexFaceCcd| c),
+            edge_edge_ccd: records(bytes[4], |c: GpuEdgeEdgeCcd| c),
         }
     }
 
@@ -100,7 +152,11 @@ impl RawContacts {
         fn repeats<K: PartialEq>(keys: &[K]) -> usize {
             keys.windows(2).filter(|w| w[0] == w[1]).count()
         }
-        repeats(&c.pair_keys()) + repeats(&c.vf_keys()) + repeats(&c.ee_keys())
+        repeats(&c.pair_keys())
+            + repeats(&c.vf_keys())
+            + repeats(&c.ee_keys())
+            + repeats(&c.vf_ccd_keys())
+            + repeats(&c.ee_ccd_keys())
     }
 
     /// Sorted into canonical order on the host (the CPU path's output; the GPU orders its own).
@@ -110,6 +166,8 @@ impl RawContacts {
             triangle_pairs: self.pairs.into_iter().map(pair).collect(),
             vertex_face: self.vertex_face.iter().map(vertex_face).collect(),
             edge_edge: self.edge_edge.iter().map(edge_edge).collect(),
+            vertex_face_ccd: self.vertex_face_ccd.into_iter().map(vertex_face_ccd).collect(),
+            edge_edge_ccd: self.edge_edge_ccd.into_iter().map(edge_edge_ccd).collect(),
         };
         c.sort();
         c
@@ -117,13 +175,25 @@ impl RawContacts {
 }
 
 impl Contacts {
-    /// Lists already in canonical order on the GPU, converted as they are (no sort, no dedup).
-    pub fn from_gpu_bytes(bytes: [&[u8]; 3]) -> Self {
-        Self {
+    /// Lists already in canonical order on the GPU, converted as they are (no sort, no dedup);
+    /// the CCD lists, which the GPU leaves unordered, sorted here.
+    pub fn from_gpu_bytes(bytes: ListBytes<'_>) -> Self {
+        let mut c = Self {
             triangle_pairs: records(bytes[0], pair),
             vertex_face: records(bytes[1], |c: GpuVertexFace| vertex_face(&c)),
             edge_edge: records(bytes[2], |c: GpuEdgeEdge| edge_edge(&c)),
-        }
+            vertex_face_ccd: records(bytes[3], vertex_face_ccd),
+            edge_edge_ccd: records(bytes[4], edge_edge_ccd),
+        };
+        c.sort_ccd();
+        c
+    }
+
+    /// Sorts the CCD lists into canonical order (by indices, as the proximity lists).
+    pub fn sort_ccd(&mut self) {
+        self.vertex_face_ccd
+            .sort_unstable_by_key(|c| (c.vertex, c.face));
+        self.edge_edge_ccd.sort_unstable_by_key(|c| (c.a, c.b));
     }
 
     /// Sorts every list into canonical order on the host (duplicates kept).
@@ -132,6 +202,7 @@ impl Contacts {
         self.vertex_face
             .sort_unstable_by_key(|c| (c.vertex, c.face));
         self.edge_edge.sort_unstable_by_key(|c| (c.a, c.b));
+        self.sort_ccd();
     }
 
     /// Every list strictly ascending by its indices: sorted, and no record twice.
@@ -139,7 +210,24 @@ impl Contacts {
         fn ascending<K: Ord>(keys: &[K]) -> bool {
             keys.windows(2).all(|w| w[0] < w[1])
         }
-        ascending(&self.pair_keys()) && ascending(&self.vf_keys()) && ascending(&self.ee_keys())
+        ascending(&self.pair_keys())
+            && ascending(&self.vf_keys())
+            && ascending(&self.ee_keys())
+            && ascending(&self.vf_ccd_keys())
+            && ascending(&self.ee_ccd_keys())
+    }
+
+    pub fn vf_ccd_keys(&self) -> Vec<(u32, u32)> {
+        self.vertex_face_ccd
+            .iter()
+            .map(|c| (c.vertex, c.face))
+            .collect()
+    }
+    pub fn ee_ccd_keys(&self) -> Vec<[u32; 4]> {
+        self.edge_edge_ccd
+            .iter()
+            .map(|c| [c.a[0], c.a[1], c.b[0], c.b[1]])
+            .collect()
     }
 
     pub fn pair_keys(&self) -> Vec<(u32, u32)> {
@@ -165,6 +253,11 @@ impl Contacts {
         self.triangle_pairs.hash(&mut h);
         self.vf_keys().hash(&mut h);
         self.ee_keys().hash(&mut h);
+        // Without CCD lists, the fingerprint of the proximity lists alone (as before CCD).
+        if !(self.vertex_face_ccd.is_empty() && self.edge_edge_ccd.is_empty()) {
+            self.vf_ccd_keys().hash(&mut h);
+            self.ee_ccd_keys().hash(&mut h);
+        }
         format!("{:016x}", h.finish())
     }
 
@@ -173,5 +266,7 @@ impl Contacts {
         self.triangle_pairs == other.triangle_pairs
             && self.vf_keys() == other.vf_keys()
             && self.ee_keys() == other.ee_keys()
+            && self.vf_ccd_keys() == other.vf_ccd_keys()
+            && self.ee_ccd_keys() == other.ee_ccd_keys()
     }
 }

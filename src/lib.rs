@@ -47,7 +47,9 @@ mod types;
 pub mod validate;
 
 pub use config::{Config, OverflowPolicy, PassMode};
-pub use contacts::{Contacts, EdgeEdge, RawContacts, TrianglePair, VertexFace};
+pub use contacts::{
+    Contacts, EdgeEdge, EdgeEdgeCcd, RawContacts, TrianglePair, VertexFace, VertexFaceCcd,
+};
 pub use detector::{Counts, Detector, FrameId, OutputBuffers, VertexBuffer};
 pub use error::{Error, Result};
 pub use mesh::Mesh;

@@ -254,7 +254,8 @@ impl Plan {
     /// Dispatches a frame records (for reports and tests).
     pub fn frame_dispatches(&self) -> usize {
         // refit chunks, traverse, narrow_phase prepare + indirect main, and canonical_order's
-        // prepare, count, three scan steps, scatter, sort_segments and check_order.
+        // prepare, count, three scan steps, scatter, sort_segments and check_order (and ccd's
+        // one indirect dispatch when on: see Detector::record_frame).
         self.refit.len() + 3 + 8
     }
 
@@ -297,6 +298,10 @@ pub struct BufferSizes {
     pub pairs_sorted: u64,
     pub vf_sorted: u64,
     pub ee_sorted: u64,
+    /// CCD: end-of-step positions (when selvedge holds them) and the two impact lists.
+    pub end_positions: u64,
+    pub vf_ccd: u64,
+    pub ee_ccd: u64,
     /// `canonical_order`'s histogram (K + 2V buckets) and its scan's block sums.
     pub buckets: u64,
     pub block_sums: u64,
@@ -337,17 +342,30 @@ pub struct Capacities {
     pub pairs: u32,
     pub vertex_face: u32,
     pub edge_edge: u32,
+    /// Records of each CCD list (vertex-face and edge-edge impacts); 0 without CCD.
+    pub ccd: u32,
 }
 
 impl Capacities {
-    /// A starting guess sized from the mesh: a few records per triangle.
+    /// A starting guess sized from the mesh: a few records per triangle (no CCD lists).
     pub fn for_triangles(k: u32) -> Self {
         let base = k.max(64);
         Self {
             pairs: base.saturating_mul(8),
             vertex_face: base.saturating_mul(2),
             edge_edge: base.saturating_mul(4),
+            ccd: 0,
         }
+    }
+
+    /// The same with room for CCD impacts (at least 64 per list) when `ccd`, none otherwise.
+    pub fn with_ccd(self, ccd: bool, k: u32) -> Self {
+        let ccd = if ccd {
+            self.ccd.max(k.max(64).saturating_mul(4))
+        } else {
+            0
+        };
+        Self { ccd, ..self }
     }
 }
 
@@ -388,6 +406,9 @@ impl BufferSizes {
             pairs_sorted: nz(if sort_pairs { 8 * caps.pairs as u64 } else { 0 }),
             vf_sorted: nz(24 * caps.vertex_face as u64),
             ee_sorted: nz(32 * caps.edge_edge as u64),
+            end_positions: nz(if caps.ccd > 0 { 12 * v } else { 0 }),
+            vf_ccd: nz(24 * caps.ccd as u64),
+            ee_ccd: nz(32 * caps.ccd as u64),
             buckets: nz(4 * buckets),
             block_sums: nz(4 * buckets.div_ceil(SCAN_BLOCK as u64)),
             counters: (4 * NUM_COUNTERS as u64).next_multiple_of(16),
@@ -400,6 +421,7 @@ impl BufferSizes {
     /// Bytes that depend on the mesh (everything but the contact outputs).
     pub fn mesh_bytes(&self) -> u64 {
         self.positions
+            + self.end_positions
             + self.triangles
             + self.tri_edges
             + self.vertex_owner
@@ -424,6 +446,8 @@ impl BufferSizes {
             + self.pairs_sorted
             + self.vf_sorted
             + self.ee_sorted
+            + self.vf_ccd
+            + self.ee_ccd
             + self.counters
             + self.args
     }
@@ -439,6 +463,7 @@ impl BufferSizes {
             ("pairs", self.pairs),
             ("vertex_face", self.vf),
             ("edge_edge", self.ee),
+            ("edge_edge_ccd", self.ee_ccd),
             ("buckets", self.buckets),
         ]
         .into_iter()

@@ -19,11 +19,14 @@ pub struct Params {
     pub half_h: f32,
     pub h2: f32,
     pub pad_rel: f32,
-    pub _pad1: f32,
+    /// First end-of-step position, in f32 words (CCD; same stride as the start positions).
+    pub end_offset: u32,
     pub cap_pairs: u32,
     pub cap_vf: u32,
     pub cap_ee: u32,
-    pub _pad2: u32,
+    /// Records each CCD list holds; 0: no continuous collision detection (no swept boxes, no
+    /// `ccd` stage).
+    pub cap_ccd: u32,
 }
 const _: () = assert!(std::mem::size_of::<Params>() == 64);
 
@@ -82,6 +85,32 @@ pub struct GpuEdgeEdge {
 }
 const _: () = assert!(std::mem::size_of::<GpuEdgeEdge>() == 32);
 
+/// A vertex–face impact as `ccd` writes it (`VertexFaceCcd` in WGSL): earliest time t and
+/// the face's barycentric weights at t.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GpuVertexFaceCcd {
+    pub v: u32,
+    pub f: u32,
+    pub t: f32,
+    pub bary: [f32; 3],
+}
+const _: () = assert!(std::mem::size_of::<GpuVertexFaceCcd>() == 24);
+
+/// An edge–edge impact as `ccd` writes it (`EdgeEdgeCcd` in WGSL): edges as in
+/// [`GpuEdgeEdge`], earliest time t, closest-point parameters s (on a) and u (on b) at t.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GpuEdgeEdgeCcd {
+    pub a: [u32; 2],
+    pub b: [u32; 2],
+    pub t: f32,
+    pub s: f32,
+    pub u: f32,
+    pub _pad: u32,
+}
+const _: () = assert!(std::mem::size_of::<GpuEdgeEdgeCcd>() == 32);
+
 /// "No triangle" / sort sentinel.
 pub const NONE: u32 = u32::MAX;
 /// Bit of a pair's second index: the two triangles share a vertex.
@@ -92,7 +121,10 @@ pub const C_VF: usize = 1;
 pub const C_EE: usize = 2;
 pub const C_FLAGS: usize = 3;
 pub const C_VISITS: usize = 4;
-pub const NUM_COUNTERS: usize = 5;
+// Slots 5..=7 are reserved for the cloth–obstacle lists.
+pub const C_VF_CCD: usize = 8;
+pub const C_EE_CCD: usize = 9;
+pub const NUM_COUNTERS: usize = 10;
 /// Bits of the flags counter.
 pub const FLAG_NONFINITE: u32 = 1;
 /// A record counter passed 2^32 - 1 (its count is wrong).
@@ -106,6 +138,10 @@ pub const FLAG_UNORDERED: u32 = 8;
 /// Box pad relative to |coordinate| + h/2: 16 f32 ulps, so rounding in the box and in the
 /// narrow phase's distances never drops a pair the exact test would keep.
 pub const PAD_REL: f32 = 1.0 / (1 << 19) as f32;
+
+/// CCD margin relative to |coordinate| + h (`CCD_REL` in WGSL): 64 f32 ulps, which covers the
+/// rounding of the interpolated positions and of the projections (README, "CCD").
+pub const CCD_REL: f32 = 1.0 / (1 << 18) as f32;
 
 /// f32 -> u32 preserving order (`ordered_bits` in WGSL).
 pub fn ordered_bits(x: f32) -> u32 {

@@ -64,6 +64,7 @@ fn every_stage_file_is_named_after_its_stage() {
             "refit",
             "traverse",
             "narrow_phase",
+            "ccd",
             "canonical_order"
         ]
     );

@@ -2,7 +2,9 @@
 // `chunk` (one dispatch per 9 levels, deepest first): a leaf's box is its triangle's, inflated by
 //   h/2 plus an outward pad of pad_rel * (|x| + h/2) so f32 rounding never shrinks it below the
 //   exact inflated box (non-finite positions, a corrupt caller buffer, are flagged instead of
-//   built on); an internal node's box is the union of its children's.
+//   built on); an internal node's box is the union of its children's. With CCD (cap_ccd > 0) a
+//   leaf's box covers its triangle at the start and at the end of the step (the swept box: by
+//   linear motion the triangle stays inside it), before the same inflation.
 // Writes nodes[] (see Node in shared/types.wgsl).
 
 @group(0) @binding(0) var<uniform> params: Params;
@@ -13,10 +15,16 @@
 @group(0) @binding(5) var<storage, read> node_range: array<vec2<u32>>;
 @group(0) @binding(6) var<storage, read_write> nodes: array<Node>;
 @group(0) @binding(7) var<storage, read_write> counters: array<atomic<u32>>;
+@group(0) @binding(8) var<storage, read> end_positions: array<f32>;
 
 fn vertex(i: u32) -> vec3<f32> {
     let o = params.pos_offset + i * params.pos_stride;
     return vec3<f32>(positions[o], positions[o + 1u], positions[o + 2u]);
+}
+
+fn end_vertex(i: u32) -> vec3<f32> {
+    let o = params.end_offset + i * params.pos_stride;
+    return vec3<f32>(end_positions[o], end_positions[o + 1u], end_positions[o + 2u]);
 }
 
 fn all_finite(p: vec3<f32>) -> bool {
@@ -31,9 +39,19 @@ fn leaf(node: u32) -> Node {
     if (!(all_finite(a) && all_finite(b) && all_finite(c))) {
         atomicOr(&counters[C_FLAGS], FLAG_NONFINITE);
     }
+    var lo0 = min(min(a, b), c);
+    var hi0 = max(max(a, b), c);
+    if (params.cap_ccd != 0u) {
+        let a1 = end_vertex(triangles[3u * t]);
+        let b1 = end_vertex(triangles[3u * t + 1u]);
+        let c1 = end_vertex(triangles[3u * t + 2u]);
+        if (!(all_finite(a1) && all_finite(b1) && all_finite(c1))) {
+            atomicOr(&counters[C_FLAGS], FLAG_NONFINITE);
+        }
+        lo0 = min(lo0, min(min(a1, b1), c1));
+        hi0 = max(hi0, max(max(a1, b1), c1));
+    }
     let r = params.half_h;
-    let lo0 = min(min(a, b), c);
-    let hi0 = max(max(a, b), c);
     let lo = (lo0 - r) - (abs(lo0) + r) * params.pad_rel;
     let hi = (hi0 + r) + (abs(hi0) + r) * params.pad_rel;
     return Node(lo, node_range[node].x, hi, t);

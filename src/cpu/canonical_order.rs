@@ -40,6 +40,7 @@ pub fn canonical_order(
         pairs: vec![[0; 2]; lens[0]],
         vertex_face: vec![Default::default(); lens[1]],
         edge_edge: vec![Default::default(); lens[2]],
+        ..Default::default()
     };
     for (list, &n) in lens.iter().enumerate() {
         for i in 0..n {
@@ -100,6 +101,7 @@ mod tests {
                 ee([1, 2], [3, 4]),
                 ee([0, 4], [1, 2]),
             ],
+            ..Default::default()
         };
         let got = canonical_order(5, 5, &raw, true);
         assert_eq!(got.clone().into_contacts(), raw.into_contacts());

@@ -5,6 +5,7 @@
 pub mod bitonic_sort;
 pub mod brute_force;
 pub mod canonical_order;
+pub mod ccd;
 pub mod centroid_aabb;
 pub mod longest_axis;
 pub mod narrow_phase;
@@ -83,6 +84,18 @@ pub fn refit(
     plan: &Plan,
     h: f32,
 ) -> (Vec<Node>, bool) {
+    refit_swept(positions, None, triangles, tree, plan, h)
+}
+
+/// [`refit`] on boxes swept from `positions` to `end` when given (CCD).
+pub fn refit_swept(
+    positions: &[[f32; 3]],
+    end: Option<&[[f32; 3]]>,
+    triangles: &[[u32; 3]],
+    tree: &Tree,
+    plan: &Plan,
+    h: f32,
+) -> (Vec<Node>, bool) {
     let mut nodes = vec![Node::default(); plan.shape.nodes as usize];
     let mut finite = true;
     // Deepest level first, independent of how the GPU groups levels into dispatches.
@@ -90,6 +103,7 @@ pub fn refit(
         finite &= refit::level(
             level,
             positions,
+            end,
             triangles,
             &tree.leaf_tri,
             &tree.node_range,
@@ -147,6 +161,36 @@ impl CpuPipeline {
                 pairs,
                 vertex_face,
                 edge_edge,
+                ..Default::default()
+            },
+            finite,
+        )
+    }
+
+    /// The frame of a step from `start` to `end` with CCD: swept refit, traversal, the narrow
+    /// phase at the start and the continuous tests over the step.
+    pub fn frame_ccd(
+        &mut self,
+        topo: &Topology,
+        start: &[[f32; 3]],
+        end: &[[f32; 3]],
+        h: f32,
+    ) -> (RawContacts, bool) {
+        let (nodes, finite) =
+            refit_swept(start, Some(end), &topo.triangles, &self.tree, &self.plan, h);
+        let (pairs, visits) = traverse::traverse(&nodes, &topo.triangles);
+        self.visits = visits;
+        let (vertex_face, edge_edge) =
+            narrow_phase::narrow_phase(start, &topo.triangles, &self.owned, &pairs, h * h);
+        let (vertex_face_ccd, edge_edge_ccd) =
+            ccd::ccd(start, end, &topo.triangles, &self.owned, &pairs, h);
+        (
+            RawContacts {
+                pairs,
+                vertex_face,
+                edge_edge,
+                vertex_face_ccd,
+                edge_edge_ccd,
             },
             finite,
         )

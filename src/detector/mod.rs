@@ -27,7 +27,8 @@ use bind::Bound;
 use policy::check_limits;
 
 /// The GPU outputs, for callers who keep results on the GPU. Record counts are in `counters`
-/// (u32 each: pairs, vertex_face, edge_edge, flags, visits); records past capacity were not
+/// (u32 each: pairs, vertex_face, edge_edge, flags, visits, three reserved, vertex_face_ccd,
+/// edge_edge_ccd); records past capacity were not
 /// written. The contact lists are in canonical order; `pairs` is the traversal's (unordered)
 /// candidate list. Bind groups over these buffers stay valid while `generation` does not
 /// change ([`Detector::grow`] replaces them).
@@ -35,6 +36,10 @@ pub struct OutputBuffers<'a> {
     pub pairs: &'a wgpu::Buffer,
     pub vertex_face: &'a wgpu::Buffer,
     pub edge_edge: &'a wgpu::Buffer,
+    /// CCD impacts (unordered), [`crate::types::GpuVertexFaceCcd`] and
+    /// [`crate::types::GpuEdgeEdgeCcd`] records.
+    pub vertex_face_ccd: &'a wgpu::Buffer,
+    pub edge_edge_ccd: &'a wgpu::Buffer,
     pub counters: &'a wgpu::Buffer,
     pub capacities: Capacities,
     pub generation: u64,
@@ -70,10 +75,10 @@ pub struct Detector {
     frames: u64,
     /// The last counters read, and their frame.
     last_counts: Option<(FrameId, Counts)>,
-    /// Grow-only staging per list (pairs, vertex-face, edge-edge) for record readback.
-    staging: [Option<wgpu::Buffer>; 3],
+    /// Grow-only staging per list (pairs, vertex-face, edge-edge, the CCD lists) for readback.
+    staging: [Option<wgpu::Buffer>; readback::LISTS],
     /// Which staging buffers are mapped now.
-    mapped: [bool; 3],
+    mapped: [bool; readback::LISTS],
     second_trips: usize,
     host_sorts: usize,
     /// Bumped whenever the output buffers are replaced (bind groups over them go stale).
@@ -98,8 +103,12 @@ impl Detector {
     ) -> Result<Self> {
         check_positions(&mesh.positions)?;
         let topology = Topology::new(mesh.num_vertices(), &mesh.triangles)?;
-        let det = Self::with_topology(device, queue, pipelines, topology, None, config)?;
+        let det = Self::with_topology(device, queue, pipelines, topology, None, None, config)?;
         det.write_positions(queue, &mesh.positions);
+        if config.ccd {
+            // No motion until the caller writes the step's end.
+            det.write_end(queue, &mesh.positions);
+        }
         Ok(det)
     }
 
@@ -117,6 +126,239 @@ impl Detector {
         triangles: &[[u32; 3]],
         config: Config,
     ) -> Result<Self> {
+        let pos = engine_positions(device, vertices)?;
+        let topology = Topology::new(vertices.num_vertices, triangles)?;
+        Self::with_topology(device, queue, pipelines, topology, Some(pos), None, config)
+    }
+
+    /// CCD over an engine's step: start and end positions from two vertex buffers of the same
+    /// layout rules (and the same stride, in words). Turns [`Config::ccd`] on.
+    ///
+    /// # Errors
+    /// As [`Detector::with_vertex_buffer`], plus [`Error::BadPositionLayout`] when the two
+    /// buffers differ in vertex count or stride.
+    pub fn with_vertex_buffers(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        pipelines: Arc<Pipelines>,
+        start: VertexBuffer<'_>,
+        end: VertexBuffer<'_>,
+        triangles: &[[u32; 3]],
+        config: Config,
+    ) -> Result<Self> {
+        if start.num_vertices != end.num_vertices || start.stride_bytes != end.stride_bytes {
+            return Err(Error::BadPositionLayout(format!(
+                "start and end buffers: {} and {} positions, strides {} and {} bytes (must match)",
+                start.num_vertices, end.num_vertices, start.stride_bytes, end.stride_bytes
+            )));
+        }
+        let pos = engine_positions(device, start)?;
+        let end_pos = engine_positions(device, end)?;
+        let topology = Topology::new(start.num_vertices, triangles)?;
+        let config = Config { ccd: true, ..config };
+        Self::with_topology(device, queue, pipelines, topology, Some(pos), Some(end_pos), config)
+    }
+
+
+    fn with_topology(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        pipelines: Arc<Pipelines>,
+        topology: Topology,
+        positions: Option<PositionBuffer>,
+        end_positions: Option<PositionBuffer>,
+        config: Config,
+    ) -> Result<Self> {
+        check_thickness(config.thickness)?;
+        let shape = TreeShape::new(topology.num_triangles());
+        let plan = Plan::new(shape, config.schedule);
+        let capacities = config
+            .capacities
+            .unwrap_or_else(|| Capacities::for_triangles(shape.triangles))
+            .with_ccd(config.ccd, shape.triangles);
+        let sizes = BufferSizes::new(
+            topology.num_vertices,
+            topology.edges.len() as u32,
+            &shape,
+            &capacities,
+            &plan,
+            config.read_pairs,
+        );
+        check_limits(device, &sizes)?;
+        let buffers = Buffers::new(
+            device,
+            sizes,
+            positions,
+            end_positions,
+            bytemuck::cast_slice(&topology.triangles),
+            bytemuck::cast_slice(&topology.tri_edges),
+            &plan.table_bytes(),
+        );
+        let kernels = bind::bind_all(device, &pipelines, &buffers);
+        let pos = &buffers.positions;
+        let params = Params {
+            num_tris: shape.triangles,
+            num_verts: topology.num_vertices,
+            levels: shape.levels,
+            virtual_len: shape.virtual_len,
+            pos_offset: pos.offset_words,
+            pos_stride: pos.stride_words,
+            ownership: config.ownership as u32,
+            sort_pairs: config.read_pairs as u32,
+            half_h: config.thickness * 0.5,
+            h2: config.thickness * config.thickness,
+            pad_rel: PAD_REL,
+            cap_pairs: capacities.pairs,
+            cap_vf: capacities.vertex_face,
+            cap_ee: capacities.edge_edge,
+            end_offset: buffers.end_positions.offset_words,
+            cap_ccd: capacities.ccd,
+        };
+        queue.write_buffer(&buffers.params, 0, bytemuck::bytes_of(&params));
+        let order = OrderPlan::new(shape.triangles, topology.num_vertices);
+        Ok(Self {
+            pipelines,
+            topology,
+            plan,
+            order,
+            params,
+            config,
+            capacities,
+            buffers,
+            kernels,
+            built: false,
+            device: device.clone(),
+            ring: (0..ring::RING_START)
+                .map(|_| ring::Slot::new(device))
+                .collect(),
+            frames: 0,
+            last_counts: None,
+            staging: Default::default(),
+            mapped: [false; readback::LISTS],
+            second_trips: 0,
+            host_sorts: 0,
+            generation: 0,
+            visits_at_build: None,
+            rebuilds: 0,
+        })
+    }
+
+    fn write_positions(&self, queue: &wgpu::Queue, positions: &[[f32; 3]]) {
+        queue.write_buffer(
+            &self.buffers.positions.buffer,
+            0,
+            bytemuck::cast_slice(positions),
+        );
+    }
+
+    fn write_end(&self, queue: &wgpu::Queue, positions: &[[f32; 3]]) {
+        queue.write_buffer(
+            &self.buffers.end_positions.buffer,
+            0,
+            bytemuck::cast_slice(positions),
+        );
+    }
+
+    /// End-of-step positions for the next frame's continuous detection ([`Config::ccd`]); the
+    /// start of the step is [`Detector::set_positions`]'s. Contacts within h are still those at
+    /// the start; `vertex_face_ccd`/`edge_edge_ccd` hold the earliest impacts over the step.
+    ///
+    /// # Errors
+    /// CCD off, wrong count, non-finite values, or end positions in an engine's vertex buffer.
+    pub fn write_end_positions(&self, queue: &wgpu::Queue, positions: &[[f32; 3]]) -> Result<()> {
+        if !self.config.ccd {
+            return Err(Error::BadPositionLayout(
+                "end positions need Config::ccd".into(),
+            ));
+        }
+        self.check_host_positions(positions, &self.buffers.end_positions)?;
+        self.write_end(queue, positions);
+        Ok(())
+    }
+
+    fn check_host_positions(&self, positions: &[[f32; 3]], to: &PositionBuffer) -> Result<()> {
+        if positions.len() != self.topology.num_vertices as usize {
+            return Err(Error::PositionCount {
+                expected: self.topology.num_vertices as usize,
+                got: positions.len(),
+            });
+        }
+        if !to.owned {
+            return Err(Error::BadPositionLayout(
+                "positions come from the engine's vertex buffer; write that buffer instead".into(),
+            ));
+        }
+        check_positions(positions)
+    }
+
+    /// New positions for the next frame (same topology). Not needed with a vertex buffer.
+    ///
+    /// # Errors
+    /// Wrong count, non-finite values, or a detector reading an engine's vertex buffer.
+    pub fn set_positions(&self, queue: &wgpu::Queue, positions: &[[f32; 3]]) -> Result<()> {
+        self.check_host_positions(positions, &self.buffers.positions)?;
+        self.write_positions(queue, positions);
+        Ok(())
+    }
+
+    /// Changes h (takes effect at the next frame; the tree need not be rebuilt).
+    ///
+    /// # Errors
+    /// [`Error::BadThickness`].
+    pub fn set_thickness(&mut self, queue: &wgpu::Queue, h: f32) -> Result<()> {
+        check_thickness(h)?;
+        self.config.thickness = h;
+        self.params.half_h = h * 0.5;
+        self.params.h2 = h * h;
+        queue.write_buffer(&self.buffers.params, 0, bytemuck::bytes_of(&self.params));
+        Ok(())
+    }
+
+    pub fn topology(&self) -> &Topology {
+        &self.topology
+    }
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+    pub fn capacities(&self) -> Capacities {
+        self.capacities
+    }
+    /// Bytes of GPU memory this detector holds (excluding an engine's vertex buffer).
+    pub fn gpu_bytes(&self) -> u64 {
+        let engine = |p: &PositionBuffer, size: u64| if p.owned { 0 } else { size };
+        let b = &self.buffers;
+        b.total_bytes()
+            - engine(&b.positions, b.sizes.positions)
+            - engine(&b.end_positions, b.sizes.end_positions)
+    }
+    pub fn outputs(&self) -> OutputBuffers<'_> {
+        OutputBuffers {
+            pairs: &self.buffers.pairs,
+            vertex_face: &self.buffers.vertex_face_sorted,
+            edge_edge: &self.buffers.edge_edge_sorted,
+            vertex_face_ccd: &self.buffers.vertex_face_ccd,
+            edge_edge_ccd: &self.buffers.edge_edge_ccd,
+            counters: &self.buffers.counters,
+            capacities: self.capacities,
+            generation: self.generation,
+        }
+    }
+    /// Bumped each time [`Detector::grow`] replaces the output buffers.
+    pub fn generation(&self) -> u64 {
+        self.generation
+    }
+    /// Internal buffers, for stage tests and validators.
+    pub fn buffers(&self) -> &Buffers {
+        &self.buffers
+    }
+}
+
+/// The bound range of an engine's vertex buffer, after checking its layout and the device's
+/// binding limit.
+fn engine_positions(device: &wgpu::Device, vertices: VertexBuffer<'_>) -> Result<PositionBuffer> {
         let VertexBuffer {
             buffer: vertex_buffer,
             offset_bytes,
@@ -158,176 +400,12 @@ impl Detector {
                 available: limit,
             });
         }
-        let topology = Topology::new(num_vertices, triangles)?;
-        let pos = PositionBuffer {
+        Ok(PositionBuffer {
             buffer: vertex_buffer.clone(),
             binding_offset: start,
             binding_size: range.min(vertex_buffer.size() - start),
             offset_words: ((offset_bytes - start) / 4) as u32,
             stride_words: (stride_bytes / 4) as u32,
             owned: false,
-        };
-        Self::with_topology(device, queue, pipelines, topology, Some(pos), config)
-    }
-
-    fn with_topology(
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        pipelines: Arc<Pipelines>,
-        topology: Topology,
-        positions: Option<PositionBuffer>,
-        config: Config,
-    ) -> Result<Self> {
-        check_thickness(config.thickness)?;
-        let shape = TreeShape::new(topology.num_triangles());
-        let plan = Plan::new(shape, config.schedule);
-        let capacities = config
-            .capacities
-            .unwrap_or_else(|| Capacities::for_triangles(shape.triangles));
-        let sizes = BufferSizes::new(
-            topology.num_vertices,
-            topology.edges.len() as u32,
-            &shape,
-            &capacities,
-            &plan,
-            config.read_pairs,
-        );
-        check_limits(device, &sizes)?;
-        let buffers = Buffers::new(
-            device,
-            sizes,
-            positions,
-            bytemuck::cast_slice(&topology.triangles),
-            bytemuck::cast_slice(&topology.tri_edges),
-            &plan.table_bytes(),
-        );
-        let kernels = bind::bind_all(device, &pipelines, &buffers);
-        let pos = &buffers.positions;
-        let params = Params {
-            num_tris: shape.triangles,
-            num_verts: topology.num_vertices,
-            levels: shape.levels,
-            virtual_len: shape.virtual_len,
-            pos_offset: pos.offset_words,
-            pos_stride: pos.stride_words,
-            ownership: config.ownership as u32,
-            sort_pairs: config.read_pairs as u32,
-            half_h: config.thickness * 0.5,
-            h2: config.thickness * config.thickness,
-            pad_rel: PAD_REL,
-            cap_pairs: capacities.pairs,
-            cap_vf: capacities.vertex_face,
-            cap_ee: capacities.edge_edge,
-            ..Default::default()
-        };
-        queue.write_buffer(&buffers.params, 0, bytemuck::bytes_of(&params));
-        let order = OrderPlan::new(shape.triangles, topology.num_vertices);
-        Ok(Self {
-            pipelines,
-            topology,
-            plan,
-            order,
-            params,
-            config,
-            capacities,
-            buffers,
-            kernels,
-            built: false,
-            device: device.clone(),
-            ring: (0..ring::RING_START)
-                .map(|_| ring::Slot::new(device))
-                .collect(),
-            frames: 0,
-            last_counts: None,
-            staging: [None, None, None],
-            mapped: [false; 3],
-            second_trips: 0,
-            host_sorts: 0,
-            generation: 0,
-            visits_at_build: None,
-            rebuilds: 0,
         })
-    }
-
-    fn write_positions(&self, queue: &wgpu::Queue, positions: &[[f32; 3]]) {
-        queue.write_buffer(
-            &self.buffers.positions.buffer,
-            0,
-            bytemuck::cast_slice(positions),
-        );
-    }
-
-    /// New positions for the next frame (same topology). Not needed with a vertex buffer.
-    ///
-    /// # Errors
-    /// Wrong count, non-finite values, or a detector reading an engine's vertex buffer.
-    pub fn set_positions(&self, queue: &wgpu::Queue, positions: &[[f32; 3]]) -> Result<()> {
-        if positions.len() != self.topology.num_vertices as usize {
-            return Err(Error::PositionCount {
-                expected: self.topology.num_vertices as usize,
-                got: positions.len(),
-            });
-        }
-        if !self.buffers.positions.owned {
-            return Err(Error::BadPositionLayout(
-                "positions come from the engine's vertex buffer; write that buffer instead".into(),
-            ));
-        }
-        check_positions(positions)?;
-        self.write_positions(queue, positions);
-        Ok(())
-    }
-
-    /// Changes h (takes effect at the next frame; the tree need not be rebuilt).
-    ///
-    /// # Errors
-    /// [`Error::BadThickness`].
-    pub fn set_thickness(&mut self, queue: &wgpu::Queue, h: f32) -> Result<()> {
-        check_thickness(h)?;
-        self.config.thickness = h;
-        self.params.half_h = h * 0.5;
-        self.params.h2 = h * h;
-        queue.write_buffer(&self.buffers.params, 0, bytemuck::bytes_of(&self.params));
-        Ok(())
-    }
-
-    pub fn topology(&self) -> &Topology {
-        &self.topology
-    }
-    pub fn plan(&self) -> &Plan {
-        &self.plan
-    }
-    pub fn config(&self) -> &Config {
-        &self.config
-    }
-    pub fn capacities(&self) -> Capacities {
-        self.capacities
-    }
-    /// Bytes of GPU memory this detector holds (excluding an engine's vertex buffer).
-    pub fn gpu_bytes(&self) -> u64 {
-        self.buffers.total_bytes()
-            - if self.buffers.positions.owned {
-                0
-            } else {
-                self.buffers.sizes.positions
-            }
-    }
-    pub fn outputs(&self) -> OutputBuffers<'_> {
-        OutputBuffers {
-            pairs: &self.buffers.pairs,
-            vertex_face: &self.buffers.vertex_face_sorted,
-            edge_edge: &self.buffers.edge_edge_sorted,
-            counters: &self.buffers.counters,
-            capacities: self.capacities,
-            generation: self.generation,
-        }
-    }
-    /// Bumped each time [`Detector::grow`] replaces the output buffers.
-    pub fn generation(&self) -> u64 {
-        self.generation
-    }
-    /// Internal buffers, for stage tests and validators.
-    pub fn buffers(&self) -> &Buffers {
-        &self.buffers
-    }
 }

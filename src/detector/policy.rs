@@ -25,6 +25,8 @@ impl Detector {
             ("triangle pairs", c.pairs, caps.pairs),
             ("vertex-face contacts", c.vertex_face, caps.vertex_face),
             ("edge-edge contacts", c.edge_edge, caps.edge_edge),
+            ("vertex-face impacts (CCD)", c.vertex_face_ccd, caps.ccd),
+            ("edge-edge impacts (CCD)", c.edge_edge_ccd, caps.ccd),
         ] {
             if needed > capacity {
                 return Err(Error::Overflow {
@@ -57,6 +59,10 @@ impl Detector {
             pairs: grow(c.pairs, self.capacities.pairs),
             vertex_face: grow(c.vertex_face, self.capacities.vertex_face),
             edge_edge: grow(c.edge_edge, self.capacities.edge_edge),
+            ccd: grow(
+                c.vertex_face_ccd.max(c.edge_edge_ccd),
+                self.capacities.ccd,
+            ),
         };
         if caps == self.capacities {
             return Ok(false);
@@ -75,6 +81,7 @@ impl Detector {
         self.params.cap_pairs = caps.pairs;
         self.params.cap_vf = caps.vertex_face;
         self.params.cap_ee = caps.edge_edge;
+        self.params.cap_ccd = caps.ccd;
         queue.write_buffer(&self.buffers.params, 0, bytemuck::bytes_of(&self.params));
         self.kernels = bind::bind_all(device, &self.pipelines, &self.buffers);
         self.generation += 1;

@@ -15,6 +15,9 @@ pub struct Counts {
     pub pairs: u32,
     pub vertex_face: u32,
     pub edge_edge: u32,
+    /// CCD impacts (0 without CCD).
+    pub vertex_face_ccd: u32,
+    pub edge_edge_ccd: u32,
     pub flags: u32,
     /// Nodes the traversal tested (its cost; grows as a refitted tree goes stale).
     pub visits: u32,
@@ -25,7 +28,22 @@ impl Counts {
     /// Whether any list needed more room than it had (see [`Detector::grow`]).
     pub fn overflowed(&self) -> bool {
         let c = &self.capacities;
-        self.pairs > c.pairs || self.vertex_face > c.vertex_face || self.edge_edge > c.edge_edge
+        self.pairs > c.pairs
+            || self.vertex_face > c.vertex_face
+            || self.edge_edge > c.edge_edge
+            || self.vertex_face_ccd > c.ccd
+            || self.edge_edge_ccd > c.ccd
+    }
+
+    /// Records of each list: pairs, vertex-face, edge-edge and the two CCD lists.
+    pub fn lists(&self) -> [u32; 5] {
+        [
+            self.pairs,
+            self.vertex_face,
+            self.edge_edge,
+            self.vertex_face_ccd,
+            self.edge_edge_ccd,
+        ]
     }
 
     /// Whether `vertex_face` and `edge_edge` are exact. After a pair overflow the narrow phase
@@ -53,9 +71,11 @@ fn bytes_of(view: &Option<wgpu::BufferView>) -> &[u8] {
     view.as_deref().unwrap_or(&[])
 }
 
-/// Records to copy per list (pairs, vertex-face, edge-edge).
-type Lens = [u64; 3];
-const RECORD_BYTES: Lens = [8, 24, 32];
+/// Lists read back: pairs, vertex-face, edge-edge, and the two CCD lists.
+pub(super) const LISTS: usize = 5;
+/// Records to copy per list.
+type Lens = [u64; LISTS];
+const RECORD_BYTES: Lens = [8, 24, 32, 24, 32];
 
 impl Detector {
     /// Counters of the last recorded frame (waits for them; cached once read).
@@ -86,10 +106,17 @@ impl Detector {
     ) -> Result<RawContacts> {
         let c = self.counts(device).await?;
         self.check(&c)?;
-        let lens = [c.pairs, c.vertex_face, c.edge_edge].map(u64::from);
+        let lens = c.lists().map(u64::from);
         let mut encoder = device.create_command_encoder(&Default::default());
         let b = &self.buffers;
-        let raw = [&b.pairs, &b.vertex_face, &b.edge_edge].map(Clone::clone);
+        let raw = [
+            &b.pairs,
+            &b.vertex_face,
+            &b.edge_edge,
+            &b.vertex_face_ccd,
+            &b.edge_edge_ccd,
+        ]
+        .map(Clone::clone);
         self.copy_records(device, &mut encoder, raw, lens);
         queue.submit([encoder.finish()]);
         self.map_staging(device, lens).await?;
@@ -102,7 +129,7 @@ impl Detector {
 
     /// Everything in one call: builds if needed, runs a frame, and reads back the contacts
     /// (and the triangle pairs with [`Config::read_pairs`](crate::Config::read_pairs)) in
-    /// canonical order, as the GPU ordered them. On overflow grows and reruns (or errors, per
+    /// canonical order, as the GPU ordered them (the CCD lists sorted on the host). On overflow grows and reruns (or errors, per
     /// [`OverflowPolicy`]).
     ///
     /// # Performance
@@ -187,28 +214,46 @@ impl Detector {
         self.second_trips
     }
 
-    fn sorted_outputs(&self) -> [wgpu::Buffer; 3] {
+    /// What `detect` reads: the lists in canonical order, and the CCD lists as written.
+    fn sorted_outputs(&self) -> [wgpu::Buffer; LISTS] {
         let b = &self.buffers;
-        [&b.pairs_sorted, &b.vertex_face_sorted, &b.edge_edge_sorted].map(Clone::clone)
+        [
+            &b.pairs_sorted,
+            &b.vertex_face_sorted,
+            &b.edge_edge_sorted,
+            &b.vertex_face_ccd,
+            &b.edge_edge_ccd,
+        ]
+        .map(Clone::clone)
     }
 
     /// Records of each list the caller gets from `c` (pairs only on request).
     fn wanted(&self, c: &Counts) -> Lens {
-        let pairs = if self.config.read_pairs { c.pairs } else { 0 };
-        [pairs, c.vertex_face, c.edge_edge].map(u64::from)
+        let mut lens = c.lists().map(u64::from);
+        if !self.config.read_pairs {
+            lens[0] = 0;
+        }
+        lens
     }
 
     /// This frame's guess: the last frame's counts plus a quarter, within the capacities (a
     /// first frame reads one record per triangle of each list).
     fn guess(&self) -> Lens {
         let caps = self.capacities;
-        let caps = [caps.pairs, caps.vertex_face, caps.edge_edge].map(u64::from);
+        let caps = [
+            caps.pairs,
+            caps.vertex_face,
+            caps.edge_edge,
+            caps.ccd,
+            caps.ccd,
+        ]
+        .map(u64::from);
         let last = match self.last_counts {
             Some((_, c)) => self.wanted(&c),
             None => {
                 let k = u64::from(self.plan.shape.triangles);
                 let pairs = if self.config.read_pairs { k } else { 0 };
-                [pairs, k, k]
+                [pairs, k, k, k, k]
             }
         };
         std::array::from_fn(|i| {
@@ -226,10 +271,10 @@ impl Detector {
         &mut self,
         device: &wgpu::Device,
         encoder: &mut wgpu::CommandEncoder,
-        sources: [wgpu::Buffer; 3],
+        sources: [wgpu::Buffer; LISTS],
         lens: Lens,
     ) {
-        for i in 0..3 {
+        for i in 0..LISTS {
             let bytes = lens[i] * RECORD_BYTES[i];
             if bytes == 0 {
                 continue;
@@ -245,7 +290,7 @@ impl Detector {
     }
 
     async fn map_staging(&mut self, device: &wgpu::Device, lens: Lens) -> Result<()> {
-        let parts: Vec<_> = (0..3)
+        let parts: Vec<_> = (0..LISTS)
             .filter(|&i| lens[i] > 0)
             .map(|i| {
                 (
@@ -260,7 +305,7 @@ impl Detector {
     }
 
     /// The mapped bytes of the first `lens` records of each list.
-    fn staged_bytes(&self, lens: Lens) -> Result<[Option<wgpu::BufferView>; 3]> {
+    fn staged_bytes(&self, lens: Lens) -> Result<[Option<wgpu::BufferView>; LISTS]> {
         let view = |i: usize| -> Result<Option<wgpu::BufferView>> {
             let bytes = lens[i] * RECORD_BYTES[i];
             let Some(s) = self.staging[i].as_ref().filter(|_| bytes > 0) else {
@@ -272,7 +317,7 @@ impl Detector {
                 .map_err(|e| Error::Poll(e.to_string()))?;
             Ok(Some(v))
         };
-        Ok([view(0)?, view(1)?, view(2)?])
+        Ok([view(0)?, view(1)?, view(2)?, view(3)?, view(4)?])
     }
 
     fn unmap_staging(&mut self) {

@@ -129,8 +129,9 @@ impl Detector {
         }
     }
 
-    /// Records one frame: refit (chunks of levels, deepest first), traversal, narrow
-    /// phase, the canonical ordering of the records, and a copy of the counters into a ring
+    /// Records one frame: refit (chunks of levels, deepest first; swept boxes with CCD),
+    /// traversal, narrow phase, the continuous tests (with [`Config::ccd`](crate::Config::ccd)),
+    /// the canonical ordering of the records, and a copy of the counters into a ring
     /// slot of their own (read with [`Detector::map_counts`] + [`Detector::try_counts`], or
     /// [`Detector::counts`]). Allocates nothing, unless more frames are in flight than the ring
     /// has slots (it then grows by one).
@@ -171,6 +172,11 @@ impl Detector {
                 };
                 kn.narrow_prepare.dispatch(&mut pass, 0, one);
                 kn.narrow_phase.dispatch_indirect(&mut pass, &b.args, 0);
+            }
+            if self.config.ccd {
+                // The same pairs, on the grid narrow_prepare wrote.
+                let mut pass = begin(encoder, "selvedge.ccd", &mut profiler);
+                kn.ccd.dispatch_indirect(&mut pass, &b.args, 0);
             }
             let order = &self.order;
             encoder.clear_buffer(&b.buckets, 0, None);

@@ -9,7 +9,7 @@ use super::readback::Counts;
 use super::Detector;
 use crate::error::{Error, Result};
 use crate::sizes::Capacities;
-use crate::types::{C_EE, C_FLAGS, C_PAIRS, C_VF, C_VISITS, NUM_COUNTERS};
+use crate::types::{C_EE, C_EE_CCD, C_FLAGS, C_PAIRS, C_VF, C_VF_CCD, C_VISITS, NUM_COUNTERS};
 
 /// A frame recorded by [`Detector::record_frame`]: pass it to [`Detector::map_counts`] after
 /// submitting, then to [`Detector::try_counts`].
@@ -158,6 +158,8 @@ impl Detector {
                 pairs: c[C_PAIRS],
                 vertex_face: c[C_VF],
                 edge_edge: c[C_EE],
+                vertex_face_ccd: c[C_VF_CCD],
+                edge_edge_ccd: c[C_EE_CCD],
                 flags: c[C_FLAGS],
                 visits: c[C_VISITS],
                 capacities: slot.capacities,

@@ -5,6 +5,7 @@
 
 pub mod bitonic_sort;
 pub mod canonical_order;
+pub mod ccd;
 pub mod centroid_aabb;
 pub mod longest_axis;
 pub mod narrow_phase;
@@ -23,6 +24,8 @@ pub enum Res {
     /// The per-dispatch table, bound with a dynamic offset.
     PassTable,
     Positions,
+    /// End-of-step positions (CCD); the start positions when CCD is off.
+    EndPositions,
     Triangles,
     TriEdges,
     VertexOwner,
@@ -44,6 +47,8 @@ pub enum Res {
     PairsSorted,
     VertexFaceSorted,
     EdgeEdgeSorted,
+    VertexFaceCcd,
+    EdgeEdgeCcd,
     Buckets,
     BlockSums,
     Counters,
@@ -115,6 +120,7 @@ pub struct Kernels<T> {
     pub traverse: T,
     pub narrow_prepare: T,
     pub narrow_phase: T,
+    pub ccd: T,
     pub order_prepare: T,
     pub order_count: T,
     pub scan_blocks: T,
@@ -142,6 +148,7 @@ impl<T> Kernels<T> {
             &self.traverse,
             &self.narrow_prepare,
             &self.narrow_phase,
+            &self.ccd,
             &self.order_prepare,
             &self.order_count,
             &self.scan_blocks,
@@ -170,6 +177,7 @@ impl<T> Kernels<T> {
             traverse: f(&self.traverse),
             narrow_prepare: f(&self.narrow_prepare),
             narrow_phase: f(&self.narrow_phase),
+            ccd: f(&self.ccd),
             order_prepare: f(&self.order_prepare),
             order_count: f(&self.order_count),
             scan_blocks: f(&self.scan_blocks),
@@ -197,6 +205,7 @@ pub const KERNELS: Kernels<&'static Entry> = Kernels {
     traverse: &traverse::MAIN,
     narrow_prepare: &narrow_phase::PREPARE,
     narrow_phase: &narrow_phase::MAIN,
+    ccd: &ccd::MAIN,
     order_prepare: &canonical_order::PREPARE,
     order_count: &canonical_order::COUNT,
     scan_blocks: &canonical_order::SCAN_BLOCKS,

@@ -19,5 +19,6 @@ pub const CHUNK: Entry = Entry {
         b(5, NodeRange, Read),
         b(6, Nodes, ReadWrite),
         b(7, Counters, ReadWrite),
+        b(8, EndPositions, Read),
     ],
 };

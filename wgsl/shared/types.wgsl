@@ -14,11 +14,11 @@ struct Params {
     half_h: f32,        // box inflation h/2
     h2: f32,            // h^2, the narrow-phase acceptance threshold
     pad_rel: f32,       // extra outward rounding relative to |coordinate| (see refit)
-    _pad1: f32,
+    end_offset: u32,    // CCD: first end-of-step position, in words (stride pos_stride)
     cap_pairs: u32,
     cap_vf: u32,
     cap_ee: u32,
-    _pad2: u32,
+    cap_ccd: u32,       // records per ccd list; 0: no CCD (no swept boxes, no ccd stage)
 }
 
 // Per-dispatch values, one 256-byte slot each in a prebuilt table, picked by dynamic offset.
@@ -62,6 +62,27 @@ struct EdgeEdge {
     _pad: u32,
 }
 
+// Continuous impacts (ccd): earliest time t in [0, 1] and the closest point's weights at t.
+struct VertexFaceCcd {
+    v: u32,
+    f: u32,
+    t: f32,
+    b0: f32,
+    b1: f32,
+    b2: f32,
+}
+
+struct EdgeEdgeCcd {
+    a0: u32,
+    a1: u32,
+    b0: u32,
+    b1: u32,
+    t: f32,
+    s: f32,
+    u: f32,
+    _pad: u32,
+}
+
 const NONE: u32 = 0xffffffffu;
 // counters[] slots
 const C_PAIRS: u32 = 0u;
@@ -69,6 +90,9 @@ const C_VF: u32 = 1u;
 const C_EE: u32 = 2u;
 const C_FLAGS: u32 = 3u;
 const C_VISITS: u32 = 4u;  // nodes the traversal tested: the tree's cost, for the rebuild policy
+// 5..7: reserved (cloth-obstacle lists)
+const C_VF_CCD: u32 = 8u;
+const C_EE_CCD: u32 = 9u;
 // bits of counters[C_FLAGS]
 const FLAG_NONFINITE: u32 = 1u;
 const FLAG_WRAPPED: u32 = 2u;         // a record counter passed 2^32 - 1: its count is wrong

@@ -94,6 +94,7 @@ fn cpu_frame(topo: &Topology, positions: &[[f32; 3]], h: f32, t: &CpuTree) -> (C
         pairs,
         vertex_face,
         edge_edge,
+        ..Default::default()
     };
     let times = CpuTimes {
         refit: t2 - t1,
