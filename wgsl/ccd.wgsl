@@ -7,8 +7,8 @@
 //   [k 2^-d, (k + 1) 2^-d], walked without a stack. Motion is linear, so within an interval
 //   every point of a feature lies in the convex hull of its vertices' positions at the interval's
 //   two ends; the features are more than h apart throughout when, along some axis n, the two
-//   hulls' projections are more than (h + margin) |n|_1 apart. margin = CCD_REL (M + h), M the
-//   largest |coordinate| of the pair's eight positions, bounds every f32 rounding of the
+//   hulls' projections are more than h |n| + margin |n|_1 apart. margin = CCD_REL (M + h), M
+//   the largest |coordinate| of the pair's eight positions, bounds every f32 rounding of the
 //   interpolation and the projections: an excluded interval holds no contact. Axes: x, y, z, the
 //   closest-point direction and the face normal (VF) or edge cross product (EE) at the
 //   interval's middle. An interval no axis excludes is halved; at depth CCD_DEPTH, or after
@@ -31,9 +31,11 @@ const WG: u32 = 64u;
 // Bisection depth: t is resolved to 2^-20 (about 1e-6).
 const CCD_DEPTH: u32 = 20u;
 // Interval tests per feature pair before the earliest interval left is reported.
-const CCD_EVALS: u32 = 96u;
+const CCD_EVALS: u32 = 256u;
 // 2^-18 = 64 f32 ulps (keep in sync with types::CCD_REL).
 const CCD_REL: f32 = 3.814697265625e-6;
+// 2^-20: rounds |a| up past the rounding of its dot product and square root.
+const NORM_UP: f32 = 9.5367431640625e-7;
 
 fn count_add(c: u32, n: u32, flag: u32) -> u32 {
     let old = atomicAdd(&counters[c], n);
@@ -94,9 +96,17 @@ fn separated(s: vec4<f32>, e: vec4<f32>, vf: bool, reach: f32) -> bool {
     return a_lo - b_hi > reach || b_lo - a_hi > reach;
 }
 
-fn apart_along(q0: Quad, q1: Quad, n: vec3<f32>, vf: bool, reach: f32) -> bool {
-    let n1 = abs(n.x) + abs(n.y) + abs(n.z);
-    return separated(project(q0, n), project(q1, n), vf, reach * n1);
+// Along n scaled to a largest component of 1 (no underflow in |a|; any axis is a valid one):
+// h |a| rounded up, plus the margin times |a|_1, which bounds the projections' rounding.
+fn apart_along(q0: Quad, q1: Quad, n: vec3<f32>, vf: bool, h: f32, margin: f32) -> bool {
+    let big = max(max(abs(n.x), abs(n.y)), abs(n.z));
+    if (!(big > 0.0) || !is_finite_f32(big)) {
+        return false;
+    }
+    let a = n / big;
+    let a1 = abs(a.x) + abs(a.y) + abs(a.z);
+    let a2 = sqrt(dot(a, a)) * (1.0 + NORM_UP);
+    return separated(project(q0, a), project(q1, a), vf, h * a2 + margin * a1);
 }
 
 // From the first feature's closest point to the second's, at one time.
@@ -117,30 +127,30 @@ fn plane_normal(m: Quad, vf: bool) -> vec3<f32> {
 }
 
 // Whether the features stay more than h apart for all t in [t0, t1] (see the header).
-fn excluded(s: Quad, e: Quad, t0: f32, t1: f32, vf: bool, reach: f32) -> bool {
+fn excluded(s: Quad, e: Quad, t0: f32, t1: f32, vf: bool, h: f32, margin: f32) -> bool {
     let q0 = lerp_quad(s, e, t0);
     let q1 = lerp_quad(s, e, t1);
-    if (apart_along(q0, q1, vec3<f32>(1.0, 0.0, 0.0), vf, reach)
-        || apart_along(q0, q1, vec3<f32>(0.0, 1.0, 0.0), vf, reach)
-        || apart_along(q0, q1, vec3<f32>(0.0, 0.0, 1.0), vf, reach)) {
+    if (apart_along(q0, q1, vec3<f32>(1.0, 0.0, 0.0), vf, h, margin)
+        || apart_along(q0, q1, vec3<f32>(0.0, 1.0, 0.0), vf, h, margin)
+        || apart_along(q0, q1, vec3<f32>(0.0, 0.0, 1.0), vf, h, margin)) {
         return true;
     }
     let m = lerp_quad(s, e, 0.5 * (t0 + t1));
-    return apart_along(q0, q1, closest_direction(m, vf), vf, reach)
-        || apart_along(q0, q1, plane_normal(m, vf), vf, reach);
+    return apart_along(q0, q1, closest_direction(m, vf), vf, h, margin)
+        || apart_along(q0, q1, plane_normal(m, vf), vf, h, margin);
 }
 
 // Earliest t in [0, 1] at which the features may be within h; -1 when they never are.
 fn impact(s: Quad, e: Quad, vf: bool) -> f32 {
     let h = 2.0 * params.half_h;
-    let reach = h + CCD_REL * (max(max_abs(s), max_abs(e)) + h);
+    let margin = CCD_REL * (max(max_abs(s), max_abs(e)) + h);
     // The current interval is [k 2^-d, (k + 1) 2^-d].
     var k = 0u;
     var d = 0u;
     for (var i = 0u; i < CCD_EVALS; i++) {
         let w = ldexp(1.0, -i32(d));
         let t0 = f32(k) * w;
-        if (!excluded(s, e, t0, t0 + w, vf, reach)) {
+        if (!excluded(s, e, t0, t0 + w, vf, h, margin)) {
             if (d == CCD_DEPTH) {
                 return t0;
             }

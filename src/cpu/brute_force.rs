@@ -8,6 +8,7 @@
 use glam::DVec3;
 use rayon::prelude::*;
 
+pub mod ccd;
 pub mod distance;
 
 use crate::mesh::Mesh;

@@ -10,7 +10,7 @@ use crate::types::{GpuEdgeEdgeCcd, GpuVertexFaceCcd, ADJACENT_BIT, CCD_REL};
 /// Bisection depth (WGSL `CCD_DEPTH`): t resolved to 2^-20.
 pub const CCD_DEPTH: u32 = 20;
 /// Interval tests per feature pair (WGSL `CCD_EVALS`).
-pub const CCD_EVALS: u32 = 96;
+pub const CCD_EVALS: u32 = 256;
 
 /// A feature pair's four vertices at one time: VF = (p, a, b, c), EE = (p1, q1, p2, q2).
 pub type Quad = [Vec3; 4];
@@ -43,9 +43,18 @@ fn separated(s: [f32; 4], e: [f32; 4], vf: bool, reach: f32) -> bool {
     a_lo - b_hi > reach || b_lo - a_hi > reach
 }
 
-fn apart_along(q0: &Quad, q1: &Quad, n: Vec3, vf: bool, reach: f32) -> bool {
-    let n1 = n.x.abs() + n.y.abs() + n.z.abs();
-    separated(project(q0, n), project(q1, n), vf, reach * n1)
+/// 2^-20 (WGSL `NORM_UP`).
+const NORM_UP: f32 = 1.0 / (1 << 20) as f32;
+
+fn apart_along(q0: &Quad, q1: &Quad, n: Vec3, vf: bool, h: f32, margin: f32) -> bool {
+    let big = n.abs().max_element();
+    if !(big > 0.0) || !big.is_finite() {
+        return false;
+    }
+    let a = n / big;
+    let a1 = a.x.abs() + a.y.abs() + a.z.abs();
+    let a2 = a.dot(a).sqrt() * (1.0 + NORM_UP);
+    separated(project(q0, a), project(q1, a), vf, h * a2 + margin * a1)
 }
 
 fn closest_direction(m: &Quad, vf: bool) -> Vec3 {
@@ -65,31 +74,36 @@ fn plane_normal(m: &Quad, vf: bool) -> Vec3 {
 }
 
 /// Whether the features stay more than h apart over [t0, t1] (the shader's header says why).
-fn excluded(s: &Quad, e: &Quad, t0: f32, t1: f32, vf: bool, reach: f32) -> bool {
+fn excluded(s: &Quad, e: &Quad, t0: f32, t1: f32, vf: bool, h: f32, margin: f32) -> bool {
     let q0 = lerp_quad(s, e, t0);
     let q1 = lerp_quad(s, e, t1);
     if [Vec3::X, Vec3::Y, Vec3::Z]
         .into_iter()
-        .any(|n| apart_along(&q0, &q1, n, vf, reach))
+        .any(|n| apart_along(&q0, &q1, n, vf, h, margin))
     {
         return true;
     }
     let m = lerp_quad(s, e, 0.5 * (t0 + t1));
-    apart_along(&q0, &q1, closest_direction(&m, vf), vf, reach)
-        || apart_along(&q0, &q1, plane_normal(&m, vf), vf, reach)
+    apart_along(&q0, &q1, closest_direction(&m, vf), vf, h, margin)
+        || apart_along(&q0, &q1, plane_normal(&m, vf), vf, h, margin)
 }
 
 /// Earliest t in [0, 1] at which the features (start `s`, end `e`) may be within h, or None.
 pub fn impact(s: &Quad, e: &Quad, vf: bool, h: f32) -> Option<f32> {
-    let reach = h + CCD_REL * (max_abs(s).max(max_abs(e)) + h);
+    impact_counted(s, e, vf, h).0
+}
+
+/// [`impact`] and the interval tests it took (at most [`CCD_EVALS`]: then the budget ran out).
+pub fn impact_counted(s: &Quad, e: &Quad, vf: bool, h: f32) -> (Option<f32>, u32) {
+    let margin = CCD_REL * (max_abs(s).max(max_abs(e)) + h);
     let (mut k, mut d) = (0u32, 0u32);
     let start = |k: u32, d: u32| k as f32 * (-(d as f32)).exp2();
-    for _ in 0..CCD_EVALS {
+    for i in 0..CCD_EVALS {
         let w = (-(d as f32)).exp2();
         let t0 = start(k, d);
-        if !excluded(s, e, t0, t0 + w, vf, reach) {
+        if !excluded(s, e, t0, t0 + w, vf, h, margin) {
             if d == CCD_DEPTH {
-                return Some(t0);
+                return (Some(t0), i + 1);
             }
             k *= 2;
             d += 1;
@@ -97,13 +111,13 @@ pub fn impact(s: &Quad, e: &Quad, vf: bool, h: f32) -> Option<f32> {
         }
         let next = k + 1;
         if next == 1 << d {
-            return None;
+            return (None, i + 1);
         }
         let up = next.trailing_zeros();
         k = next >> up;
         d -= up;
     }
-    Some(start(k, d))
+    (Some(start(k, d)), CCD_EVALS)
 }
 
 /// The record of a vertex–face impact at t (barycentrics at t).

@@ -6,6 +6,8 @@
 
 use std::sync::{Arc, OnceLock};
 
+pub mod ccd;
+
 use selvedge::cpu::brute_force;
 use selvedge::{Config, Contacts, Detector, Mesh, Pipelines, RawContacts, Topology};
 

@@ -1,0 +1,288 @@
+//! Continuous collision detection (issue 12) on lavapipe: tunneling scenes that discrete
+//! detection misses at both ends of the step, random motions and degenerate motions, each
+//! against the f64 reference over every feature pair (`brute_force::ccd`), and the CPU mirror.
+
+mod common;
+
+use common::ccd::{
+    check_no_miss, check_no_miss_within, cpu_ccd, gpu_ccd, gpu_discrete, reference, ANY_EARLIER,
+};
+use selvedge::Mesh;
+
+type Step = (Mesh, Vec<[f32; 3]>);
+
+fn shift(p: &[[f32; 3]], d: [f32; 3]) -> Vec<[f32; 3]> {
+    p.iter()
+        .map(|q| [q[0] + d[0], q[1] + d[1], q[2] + d[2]])
+        .collect()
+}
+
+/// An n x n grid of quads (two triangles each) of side `size` in the plane z = 0 from `origin`.
+fn sheet(n: u32, size: f32, origin: [f32; 3], first: u32) -> (Vec<[f32; 3]>, Vec<[u32; 3]>) {
+    let cell = size / n as f32;
+    let mut p = Vec::new();
+    for j in 0..=n {
+        for i in 0..=n {
+            p.push([
+                origin[0] + i as f32 * cell,
+                origin[1] + j as f32 * cell,
+                origin[2],
+            ]);
+        }
+    }
+    let id = |i: u32, j: u32| first + j * (n + 1) + i;
+    let mut t = Vec::new();
+    for j in 0..n {
+        for i in 0..n {
+            t.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            t.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    (p, t)
+}
+
+/// A sheet dropped through a resting one in one step (z = 0.5 to z = -0.5), offset in x and y
+/// so no vertex meets an edge exactly.
+fn sheet_drop() -> Step {
+    let (mut p, mut t) = sheet(4, 1.0, [0.0, 0.0, 0.0], 0);
+    let (q, u) = sheet(4, 1.0, [0.031, 0.057, 0.5], p.len() as u32);
+    let end: Vec<_> = p
+        .iter()
+        .copied()
+        .chain(shift(&q, [0.0, 0.0, -1.0]))
+        .collect();
+    p.extend(q);
+    t.extend(u);
+    (Mesh::new(p, t), end)
+}
+
+/// A small triangle's vertex shot through a large face: only its tip passes the face.
+fn vertex_through_face() -> Step {
+    let p = vec![
+        [-1.0, -1.0, 0.0],
+        [2.0, -1.0, 0.0],
+        [-1.0, 2.0, 0.0],
+        [0.2, 0.3, 0.4],
+        [0.2, 0.3, 1.4],
+        [1.2, 0.3, 1.4],
+    ];
+    let mut end = p.clone();
+    // The tip goes from z = 0.4 to z = -0.4 (t = 0.5 at the face), the rest stays above it.
+    end[3] = [0.2, 0.3, -0.4];
+    (Mesh::new(p, vec![[0, 1, 2], [3, 4, 5]]), end)
+}
+
+/// Two edges crossing within one step, their triangles pointing away from each other.
+fn crossing_edges() -> Step {
+    let p = vec![
+        // Edge 0-1 along x at z = 0.3, its triangle above it.
+        [-1.0, 0.0, 0.3],
+        [1.0, 0.0, 0.3],
+        [0.0, 0.0, 1.3],
+        // Edge 3-4 along y at z = 0, its triangle below it.
+        [0.0, -1.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, 0.0, -1.0],
+    ];
+    // The upper triangle drops by 0.4: the edges cross at t = 0.75.
+    let end: Vec<_> = p[..3]
+        .iter()
+        .map(|q| [q[0], q[1], q[2] - 0.4])
+        .chain(p[3..].iter().copied())
+        .collect();
+    (Mesh::new(p, vec![[0, 1, 2], [3, 4, 5]]), end)
+}
+
+/// A seeded soup of small triangles in the unit cube, each vertex moving up to `reach`.
+fn random_soup(seed: u64, triangles: u32, reach: f32) -> Step {
+    let mut s = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
+    let mut rnd = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 40) as f32 / (1u64 << 24) as f32
+    };
+    let mut p = Vec::new();
+    let mut end = Vec::new();
+    for _ in 0..triangles {
+        let c = [rnd(), rnd(), rnd()];
+        for _ in 0..3 {
+            let q = [0, 1, 2].map(|i| c[i] + 0.3 * (rnd() - 0.5));
+            end.push([0, 1, 2].map(|i| q[i] + reach * 2.0 * (rnd() - 0.5)));
+            p.push(q);
+        }
+    }
+    let t = (0..triangles).map(|i| [3 * i, 3 * i + 1, 3 * i + 2]).collect();
+    (Mesh::new(p, t), end)
+}
+
+fn no_discrete_contacts(name: &str, (mesh, end): &Step, h: f32) {
+    let at_end = Mesh::new(end.clone(), mesh.triangles.clone());
+    for m in [mesh, &at_end] {
+        let c = gpu_discrete(m, h);
+        assert!(
+            c.vertex_face.is_empty() && c.edge_edge.is_empty(),
+            "{name}: discrete detection found contacts at an end of the step"
+        );
+    }
+}
+
+#[test]
+fn tunneling_is_missed_by_discrete_and_found_by_ccd() {
+    let h = 0.01;
+    for (name, step) in [
+        ("vertex through face", vertex_through_face()),
+        ("crossing edges", crossing_edges()),
+        ("sheet drop", sheet_drop()),
+    ] {
+        no_discrete_contacts(name, &step, h);
+        let got = gpu_ccd(&step.0, &step.1, h);
+        let tally = check_no_miss(name, &got, &reference(&step.0, &step.1, h));
+        eprintln!("{name}: {tally:?}");
+        assert!(tally.hits > 0, "{name}: the reference finds no impact");
+    }
+    // The impacts at the times the scenes are built for (h/2 ... earlier with thickness).
+    let (m, e) = vertex_through_face();
+    let c = gpu_ccd(&m, &e, 0.0);
+    assert_eq!(c.vf_ccd_keys(), [(3, 0)]);
+    assert!((c.vertex_face_ccd[0].t - 0.5).abs() < 1e-3, "{:?}", c.vertex_face_ccd);
+    let (m, e) = crossing_edges();
+    let c = gpu_ccd(&m, &e, 0.0);
+    assert_eq!(c.ee_ccd_keys(), [[0, 1, 3, 4]]);
+    assert!((c.edge_edge_ccd[0].t - 0.75).abs() < 1e-3, "{:?}", c.edge_edge_ccd);
+}
+
+#[test]
+fn random_motions_never_miss() {
+    let mut total = 0;
+    for seed in 1..=6 {
+        for h in [0.0, 0.02] {
+            let (m, e) = random_soup(seed, 14, 0.6);
+            let name = format!("soup {seed} h {h}");
+            let got = gpu_ccd(&m, &e, h);
+            let tally = check_no_miss_within(&name, &got, &reference(&m, &e, h), ANY_EARLIER);
+            eprintln!("{name}: {tally:?}");
+            total += tally.hits;
+        }
+    }
+    assert!(total > 20, "random motions hit too rarely to test anything: {total}");
+}
+
+#[test]
+fn no_motion_reports_the_static_contacts_at_t0() {
+    // Two parallel sheets 0.05 apart, not moving, h = 0.06: every contact at t = 0.
+    let (mut p, mut t) = sheet(3, 1.0, [0.0, 0.0, 0.0], 0);
+    let (q, u) = sheet(3, 1.0, [0.11, 0.07, 0.05], p.len() as u32);
+    p.extend(q);
+    t.extend(u);
+    let mesh = Mesh::new(p.clone(), t);
+    let h = 0.06;
+    let got = gpu_ccd(&mesh, &p, h);
+    let tally = check_no_miss("no motion", &got, &reference(&mesh, &p, h));
+    assert!(tally.hits > 0);
+    assert!(got.vertex_face_ccd.iter().all(|c| c.t == 0.0));
+    assert!(got.edge_edge_ccd.iter().all(|c| c.t == 0.0));
+    // The same pairs as discrete detection at h.
+    let discrete = gpu_discrete(&mesh, h);
+    assert_eq!(got.vf_ccd_keys(), discrete.vf_keys());
+    assert_eq!(got.ee_ccd_keys(), discrete.ee_keys());
+}
+
+#[test]
+fn parallel_edges_and_coplanar_sliding() {
+    // Parallel edges: the upper triangle's lower edge (along x) comes down onto the lower
+    // triangle's upper edge, both along x; they meet at t = 0.5.
+    let p = vec![
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.5, -1.0, -0.5],
+        [0.2, 0.0, 0.2],
+        [1.2, 0.0, 0.2],
+        [0.7, 1.0, 0.7],
+    ];
+    let end = shift(&p[..3], [0.0; 3])
+        .into_iter()
+        .chain(shift(&p[3..], [0.0, 0.0, -0.4]))
+        .collect::<Vec<_>>();
+    let mesh = Mesh::new(p, vec![[0, 1, 2], [3, 4, 5]]);
+    let got = gpu_ccd(&mesh, &end, 0.0);
+    check_no_miss("parallel edges", &got, &reference(&mesh, &end, 0.0));
+    let c = got.edge_edge_ccd.iter().find(|c| c.a == [0, 1] && c.b == [3, 4]);
+    assert!(c.is_some_and(|c| (c.t - 0.5).abs() < 1e-3), "{got:?}");
+
+    // Coplanar sliding: a vertex moving in the face's plane, into the face (hit where it
+    // crosses the edge x = 0, t = 0.25), and parallel to the face 0.1 outside it (h = 0.05: a miss).
+    let p = vec![
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [-0.25, 0.3, 0.0],
+        [-0.25, 0.3, 1.0],
+        [-0.25, 1.3, 1.0],
+        [0.2, -0.1, 0.0],
+        [0.2, -0.1, -1.0],
+        [0.2, -1.1, -1.0],
+    ];
+    let mut end = p.clone();
+    end[3] = [0.75, 0.3, 0.0];
+    end[4] = [0.75, 0.3, 1.0];
+    end[5] = [0.75, 1.3, 1.0];
+    for i in 6..9 {
+        end[i][0] += 0.5;
+    }
+    let mesh = Mesh::new(p, vec![[0, 1, 2], [3, 4, 5], [6, 7, 8]]);
+    let got = gpu_ccd(&mesh, &end, 0.05);
+    check_no_miss("coplanar sliding", &got, &reference(&mesh, &end, 0.05));
+    let c = got.vertex_face_ccd.iter().find(|c| (c.vertex, c.face) == (3, 0));
+    assert!(c.is_some_and(|c| (c.t - 0.2).abs() < 1e-3), "{got:?}");
+    assert!(
+        !got.vf_ccd_keys().contains(&(6, 0)),
+        "a vertex sliding 0.1 outside the face reported at h = 0.05"
+    );
+}
+
+#[test]
+fn offsets_of_1e3_never_miss() {
+    let d = [1e3, -2e3, 1e3];
+    for (name, (m, e)) in [
+        ("vertex through face", vertex_through_face()),
+        ("crossing edges", crossing_edges()),
+        ("sheet drop", sheet_drop()),
+        ("soup", random_soup(7, 14, 0.6)),
+    ] {
+        let m = Mesh::new(shift(&m.positions, d), m.triangles.clone());
+        let e = shift(&e, d);
+        for h in [0.0, 0.01] {
+            let got = gpu_ccd(&m, &e, h);
+            let tally = check_no_miss_within(name, &got, &reference(&m, &e, h), ANY_EARLIER);
+            eprintln!("{name} at 1e3, h {h}: {tally:?}");
+            assert!(tally.hits > 0, "{name}");
+        }
+    }
+}
+
+#[test]
+fn cpu_mirror_matches_gpu() {
+    for (name, (m, e)) in [
+        ("sheet drop", sheet_drop()),
+        ("soup", random_soup(3, 14, 0.6)),
+    ] {
+        let h = 0.01;
+        let gpu = gpu_ccd(&m, &e, h);
+        let cpu = cpu_ccd(&m, &e, h);
+        assert_eq!(gpu.vf_ccd_keys(), cpu.vf_ccd_keys(), "{name}");
+        assert_eq!(gpu.ee_ccd_keys(), cpu.ee_ccd_keys(), "{name}");
+        let close = |a: f32, b: f32| (a - b).abs() <= 1e-5;
+        assert!(gpu
+            .vertex_face_ccd
+            .iter()
+            .zip(&cpu.vertex_face_ccd)
+            .all(|(g, c)| close(g.t, c.t)));
+        assert!(gpu
+            .edge_edge_ccd
+            .iter()
+            .zip(&cpu.edge_edge_ccd)
+            .all(|(g, c)| close(g.t, c.t)));
+    }
+}
+
