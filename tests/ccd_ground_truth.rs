@@ -1,0 +1,159 @@
+//! CCD against Scalable-CCD's public ground truth (issue 12): real simulation steps whose
+//! candidate queries were decided exactly (Mathematica). Every pair whose boolean is true must
+//! be reported at thickness 0; false positives are counted and printed. Data:
+//! ../shared/data/external/scalable-ccd-sample (its README gives the id conventions).
+//!
+//! The funnel and armadillo scenes run by default; the other three are ignored (minutes on
+//! lavapipe) and run with `--ignored` (`.ci/run` does not).
+
+mod common;
+
+use std::collections::HashSet;
+use std::path::{Path, PathBuf};
+
+use common::ccd::gpu_ccd;
+use selvedge::Mesh;
+
+fn data(rel: &str) -> PathBuf {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data/external/scalable-ccd-sample")
+        .join(rel);
+    assert!(
+        p.exists(),
+        "ground-truth data missing: {} (see ../shared/data/external/README.md)",
+        p.display()
+    );
+    p
+}
+
+fn load(rel: &str) -> Mesh {
+    selvedge_scenes::mesh_io::load_mesh(&data(rel))
+        .unwrap_or_else(|e| panic!("{rel}: {e}"))
+        .mesh
+}
+
+fn json<T: serde::de::DeserializeOwned>(rel: &str) -> T {
+    let text = std::fs::read_to_string(data(rel)).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+/// Unique edges in libigl's `igl::edges` order (column-major over the adjacency matrix's upper
+/// triangle: by high vertex, then low), which the box ids number.
+fn igl_edges(triangles: &[[u32; 3]]) -> Vec<[u32; 2]> {
+    let mut e: Vec<[u32; 2]> = triangles
+        .iter()
+        .flat_map(|t| [[t[0], t[1]], [t[1], t[2]], [t[2], t[0]]])
+        .map(|[a, b]| [a.max(b), a.min(b)])
+        .collect();
+    e.sort_unstable();
+    e.dedup();
+    e.into_iter().map(|[hi, lo]| [lo, hi]).collect()
+}
+
+/// What one scene measured.
+#[derive(Debug)]
+struct Outcome {
+    true_vf: usize,
+    true_ee: usize,
+    /// Ground-truth pairs that collide and were not reported (must be 0).
+    missed: usize,
+    /// Reported pairs the ground truth decides as no collision.
+    false_vf: usize,
+    false_ee: usize,
+    /// Reported pairs outside the ground truth's query set (undecided by it).
+    other_vf: usize,
+    other_ee: usize,
+}
+
+fn scene(dir: &str, t0: &str, t1: &str, frame: &str) -> Outcome {
+    let start = load(&format!("{dir}/frames/{t0}"));
+    let end = load(&format!("{dir}/frames/{t1}"));
+    assert_eq!(start.triangles, end.triangles, "{dir}: the frames' faces differ");
+    let started = std::time::Instant::now();
+    let got = gpu_ccd(&start, &end.positions, 0.0);
+    eprintln!(
+        "{dir}: {} triangles, CCD frame {:.2?}",
+        start.triangles.len(),
+        started.elapsed()
+    );
+    let nv = start.num_vertices() as u32;
+    let edges = igl_edges(&start.triangles);
+    let first_face = nv + edges.len() as u32;
+    let vf_pairs: Vec<[u32; 2]> = json(&format!("{dir}/boxes/{frame}vf.json"));
+    let vf_truth: Vec<bool> = json(&format!("{dir}/mma_bool/{frame}vf_mma_bool.json"));
+    let ee_pairs: Vec<[u32; 2]> = json(&format!("{dir}/boxes/{frame}ee.json"));
+    let ee_truth: Vec<bool> = json(&format!("{dir}/mma_bool/{frame}ee_mma_bool.json"));
+    assert_eq!(vf_pairs.len(), vf_truth.len());
+    assert_eq!(ee_pairs.len(), ee_truth.len());
+
+    let vf_got: HashSet<(u32, u32)> = got.vf_ccd_keys().into_iter().collect();
+    let ee_got: HashSet<[u32; 4]> = got.ee_ccd_keys().into_iter().collect();
+    let vf_key = |p: &[u32; 2]| (p[0], p[1] - first_face);
+    let ee_key = |p: &[u32; 2]| {
+        let (a, b) = (edges[(p[0] - nv) as usize], edges[(p[1] - nv) as usize]);
+        let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+        [lo[0], lo[1], hi[0], hi[1]]
+    };
+    let mut missed = 0;
+    for (p, &truth) in vf_pairs.iter().zip(&vf_truth) {
+        if truth && !vf_got.contains(&vf_key(p)) {
+            missed += 1;
+            eprintln!("{dir}: missed vertex-face {:?}", vf_key(p));
+        }
+    }
+    for (p, &truth) in ee_pairs.iter().zip(&ee_truth) {
+        if truth && !ee_got.contains(&ee_key(p)) {
+            missed += 1;
+            eprintln!("{dir}: missed edge-edge {:?}", ee_key(p));
+        }
+    }
+    let vf_known: HashSet<_> = vf_pairs.iter().map(vf_key).collect();
+    let ee_known: HashSet<_> = ee_pairs.iter().map(ee_key).collect();
+    let count_false = |pairs: &[[u32; 2]], truth: &[bool], hit: &dyn Fn(&[u32; 2]) -> bool| {
+        pairs
+            .iter()
+            .zip(truth)
+            .filter(|(p, &t)| !t && hit(p))
+            .count()
+    };
+    let out = Outcome {
+        true_vf: vf_truth.iter().filter(|&&t| t).count(),
+        true_ee: ee_truth.iter().filter(|&&t| t).count(),
+        missed,
+        false_vf: count_false(&vf_pairs, &vf_truth, &|p| vf_got.contains(&vf_key(p))),
+        false_ee: count_false(&ee_pairs, &ee_truth, &|p| ee_got.contains(&ee_key(p))),
+        other_vf: vf_got.iter().filter(|k| !vf_known.contains(*k)).count(),
+        other_ee: ee_got.iter().filter(|k| !ee_known.contains(*k)).count(),
+    };
+    eprintln!("{dir}: {out:?}");
+    assert_eq!(out.missed, 0, "{dir}: false negatives");
+    out
+}
+
+#[test]
+fn cloth_funnel_no_false_negatives() {
+    scene("cloth-funnel", "227.ply", "228.ply", "227");
+}
+
+#[test]
+fn armadillo_rollers_no_false_negatives() {
+    scene("armadillo-rollers", "326.ply", "327.ply", "326");
+}
+
+#[test]
+#[ignore = "large: minutes on lavapipe"]
+fn rod_twist_no_false_negatives() {
+    scene("rod-twist", "3036.ply", "3037.ply", "3036");
+}
+
+#[test]
+#[ignore = "large: minutes on lavapipe"]
+fn n_body_no_false_negatives() {
+    scene("n-body-simulation", "balls16_18.ply", "balls16_19.ply", "18");
+}
+
+#[test]
+#[ignore = "large: minutes on lavapipe"]
+fn cloth_ball_no_false_negatives() {
+    scene("cloth-ball", "cloth_ball92.ply", "cloth_ball93.ply", "92");
+}
