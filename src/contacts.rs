@@ -166,7 +166,11 @@ impl RawContacts {
             triangle_pairs: self.pairs.into_iter().map(pair).collect(),
             vertex_face: self.vertex_face.iter().map(vertex_face).collect(),
             edge_edge: self.edge_edge.iter().map(edge_edge).collect(),
-            vertex_face_ccd: self.vertex_face_ccd.into_iter().map(vertex_face_ccd).collect(),
+            vertex_face_ccd: self
+                .vertex_face_ccd
+                .into_iter()
+                .map(vertex_face_ccd)
+                .collect(),
             edge_edge_ccd: self.edge_edge_ccd.into_iter().map(edge_edge_ccd).collect(),
         };
         c.sort();

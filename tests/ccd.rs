@@ -112,7 +112,9 @@ fn random_soup(seed: u64, triangles: u32, reach: f32) -> Step {
             p.push(q);
         }
     }
-    let t = (0..triangles).map(|i| [3 * i, 3 * i + 1, 3 * i + 2]).collect();
+    let t = (0..triangles)
+        .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
+        .collect();
     (Mesh::new(p, t), end)
 }
 
@@ -145,11 +147,19 @@ fn tunneling_is_missed_by_discrete_and_found_by_ccd() {
     let (m, e) = vertex_through_face();
     let c = gpu_ccd(&m, &e, 0.0);
     assert_eq!(c.vf_ccd_keys(), [(3, 0)]);
-    assert!((c.vertex_face_ccd[0].t - 0.5).abs() < 1e-3, "{:?}", c.vertex_face_ccd);
+    assert!(
+        (c.vertex_face_ccd[0].t - 0.5).abs() < 1e-3,
+        "{:?}",
+        c.vertex_face_ccd
+    );
     let (m, e) = crossing_edges();
     let c = gpu_ccd(&m, &e, 0.0);
     assert_eq!(c.ee_ccd_keys(), [[0, 1, 3, 4]]);
-    assert!((c.edge_edge_ccd[0].t - 0.75).abs() < 1e-3, "{:?}", c.edge_edge_ccd);
+    assert!(
+        (c.edge_edge_ccd[0].t - 0.75).abs() < 1e-3,
+        "{:?}",
+        c.edge_edge_ccd
+    );
 }
 
 #[test]
@@ -165,7 +175,10 @@ fn random_motions_never_miss() {
             total += tally.hits;
         }
     }
-    assert!(total > 20, "random motions hit too rarely to test anything: {total}");
+    assert!(
+        total > 20,
+        "random motions hit too rarely to test anything: {total}"
+    );
 }
 
 #[test]
@@ -207,7 +220,10 @@ fn parallel_edges_and_coplanar_sliding() {
     let mesh = Mesh::new(p, vec![[0, 1, 2], [3, 4, 5]]);
     let got = gpu_ccd(&mesh, &end, 0.0);
     check_no_miss("parallel edges", &got, &reference(&mesh, &end, 0.0));
-    let c = got.edge_edge_ccd.iter().find(|c| c.a == [0, 1] && c.b == [3, 4]);
+    let c = got
+        .edge_edge_ccd
+        .iter()
+        .find(|c| c.a == [0, 1] && c.b == [3, 4]);
     assert!(c.is_some_and(|c| (c.t - 0.5).abs() < 1e-3), "{got:?}");
 
     // Coplanar sliding: a vertex moving in the face's plane, into the face (hit where it
@@ -233,7 +249,10 @@ fn parallel_edges_and_coplanar_sliding() {
     let mesh = Mesh::new(p, vec![[0, 1, 2], [3, 4, 5], [6, 7, 8]]);
     let got = gpu_ccd(&mesh, &end, 0.05);
     check_no_miss("coplanar sliding", &got, &reference(&mesh, &end, 0.05));
-    let c = got.vertex_face_ccd.iter().find(|c| (c.vertex, c.face) == (3, 0));
+    let c = got
+        .vertex_face_ccd
+        .iter()
+        .find(|c| (c.vertex, c.face) == (3, 0));
     assert!(c.is_some_and(|c| (c.t - 0.2).abs() < 1e-3), "{got:?}");
     assert!(
         !got.vf_ccd_keys().contains(&(6, 0)),
@@ -285,4 +304,3 @@ fn cpu_mirror_matches_gpu() {
             .all(|(g, c)| close(g.t, c.t)));
     }
 }
-

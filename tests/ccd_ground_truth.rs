@@ -3,8 +3,8 @@
 //! be reported at thickness 0; false positives are counted and printed. Data:
 //! ../shared/data/external/scalable-ccd-sample (its README gives the id conventions).
 //!
-//! The funnel and armadillo scenes run by default; the other three are ignored (minutes on
-//! lavapipe) and run with `--ignored` (`.ci/run` does not).
+//! The funnel and armadillo scenes run by default; the other three are ignored (about a minute
+//! together on lavapipe) and `.ci/run` runs them with `--ignored`.
 
 mod common;
 
@@ -68,7 +68,10 @@ struct Outcome {
 fn scene(dir: &str, t0: &str, t1: &str, frame: &str) -> Outcome {
     let start = load(&format!("{dir}/frames/{t0}"));
     let end = load(&format!("{dir}/frames/{t1}"));
-    assert_eq!(start.triangles, end.triangles, "{dir}: the frames' faces differ");
+    assert_eq!(
+        start.triangles, end.triangles,
+        "{dir}: the frames' faces differ"
+    );
     let started = std::time::Instant::now();
     let got = gpu_ccd(&start, &end.positions, 0.0);
     eprintln!(
@@ -141,19 +144,118 @@ fn armadillo_rollers_no_false_negatives() {
 }
 
 #[test]
-#[ignore = "large: minutes on lavapipe"]
+#[ignore = "large: run by .ci/run with --ignored"]
 fn rod_twist_no_false_negatives() {
     scene("rod-twist", "3036.ply", "3037.ply", "3036");
 }
 
 #[test]
-#[ignore = "large: minutes on lavapipe"]
+#[ignore = "large: run by .ci/run with --ignored"]
 fn n_body_no_false_negatives() {
-    scene("n-body-simulation", "balls16_18.ply", "balls16_19.ply", "18");
+    scene(
+        "n-body-simulation",
+        "balls16_18.ply",
+        "balls16_19.ply",
+        "18",
+    );
 }
 
 #[test]
-#[ignore = "large: minutes on lavapipe"]
+#[ignore = "large: run by .ci/run with --ignored"]
 fn cloth_ball_no_false_negatives() {
     scene("cloth-ball", "cloth_ball92.ply", "cloth_ball93.ply", "92");
+}
+
+/// Swept-box overlaps at inflation 0 (pairs sharing a vertex excluded), counted from the
+/// triangle-level broad phase: the CPU mirror's tree refitted on swept boxes at h = 0 gives
+/// the candidate triangle pairs; each triangle's owned vertices are tested against the other
+/// face and its owned edges against the other's owned edges, on exact feature boxes. A
+/// vertex's (edge's) box lies inside its owning triangle's, so every overlapping feature pair
+/// sits in a candidate pair, and ownership counts it exactly once.
+fn feature_overlaps(dir: &str, t0: &str, t1: &str) -> (u64, u64) {
+    use selvedge::cpu::{self, CpuPipeline};
+    let start = load(&format!("{dir}/frames/{t0}"));
+    let end = load(&format!("{dir}/frames/{t1}"));
+    let tris = &start.triangles;
+    let topo = selvedge::Topology::new(start.num_vertices(), tris).unwrap();
+    let pipe = CpuPipeline::new(&topo, &start.positions, true);
+    let (nodes, _) = cpu::refit_swept(
+        &start.positions,
+        Some(&end.positions),
+        tris,
+        &pipe.tree,
+        &pipe.plan,
+        0.0,
+    );
+    let (pairs, _) = cpu::traverse::traverse(&nodes, tris);
+    type Box3 = ([f32; 3], [f32; 3]);
+    let vbox: Vec<Box3> = (0..start.num_vertices())
+        .map(|v| {
+            let (a, b) = (start.positions[v], end.positions[v]);
+            (
+                std::array::from_fn(|i| a[i].min(b[i])),
+                std::array::from_fn(|i| a[i].max(b[i])),
+            )
+        })
+        .collect();
+    let union = |ids: &[u32]| -> Box3 {
+        let mut b = vbox[ids[0] as usize];
+        for &v in &ids[1..] {
+            let c = vbox[v as usize];
+            for i in 0..3 {
+                b.0[i] = b.0[i].min(c.0[i]);
+                b.1[i] = b.1[i].max(c.1[i]);
+            }
+        }
+        b
+    };
+    let overlap = |a: &Box3, b: &Box3| (0..3).all(|i| a.0[i] <= b.1[i] && b.0[i] <= a.1[i]);
+    let (mut vf, mut ee) = (0u64, 0u64);
+    for pr in &pairs {
+        let (fa, fb) = (
+            pr[0] as usize,
+            (pr[1] & !selvedge::low_level::types::ADJACENT_BIT) as usize,
+        );
+        let (ia, ib) = (tris[fa], tris[fb]);
+        let (ma, mb) = (pipe.owned[fa], pipe.owned[fb]);
+        let (face_a, face_b) = (union(&ia), union(&ib));
+        for s in 0..3 {
+            if ma & (1 << s) != 0 && !ib.contains(&ia[s]) && overlap(&vbox[ia[s] as usize], &face_b)
+            {
+                vf += 1;
+            }
+            if mb & (1 << s) != 0 && !ia.contains(&ib[s]) && overlap(&vbox[ib[s] as usize], &face_a)
+            {
+                vf += 1;
+            }
+        }
+        for s in 0..3 {
+            let ea = [ia[s], ia[(s + 1) % 3]];
+            if ma & (8 << s) == 0 {
+                continue;
+            }
+            for u in 0..3 {
+                let eb = [ib[u], ib[(u + 1) % 3]];
+                if mb & (8 << u) == 0 || ea.iter().any(|v| eb.contains(v)) {
+                    continue;
+                }
+                if overlap(&union(&ea), &union(&eb)) {
+                    ee += 1;
+                }
+            }
+        }
+    }
+    (vf, ee)
+}
+
+#[test]
+fn cloth_ball_swept_box_overlaps_match_scalable_ccd() {
+    let t = std::time::Instant::now();
+    let (vf, ee) = feature_overlaps("cloth-ball", "cloth_ball92.ply", "cloth_ball93.ply");
+    eprintln!(
+        "cloth_ball92 -> 93: {vf} VF, {ee} EE swept-box overlaps ({:.2?})",
+        t.elapsed()
+    );
+    // Scalable-CCD's tests/test_broad_phase.cpp.
+    assert_eq!((vf, ee), (1_655_541, 5_197_332));
 }

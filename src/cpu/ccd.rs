@@ -169,10 +169,20 @@ pub fn ccd(
                 };
                 for s in 0..3 {
                     if ma & (1 << s) != 0 && !ib.contains(&ia[s]) {
-                        test_vf(ia[s], fb, [sa[s], sb[0], sb[1], sb[2]], [ea[s], eb[0], eb[1], eb[2]]);
+                        test_vf(
+                            ia[s],
+                            fb,
+                            [sa[s], sb[0], sb[1], sb[2]],
+                            [ea[s], eb[0], eb[1], eb[2]],
+                        );
                     }
                     if mb & (1 << s) != 0 && !ia.contains(&ib[s]) {
-                        test_vf(ib[s], fa, [sb[s], sa[0], sa[1], sa[2]], [eb[s], ea[0], ea[1], ea[2]]);
+                        test_vf(
+                            ib[s],
+                            fa,
+                            [sb[s], sa[0], sa[1], sa[2]],
+                            [eb[s], ea[0], ea[1], ea[2]],
+                        );
                     }
                 }
                 for s in 0..3 {

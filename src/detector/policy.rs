@@ -59,10 +59,7 @@ impl Detector {
             pairs: grow(c.pairs, self.capacities.pairs),
             vertex_face: grow(c.vertex_face, self.capacities.vertex_face),
             edge_edge: grow(c.edge_edge, self.capacities.edge_edge),
-            ccd: grow(
-                c.vertex_face_ccd.max(c.edge_edge_ccd),
-                self.capacities.ccd,
-            ),
+            ccd: grow(c.vertex_face_ccd.max(c.edge_edge_ccd), self.capacities.ccd),
         };
         if caps == self.capacities {
             return Ok(false);

@@ -34,8 +34,14 @@ pub fn gpu_ccd(start: &Mesh, end: &[[f32; 3]], h: f32) -> Contacts {
 /// Discrete contacts at one set of positions (to show what CCD adds).
 pub fn gpu_discrete(mesh: &Mesh, h: f32) -> Contacts {
     let g = gpu();
-    let mut det =
-        Detector::new(&g.device, &g.queue, g.pipelines.clone(), mesh, Config::new(h)).unwrap();
+    let mut det = Detector::new(
+        &g.device,
+        &g.queue,
+        g.pipelines.clone(),
+        mesh,
+        Config::new(h),
+    )
+    .unwrap();
     pollster::block_on(det.detect(&g.device, &g.queue)).unwrap()
 }
 

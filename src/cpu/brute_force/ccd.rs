@@ -108,13 +108,13 @@ pub fn all_pairs(
 ) -> (Vec<((u32, u32), Toi)>, Vec<([u32; 4], Toi)>) {
     use rayon::prelude::*;
     let quad = |ids: [u32; 4]| -> (Quad64, Quad64) {
-        (
-            ids.map(|i| start[i as usize]),
-            ids.map(|i| end[i as usize]),
-        )
+        (ids.map(|i| start[i as usize]), ids.map(|i| end[i as usize]))
     };
     let mut used = vec![false; start.len()];
-    triangles.iter().flatten().for_each(|&v| used[v as usize] = true);
+    triangles
+        .iter()
+        .flatten()
+        .for_each(|&v| used[v as usize] = true);
     let vf: Vec<_> = (0..start.len() as u32)
         .into_par_iter()
         .filter(|&v| used[v as usize])
@@ -161,7 +161,10 @@ mod tests {
         let Toi::Hit { lo, t } = toi(&s, &e, true, 0.0) else {
             panic!("missed");
         };
-        assert!((lo - 0.25).abs() < 1e-9 && (t - 0.25).abs() < 1e-9, "{lo} {t}");
+        assert!(
+            (lo - 0.25).abs() < 1e-9 && (t - 0.25).abs() < 1e-9,
+            "{lo} {t}"
+        );
         // Within h = 0.5: half a unit earlier in z, an eighth of the step.
         let Toi::Hit { t, .. } = toi(&s, &e, true, 0.5) else {
             panic!("missed");
