@@ -29,6 +29,10 @@ enum Command {
     /// Contacts of a mesh file (OBJ or PLY).
     Contacts {
         mesh: PathBuf,
+        /// Continuous detection over a step to this mesh (same faces, end-of-step positions):
+        /// adds "vertex_face_ccd" [v, f, t] and "edge_edge_ccd" [a, b, c, d, t] to the JSON.
+        #[arg(long)]
+        to: Option<PathBuf>,
         /// Contact distance h (>= 0), in the mesh's units.
         #[arg(long)]
         thickness: f32,
@@ -98,6 +102,23 @@ fn main() {
         None => pollster::block_on(default_job(cli.adapter.as_deref())),
         Some(Command::Contacts {
             mesh,
+            to: Some(to),
+            thickness,
+            json,
+            cpu,
+            check,
+        }) => pollster::block_on(ccd_contacts(
+            &mesh,
+            &to,
+            thickness,
+            json,
+            cpu,
+            check,
+            cli.adapter.as_deref(),
+        )),
+        Some(Command::Contacts {
+            mesh,
+            to: None,
             thickness,
             json,
             cpu,
@@ -431,17 +452,133 @@ async fn contacts(
         }
     }
     if let Some(out) = json {
-        let doc = serde_json::json!({
-            "triangles": mesh.num_triangles(),
-            "vertices": mesh.num_vertices(),
-            "thickness": h,
-            "adapter": adapter_name,
-            "source_faces": loaded.source_faces,
-            "triangulation": if loaded.fan_triangulated { "fan (polygons split in file order)" } else { "none (all faces are triangles)" },
-            "triangle_pairs": found.pair_keys().iter().map(|p| [p.0, p.1]).collect::<Vec<_>>(),
-            "vertex_face": found.vf_keys().iter().map(|p| [p.0, p.1]).collect::<Vec<_>>(),
-            "edge_edge": found.ee_keys(),
-        });
+        let doc = json_doc(&loaded, h, &adapter_name, &found);
+        std::fs::write(&out, serde_json::to_string(&doc)?)?;
+        println!("wrote {}", out.display());
+    }
+    Ok(())
+}
+
+/// The `contacts --json` document (the CCD lists only when found has any or `ccd`).
+fn json_doc(
+    loaded: &selvedge_scenes::mesh_io::LoadedMesh,
+    h: f32,
+    adapter: &str,
+    found: &Contacts,
+) -> serde_json::Value {
+    let mesh = &loaded.mesh;
+    serde_json::json!({
+        "triangles": mesh.num_triangles(),
+        "vertices": mesh.num_vertices(),
+        "thickness": h,
+        "adapter": adapter,
+        "source_faces": loaded.source_faces,
+        "triangulation": if loaded.fan_triangulated { "fan (polygons split in file order)" } else { "none (all faces are triangles)" },
+        "triangle_pairs": found.pair_keys().iter().map(|p| [p.0, p.1]).collect::<Vec<_>>(),
+        "vertex_face": found.vf_keys().iter().map(|p| [p.0, p.1]).collect::<Vec<_>>(),
+        "edge_edge": found.ee_keys(),
+    })
+}
+
+/// `contacts MESH_T0 --to MESH_T1`: contacts within h at the start of the step and the
+/// earliest impacts over it (CCD), on a GPU or the CPU mirror; `--check` compares the GPU's
+/// impact sets with the CPU mirror's.
+async fn ccd_contacts(
+    path: &std::path::Path,
+    to: &std::path::Path,
+    h: f32,
+    json: Option<PathBuf>,
+    use_cpu: bool,
+    check: bool,
+    filter: Option<&str>,
+) -> Res<()> {
+    let loaded = selvedge_scenes::mesh_io::load_mesh(path)?;
+    let end = selvedge_scenes::mesh_io::load_mesh(to)?.mesh;
+    let mesh = &loaded.mesh;
+    if end.triangles != mesh.triangles {
+        return Err(format!(
+            "{} and {} have different faces",
+            path.display(),
+            to.display()
+        )
+        .into());
+    }
+    selvedge::check_thickness(h)?;
+    selvedge::check_positions(&mesh.positions)?;
+    selvedge::check_positions(&end.positions)?;
+    let topo = Topology::new(mesh.num_vertices(), &mesh.triangles)?;
+    println!(
+        "{} -> {}: {} vertices, {} triangles",
+        path.display(),
+        to.display(),
+        mesh.num_vertices(),
+        mesh.num_triangles()
+    );
+    let on_cpu = || {
+        let mut cpu = selvedge::cpu::CpuPipeline::new(&topo, &mesh.positions, true);
+        cpu.frame_ccd(&topo, &mesh.positions, &end.positions, h)
+            .0
+            .into_contacts()
+    };
+    let (adapter_name, found) = if use_cpu {
+        let t = Instant::now();
+        let c = on_cpu();
+        println!("CPU path: {} (build and frame)", ms(t.elapsed()));
+        ("cpu".to_string(), c)
+    } else {
+        let (adapter, device, queue, pipelines) = selvedge_bench::device::open(filter).await?;
+        let info = adapter.get_info();
+        println!("adapter: {}", gpu::describe(&info));
+        let config = Config {
+            ccd: true,
+            read_pairs: true,
+            ..Config::new(h)
+        };
+        let mut det = Detector::new(&device, &queue, pipelines, mesh, config)?;
+        det.write_end_positions(&queue, &end.positions)?;
+        let t = Instant::now();
+        det.detect(&device, &queue).await?;
+        let first = t.elapsed();
+        let t = Instant::now();
+        let c = det.detect(&device, &queue).await?;
+        println!(
+            "GPU detect() with CCD: first call (build, regrow) {}, next {}",
+            ms(first),
+            ms(t.elapsed())
+        );
+        (info.name, c)
+    };
+    println!(
+        "{}; {} vertex-face and {} edge-edge impacts over the step",
+        counts(&found),
+        found.vertex_face_ccd.len(),
+        found.edge_edge_ccd.len()
+    );
+    if check && !use_cpu {
+        let cpu = on_cpu();
+        let same =
+            cpu.vf_ccd_keys() == found.vf_ccd_keys() && cpu.ee_ccd_keys() == found.ee_ccd_keys();
+        println!(
+            "CPU mirror: {} the GPU's impacts",
+            if same { "same as" } else { "differs from" }
+        );
+        if !same {
+            return Err("GPU and CPU mirror impacts differ".into());
+        }
+    }
+    if let Some(out) = json {
+        let mut doc = json_doc(&loaded, h, &adapter_name, &found);
+        doc["to"] = serde_json::json!(to.display().to_string());
+        doc["vertex_face_ccd"] = found
+            .vertex_face_ccd
+            .iter()
+            .map(|c| serde_json::json!([c.vertex, c.face, c.t]))
+            .collect();
+        doc["edge_edge_ccd"] = found
+            .edge_edge_ccd
+            .iter()
+            .map(|c| serde_json::json!([c.a[0], c.a[1], c.b[0], c.b[1], c.t]))
+            .collect();
         std::fs::write(&out, serde_json::to_string(&doc)?)?;
         println!("wrote {}", out.display());
     }
