@@ -243,8 +243,8 @@ fn parallel_edges_and_coplanar_sliding() {
     end[3] = [0.75, 0.3, 0.0];
     end[4] = [0.75, 0.3, 1.0];
     end[5] = [0.75, 1.3, 1.0];
-    for i in 6..9 {
-        end[i][0] += 0.5;
+    for q in &mut end[6..9] {
+        q[0] += 0.5;
     }
     let mesh = Mesh::new(p, vec![[0, 1, 2], [3, 4, 5], [6, 7, 8]]);
     let got = gpu_ccd(&mesh, &end, 0.05);

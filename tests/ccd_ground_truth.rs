@@ -51,7 +51,6 @@ fn igl_edges(triangles: &[[u32; 3]]) -> Vec<[u32; 2]> {
 }
 
 /// What one scene measured.
-#[derive(Debug)]
 struct Outcome {
     true_vf: usize,
     true_ee: usize,
@@ -128,8 +127,19 @@ fn scene(dir: &str, t0: &str, t1: &str, frame: &str) -> Outcome {
         other_vf: vf_got.iter().filter(|k| !vf_known.contains(*k)).count(),
         other_ee: ee_got.iter().filter(|k| !ee_known.contains(*k)).count(),
     };
-    eprintln!("{dir}: {out:?}");
+    eprintln!(
+        "{dir}: true VF {} EE {}; false negatives {}; false positives VF {} EE {}; \
+         reported outside the ground truth's queries VF {} EE {}",
+        out.true_vf,
+        out.true_ee,
+        out.missed,
+        out.false_vf,
+        out.false_ee,
+        out.other_vf,
+        out.other_ee
+    );
     assert_eq!(out.missed, 0, "{dir}: false negatives");
+    assert!(out.true_vf + out.true_ee > 0, "{dir}: no collisions to test");
     out
 }
 

@@ -6,6 +6,7 @@
 //! speed figure comes with an accuracy figure (exact comparison with the f64 brute force
 //! where it is affordable, GPU == CPU path above).
 
+mod ccd;
 pub mod device;
 pub mod error;
 pub mod measure;
@@ -184,6 +185,7 @@ pub fn run(opts: Options) -> Result<Report> {
         published: newton::published(),
         speed_accuracy: vec![],
         stale: vec![],
+        ccd: vec![],
         peers: vec![],
         real: vec![],
         sections: vec![],

@@ -345,7 +345,7 @@ fn speed_accuracy(s: &mut String, r: &Report) {
         s,
         "## Speed against accuracy\n\n![speed vs accuracy](speed_accuracy.svg)\n"
     );
-    let _ = writeln!(s, "Time per frame end to end: GPU = positions upload + `detect()` on a contacts-only detector; CPU path = build + frame + host sort; brute force = the f64 oracle. Recall against the f64 brute force at the frame times, and against the contacts present at any sub-step between frames (sub-steps of at most h/2 of vertex travel) (what a discrete method misses by tunneling). Extra = found contacts farther than h + δ. The brute force is the truth at the frame times, so it is not graded there (—, and no filled point in the chart); its swept recall is graded against the sub-steps.\n");
+    let _ = writeln!(s, "Time per frame end to end: GPU = positions upload + `detect()` on a contacts-only detector; CPU path = build + frame + host sort; brute force = the f64 oracle. Recall against the f64 brute force at the frame times, and against the contacts present at any sub-step between frames (sub-steps of at most h/2 of vertex travel) (what a discrete method misses by tunneling). Extra = found contacts farther than h + δ. The brute force is the truth at the frame times, so it is not graded there (—, and no filled point in the chart); its swept recall is graded against the sub-steps. The CCD point reports the impacts over the step that ends at each frame (`vertex_face_ccd`, `edge_edge_ccd`): its recall counts the frame's contacts among them, and its extra counts impacts earlier in the step that are gone by the frame time (as a swept test should).\n");
     let _ = writeln!(s, "| scene | method | h | ms/frame (median of frames) | recall | recall (swept) | extra | true contacts |\n|---|---|---:|---:|---:|---:|---:|---:|");
     for p in &r.speed_accuracy {
         let _ = writeln!(
@@ -360,6 +360,27 @@ fn speed_accuracy(s: &mut String, r: &Report) {
             p.recall_swept,
             p.extra.map_or("—".into(), |x| x.to_string()),
             p.true_contacts
+        );
+    }
+    let _ = writeln!(s, "\n## CCD against discrete on one step (h = half edge)\n\nThe same step detected discrete (positions at its start) and with CCD (swept boxes and the `ccd` stage over the step): frame time (GPU timestamps where the adapter has them, else host wall) and `detect()` end to end, medians.\n\n| scene | triangles | step | frame discrete | frame CCD | CCD / discrete | detect discrete | detect CCD | impacts |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|");
+    for x in &r.ccd {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {}{} | {} | {:.2}× | {} | {} | {} |",
+            x.scene,
+            x.triangles,
+            x.step,
+            f(x.discrete_frame_ms),
+            if x.frame_gpu_timestamps {
+                ""
+            } else {
+                " (wall)"
+            },
+            f(x.ccd_frame_ms),
+            x.ccd_frame_ms / x.discrete_frame_ms.max(1e-9),
+            f(x.discrete_detect_ms),
+            f(x.ccd_detect_ms),
+            x.impacts
         );
     }
     let _ = writeln!(s, "\n## Refit-only vs rebuild over frames of motion (h = half edge)\n\n| scene | frame | pairs refit | pairs rebuild | ms refit | ms rebuild | box area refit / rebuild |\n|---|---:|---:|---:|---:|---:|---:|");

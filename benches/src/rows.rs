@@ -187,6 +187,25 @@ pub struct AccuracyPoint {
     pub true_contacts: usize,
 }
 
+/// One step of a scene timed discrete and with CCD (same detector shape, same step).
+#[derive(Clone, Debug, Serialize)]
+pub struct CcdRow {
+    pub scene: String,
+    pub triangles: usize,
+    pub h: f64,
+    /// The step ends at this frame.
+    pub step: u32,
+    /// Frame times are GPU timestamps (else host wall time of record + submit + wait).
+    pub frame_gpu_timestamps: bool,
+    pub discrete_frame_ms: f64,
+    pub ccd_frame_ms: f64,
+    /// `detect()` end to end, median.
+    pub discrete_detect_ms: f64,
+    pub ccd_detect_ms: f64,
+    /// Vertex-face + edge-edge impacts CCD reported over the step.
+    pub impacts: usize,
+}
+
 /// Refit-only against rebuild over frames of motion: tree quality vs time.
 #[derive(Clone, Debug, Serialize)]
 pub struct StaleRow {
@@ -285,6 +304,7 @@ pub struct Report {
     pub published: Vec<Published>,
     pub speed_accuracy: Vec<AccuracyPoint>,
     pub stale: Vec<StaleRow>,
+    pub ccd: Vec<CcdRow>,
     pub peers: Vec<PeerRow>,
     pub real: Vec<RealRow>,
     pub sections: Vec<SectionTime>,

@@ -51,6 +51,18 @@ fn keys(c: &Contacts) -> Keys {
         .collect()
 }
 
+/// The same for CCD's impacts over the step that ends at the frame.
+fn ccd_keys(c: &Contacts) -> Keys {
+    c.vf_ccd_keys()
+        .into_iter()
+        .map(|(v, f)| [v, f, u32::MAX, u32::MAX])
+        .chain(c.ee_ccd_keys())
+        .collect()
+}
+
+/// Method name of the CCD point.
+pub const CCD: &str = "GPU, CCD over each step (swept boxes, refit only)";
+
 fn oracle_keys(o: &brute_force::Oracle, below: f64) -> Keys {
     o.vertex_face
         .iter()
@@ -162,6 +174,13 @@ fn scene_points(ctx: &Ctx, anim: &dyn Animation, report: &mut Report) -> Result<
                 report,
             )?;
             points.push((name.into(), times, Some(found)));
+        }
+        let (times, found) = crate::ccd::frames(ctx, &rest, &positions, h)?;
+        let found = found.iter().map(ccd_keys).collect();
+        points.push((CCD.into(), times, Some(found)));
+        if rel_h == 0.5 {
+            let mid = positions.len() / 2;
+            crate::ccd::frame_row(ctx, anim.name(), &rest, &positions, mid, h, report)?;
         }
         for (method, times, found) in points {
             report.speed_accuracy.push(grade(

@@ -48,7 +48,8 @@ const NORM_UP: f32 = 1.0 / (1 << 20) as f32;
 
 fn apart_along(q0: &Quad, q1: &Quad, n: Vec3, vf: bool, h: f32, margin: f32) -> bool {
     let big = n.abs().max_element();
-    if !(big > 0.0) || !big.is_finite() {
+    // Zero (contact), NaN or infinite: no axis.
+    if big.is_nan() || big <= 0.0 || !big.is_finite() {
         return false;
     }
     let a = n / big;

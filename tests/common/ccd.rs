@@ -60,9 +60,9 @@ fn f64s(p: &[[f32; 3]]) -> Vec<DVec3> {
         .collect()
 }
 
-/// The reference over every feature pair of the mesh (small meshes only).
-pub type Reference = (Vec<((u32, u32), Toi)>, Vec<([u32; 4], Toi)>);
+pub use selvedge::cpu::brute_force::ccd::Reference;
 
+/// The reference over every feature pair of the mesh (small meshes only).
 pub fn reference(start: &Mesh, end: &[[f32; 3]], h: f32) -> Reference {
     let topo = Topology::new(start.num_vertices(), &start.triangles).unwrap();
     all_pairs(

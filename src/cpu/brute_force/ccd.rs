@@ -96,6 +96,9 @@ pub fn toi(s: &Quad64, e: &Quad64, vf: bool, h: f64) -> Toi {
     }
 }
 
+/// Vertex–face pairs (v, f) and edge–edge pairs [a0, a1, b0, b1] with what the reference found.
+pub type Reference = (Vec<((u32, u32), Toi)>, Vec<([u32; 4], Toi)>);
+
 /// Every vertex–face and edge–edge pair of the mesh (no shared vertex) that the reference
 /// finds within h during the step, with its [`Toi`] (hits and grazes; misses left out).
 /// O(V F + E^2): for small test meshes only.
@@ -105,7 +108,7 @@ pub fn all_pairs(
     triangles: &[[u32; 3]],
     edges: &[[u32; 2]],
     h: f64,
-) -> (Vec<((u32, u32), Toi)>, Vec<([u32; 4], Toi)>) {
+) -> Reference {
     use rayon::prelude::*;
     let quad = |ids: [u32; 4]| -> (Quad64, Quad64) {
         (ids.map(|i| start[i as usize]), ids.map(|i| end[i as usize]))
