@@ -59,6 +59,8 @@ struct Outcome {
     /// Reported pairs the ground truth decides as no collision.
     false_vf: usize,
     false_ee: usize,
+    /// False positives the f64 reference puts within sqrt(3) delta during the step.
+    near_false: usize,
     /// Reported pairs outside the ground truth's query set (undecided by it).
     other_vf: usize,
     other_ee: usize,
@@ -118,28 +120,69 @@ fn scene(dir: &str, t0: &str, t1: &str, frame: &str) -> Outcome {
             .filter(|(p, &t)| !t && hit(p))
             .count()
     };
+    // False positives the f64 reference finds within sqrt(3) delta of each other during the
+    // step (the near-misses the README's bound allows).
+    let near = |ids: [u32; 4], vf: bool| {
+        use selvedge::cpu::brute_force::ccd::{toi, Toi};
+        let f = |p: &[[f32; 3]]| ids.map(|i| glam::DVec3::from_array(p[i as usize].map(f64::from)));
+        let (s, e) = (f(&start.positions), f(&end.positions));
+        let m = s
+            .iter()
+            .chain(&e)
+            .map(|p| p.abs().max_element())
+            .fold(0.0, f64::max);
+        let delta = 3f64.sqrt() * m / f64::from(1u32 << 18);
+        !matches!(toi(&s, &e, vf, delta), Toi::Miss)
+    };
+    let tris = &start.triangles;
+    let near_false = vf_pairs
+        .iter()
+        .zip(&vf_truth)
+        .filter(|(p, &t)| !t && vf_got.contains(&vf_key(p)))
+        .filter(|(p, _)| {
+            let (v, f) = vf_key(p);
+            let t = tris[f as usize];
+            near([v, t[0], t[1], t[2]], true)
+        })
+        .count()
+        + ee_pairs
+            .iter()
+            .zip(&ee_truth)
+            .filter(|(p, &t)| !t && ee_got.contains(&ee_key(p)))
+            .filter(|(p, _)| near(ee_key(p), false))
+            .count();
     let out = Outcome {
         true_vf: vf_truth.iter().filter(|&&t| t).count(),
         true_ee: ee_truth.iter().filter(|&&t| t).count(),
         missed,
         false_vf: count_false(&vf_pairs, &vf_truth, &|p| vf_got.contains(&vf_key(p))),
         false_ee: count_false(&ee_pairs, &ee_truth, &|p| ee_got.contains(&ee_key(p))),
+        near_false,
         other_vf: vf_got.iter().filter(|k| !vf_known.contains(*k)).count(),
         other_ee: ee_got.iter().filter(|k| !ee_known.contains(*k)).count(),
     };
     eprintln!(
-        "{dir}: true VF {} EE {}; false negatives {}; false positives VF {} EE {}; \
-         reported outside the ground truth's queries VF {} EE {}",
+        "{dir}: true VF {} EE {}; false negatives {}; false positives VF {} EE {} ({} of them \
+         within sqrt(3) delta in f64); reported outside the ground truth's queries VF {} EE {}",
         out.true_vf,
         out.true_ee,
         out.missed,
         out.false_vf,
         out.false_ee,
+        out.near_false,
         out.other_vf,
         out.other_ee
     );
     assert_eq!(out.missed, 0, "{dir}: false negatives");
-    assert!(out.true_vf + out.true_ee > 0, "{dir}: no collisions to test");
+    assert!(
+        out.true_vf + out.true_ee > 0,
+        "{dir}: no collisions to test"
+    );
+    assert_eq!(
+        out.near_false,
+        out.false_vf + out.false_ee,
+        "{dir}: a false positive farther than the margin"
+    );
     out
 }
 
