@@ -304,3 +304,52 @@ fn cpu_mirror_matches_gpu() {
             .all(|(g, c)| close(g.t, c.t)));
     }
 }
+
+/// Positions as an engine holds them: vec4 per vertex after a 2-vertex header.
+fn engine_buffer(g: &common::Gpu, p: &[[f32; 3]]) -> wgpu::Buffer {
+    use wgpu::util::DeviceExt;
+    let mut words = vec![0f32; 8];
+    for q in p {
+        words.extend([q[0], q[1], q[2], 1.0]);
+    }
+    g.device
+        .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("engine positions"),
+            contents: bytemuck::cast_slice(&words),
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+        })
+}
+
+#[test]
+fn engine_vertex_buffers_give_the_host_written_impacts() {
+    let g = common::gpu();
+    let (m, e) = sheet_drop();
+    let h = 0.01;
+    let (start, end) = (engine_buffer(g, &m.positions), engine_buffer(g, &e));
+    let vb = |buffer| selvedge::VertexBuffer {
+        buffer,
+        offset_bytes: 32,
+        stride_bytes: 16,
+        num_vertices: m.num_vertices(),
+    };
+    let mut det = selvedge::Detector::with_vertex_buffers(
+        &g.device,
+        &g.queue,
+        g.pipelines.clone(),
+        vb(&start),
+        vb(&end),
+        &m.triangles,
+        selvedge::Config::new(h),
+    )
+    .unwrap();
+    assert!(det.config().ccd, "with_vertex_buffers turns CCD on");
+    let got = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+    let host = gpu_ccd(&m, &e, h);
+    assert!(!host.vertex_face_ccd.is_empty());
+    assert_eq!(got.vf_ccd_keys(), host.vf_ccd_keys());
+    assert_eq!(got.ee_ccd_keys(), host.ee_ccd_keys());
+    assert!(
+        det.write_end_positions(&g.queue, &e).is_err(),
+        "end positions in an engine buffer are the engine's to write"
+    );
+}
