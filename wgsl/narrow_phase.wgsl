@@ -60,10 +60,6 @@ fn emit_ee(a0: u32, a1: u32, b0: u32, b1: u32, r: vec3<f32>) {
     }
 }
 
-fn contains(t: array<u32, 3>, v: u32) -> bool {
-    return t[0] == v || t[1] == v || t[2] == v;
-}
-
 @compute @workgroup_size(64)
 fn main(
     @builtin(local_invocation_id) lid: vec3<u32>,

@@ -1,11 +1,9 @@
 //! CPU mirror of `wgsl/ccd.wgsl` (keep the two in sync): the same interval walk, axes and
 //! margin in f32. `brute_force::ccd` is the independent f64 reference.
 
-use glam::Vec3;
-use rayon::prelude::*;
-
 use super::narrow_phase::f32x::{point_triangle, segment_segment};
 use crate::types::{GpuEdgeEdgeCcd, GpuVertexFaceCcd, ADJACENT_BIT, CCD_REL};
+use glam::Vec3;
 
 /// Bisection depth (WGSL `CCD_DEPTH`): t resolved to 2^-20.
 pub const CCD_DEPTH: u32 = 20;
@@ -153,70 +151,56 @@ pub fn ccd(
     h: f32,
 ) -> (Vec<GpuVertexFaceCcd>, Vec<GpuEdgeEdgeCcd>) {
     let at = |p: &[[f32; 3]], i: u32| Vec3::from_array(p[i as usize]);
-    pairs
-        .par_iter()
-        .fold(
-            || (Vec::new(), Vec::new()),
-            |(mut vf, mut ee), pr| {
-                let (fa, fb) = (pr[0], pr[1] & !ADJACENT_BIT);
-                let (ia, ib) = (triangles[fa as usize], triangles[fb as usize]);
-                let (sa, sb) = (ia.map(|i| at(start, i)), ib.map(|i| at(start, i)));
-                let (ea, eb) = (ia.map(|i| at(end, i)), ib.map(|i| at(end, i)));
-                let (ma, mb) = (owned[fa as usize], owned[fb as usize]);
-                let mut test_vf = |v: u32, f: u32, s: Quad, e: Quad| {
-                    if let Some(t) = impact(&s, &e, true, h) {
-                        vf.push(vf_record(v, f, &s, &e, t));
-                    }
-                };
-                for s in 0..3 {
-                    if ma & (1 << s) != 0 && !ib.contains(&ia[s]) {
-                        test_vf(
-                            ia[s],
-                            fb,
-                            [sa[s], sb[0], sb[1], sb[2]],
-                            [ea[s], eb[0], eb[1], eb[2]],
-                        );
-                    }
-                    if mb & (1 << s) != 0 && !ia.contains(&ib[s]) {
-                        test_vf(
-                            ib[s],
-                            fa,
-                            [sb[s], sa[0], sa[1], sa[2]],
-                            [eb[s], ea[0], ea[1], ea[2]],
-                        );
-                    }
+    super::per_pair(pairs, |pr, vf, ee| {
+        let (fa, fb) = (pr[0], pr[1] & !ADJACENT_BIT);
+        let (ia, ib) = (triangles[fa as usize], triangles[fb as usize]);
+        let (sa, sb) = (ia.map(|i| at(start, i)), ib.map(|i| at(start, i)));
+        let (ea, eb) = (ia.map(|i| at(end, i)), ib.map(|i| at(end, i)));
+        let (ma, mb) = (owned[fa as usize], owned[fb as usize]);
+        let mut test_vf = |v: u32, f: u32, s: Quad, e: Quad| {
+            if let Some(t) = impact(&s, &e, true, h) {
+                vf.push(vf_record(v, f, &s, &e, t));
+            }
+        };
+        for s in 0..3 {
+            if ma & (1 << s) != 0 && !ib.contains(&ia[s]) {
+                test_vf(
+                    ia[s],
+                    fb,
+                    [sa[s], sb[0], sb[1], sb[2]],
+                    [ea[s], eb[0], eb[1], eb[2]],
+                );
+            }
+            if mb & (1 << s) != 0 && !ia.contains(&ib[s]) {
+                test_vf(
+                    ib[s],
+                    fa,
+                    [sb[s], sa[0], sa[1], sa[2]],
+                    [eb[s], ea[0], ea[1], ea[2]],
+                );
+            }
+        }
+        for s in 0..3 {
+            if ma & (8 << s) == 0 {
+                continue;
+            }
+            let s1 = (s + 1) % 3;
+            let (a0, a1) = (ia[s], ia[s1]);
+            for u in 0..3 {
+                if mb & (8 << u) == 0 {
+                    continue;
                 }
-                for s in 0..3 {
-                    if ma & (8 << s) == 0 {
-                        continue;
-                    }
-                    let s1 = (s + 1) % 3;
-                    let (a0, a1) = (ia[s], ia[s1]);
-                    for u in 0..3 {
-                        if mb & (8 << u) == 0 {
-                            continue;
-                        }
-                        let u1 = (u + 1) % 3;
-                        let (b0, b1) = (ib[u], ib[u1]);
-                        if a0 == b0 || a0 == b1 || a1 == b0 || a1 == b1 {
-                            continue;
-                        }
-                        let qs = [sa[s], sa[s1], sb[u], sb[u1]];
-                        let qe = [ea[s], ea[s1], eb[u], eb[u1]];
-                        if let Some(t) = impact(&qs, &qe, false, h) {
-                            ee.push(ee_record([a0, a1, b0, b1], &qs, &qe, t));
-                        }
-                    }
+                let u1 = (u + 1) % 3;
+                let (b0, b1) = (ib[u], ib[u1]);
+                if a0 == b0 || a0 == b1 || a1 == b0 || a1 == b1 {
+                    continue;
                 }
-                (vf, ee)
-            },
-        )
-        .reduce(
-            || (Vec::new(), Vec::new()),
-            |(mut a, mut b), (mut c, mut d)| {
-                a.append(&mut c);
-                b.append(&mut d);
-                (a, b)
-            },
-        )
+                let qs = [sa[s], sa[s1], sb[u], sb[u1]];
+                let qe = [ea[s], ea[s1], eb[u], eb[u1]];
+                if let Some(t) = impact(&qs, &qe, false, h) {
+                    ee.push(ee_record([a0, a1, b0, b1], &qs, &qe, t));
+                }
+            }
+        }
+    })
 }

@@ -19,6 +19,34 @@ use crate::sizes::{Plan, Schedule, TreeShape};
 use crate::topology::Topology;
 use crate::types::{Node, NONE, PAD_REL};
 
+/// A per-pair stage's loop (`narrow_phase`, `ccd`): `f` pushes each pair's records onto two
+/// lists; the lists of all pairs are concatenated in pair order (in parallel).
+pub(crate) fn per_pair<A, B, F>(pairs: &[[u32; 2]], f: F) -> (Vec<A>, Vec<B>)
+where
+    A: Send,
+    B: Send,
+    F: Fn(&[u32; 2], &mut Vec<A>, &mut Vec<B>) + Sync + Send,
+{
+    use rayon::prelude::*;
+    pairs
+        .par_iter()
+        .fold(
+            || (Vec::new(), Vec::new()),
+            |(mut a, mut b), pr| {
+                f(pr, &mut a, &mut b);
+                (a, b)
+            },
+        )
+        .reduce(
+            || (Vec::new(), Vec::new()),
+            |(mut a, mut b), (mut c, mut d)| {
+                a.append(&mut c);
+                b.append(&mut d);
+                (a, b)
+            },
+        )
+}
+
 /// The built tree (topology of the BVH; boxes come from [`refit`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Tree {

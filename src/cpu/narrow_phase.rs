@@ -2,8 +2,6 @@
 //! generated for f32 (the mirror) and f64 (checks) from one body; the brute-force oracle has its
 //! own (`brute_force::distance`).
 
-use rayon::prelude::*;
-
 use crate::types::{GpuEdgeEdge, GpuVertexFace, ADJACENT_BIT};
 
 macro_rules! distance_functions {
@@ -148,70 +146,55 @@ pub fn narrow_phase(
 ) -> (Vec<GpuVertexFace>, Vec<GpuEdgeEdge>) {
     use f32x::{point_triangle, segment_segment};
     let vertex = |i: u32| glam::Vec3::from_array(positions[i as usize]);
-    pairs
-        .par_iter()
-        .fold(
-            || (Vec::new(), Vec::new()),
-            |(mut vf, mut ee), pr| {
-                let (fa, fb) = (pr[0], pr[1] & !ADJACENT_BIT);
-                let (ia, ib) = (triangles[fa as usize], triangles[fb as usize]);
-                let (pa, pb) = (ia.map(vertex), ib.map(vertex));
-                let (ma, mb) = (owned[fa as usize], owned[fb as usize]);
-                for s in 0..3 {
-                    if ma & (1 << s) != 0 && !ib.contains(&ia[s]) {
-                        let (d2, w) = point_triangle(pa[s], pb[0], pb[1], pb[2]);
-                        if d2 <= h2 {
-                            vf.push(GpuVertexFace {
-                                v: ia[s],
-                                f: fb,
-                                dist: d2.sqrt(),
-                                bary: w,
-                            });
-                        }
-                    }
-                    if mb & (1 << s) != 0 && !ia.contains(&ib[s]) {
-                        let (d2, w) = point_triangle(pb[s], pa[0], pa[1], pa[2]);
-                        if d2 <= h2 {
-                            vf.push(GpuVertexFace {
-                                v: ib[s],
-                                f: fa,
-                                dist: d2.sqrt(),
-                                bary: w,
-                            });
-                        }
-                    }
+    super::per_pair(pairs, |pr, vf, ee| {
+        let (fa, fb) = (pr[0], pr[1] & !ADJACENT_BIT);
+        let (ia, ib) = (triangles[fa as usize], triangles[fb as usize]);
+        let (pa, pb) = (ia.map(vertex), ib.map(vertex));
+        let (ma, mb) = (owned[fa as usize], owned[fb as usize]);
+        for s in 0..3 {
+            if ma & (1 << s) != 0 && !ib.contains(&ia[s]) {
+                let (d2, w) = point_triangle(pa[s], pb[0], pb[1], pb[2]);
+                if d2 <= h2 {
+                    vf.push(GpuVertexFace {
+                        v: ia[s],
+                        f: fb,
+                        dist: d2.sqrt(),
+                        bary: w,
+                    });
                 }
-                for s in 0..3 {
-                    if ma & (8 << s) == 0 {
-                        continue;
-                    }
-                    let (a0, a1) = (ia[s], ia[(s + 1) % 3]);
-                    for u in 0..3 {
-                        if mb & (8 << u) == 0 {
-                            continue;
-                        }
-                        let (b0, b1) = (ib[u], ib[(u + 1) % 3]);
-                        if a0 == b0 || a0 == b1 || a1 == b0 || a1 == b1 {
-                            continue;
-                        }
-                        let (d2, ps, pt) =
-                            segment_segment(pa[s], pa[(s + 1) % 3], pb[u], pb[(u + 1) % 3]);
-                        if d2 <= h2 {
-                            ee.push(canonical_ee(a0, a1, b0, b1, d2, ps, pt));
-                        }
-                    }
+            }
+            if mb & (1 << s) != 0 && !ia.contains(&ib[s]) {
+                let (d2, w) = point_triangle(pb[s], pa[0], pa[1], pa[2]);
+                if d2 <= h2 {
+                    vf.push(GpuVertexFace {
+                        v: ib[s],
+                        f: fa,
+                        dist: d2.sqrt(),
+                        bary: w,
+                    });
                 }
-                (vf, ee)
-            },
-        )
-        .reduce(
-            || (Vec::new(), Vec::new()),
-            |(mut a, mut b), (mut c, mut d)| {
-                a.append(&mut c);
-                b.append(&mut d);
-                (a, b)
-            },
-        )
+            }
+        }
+        for s in 0..3 {
+            if ma & (8 << s) == 0 {
+                continue;
+            }
+            let (a0, a1) = (ia[s], ia[(s + 1) % 3]);
+            for u in 0..3 {
+                if mb & (8 << u) == 0 {
+                    continue;
+                }
+                let (b0, b1) = (ib[u], ib[(u + 1) % 3]);
+                if a0 == b0 || a0 == b1 || a1 == b0 || a1 == b1 {
+                    continue;
+                }
+                let (d2, ps, pt) = segment_segment(pa[s], pa[(s + 1) % 3], pb[u], pb[(u + 1) % 3]);
+                if d2 <= h2 {
+                    ee.push(canonical_ee(a0, a1, b0, b1, d2, ps, pt));
+                }
+            }
+        }
+    })
 }
 
 #[cfg(test)]

@@ -104,6 +104,11 @@ fn segment_segment(p1: vec3<f32>, q1: vec3<f32>, p2: vec3<f32>, q2: vec3<f32>) -
     return best;
 }
 
+// Whether triangle t has vertex v.
+fn contains(t: array<u32, 3>, v: u32) -> bool {
+    return t[0] == v || t[1] == v || t[2] == v;
+}
+
 // An edge pair as records report it: each edge (low, high), the lower edge first; the
 // closest-point parameters st follow their edges.
 struct EdgePair {
