@@ -1,10 +1,12 @@
-//! WGSL sources. Each stage module owns its [`Shader`]; `wgsl/shared/types.wgsl` and
-//! `wgsl/shared/geometry.wgsl` are prepended to every one, so errors name the stage's file.
+//! WGSL sources. Each stage module owns its [`Shader`]; `wgsl/shared/types.wgsl`,
+//! `wgsl/shared/geometry.wgsl` and `wgsl/shared/impact.wgsl` are prepended to every one, so errors name the stage's file.
 
 pub const SHARED_PATH: &str = "wgsl/shared/types.wgsl";
 const SHARED: &str = include_str!("../wgsl/shared/types.wgsl");
 pub const GEOMETRY_PATH: &str = "wgsl/shared/geometry.wgsl";
 const GEOMETRY: &str = include_str!("../wgsl/shared/geometry.wgsl");
+pub const IMPACT_PATH: &str = "wgsl/shared/impact.wgsl";
+const IMPACT: &str = include_str!("../wgsl/shared/impact.wgsl");
 
 /// One stage's WGSL file.
 #[derive(Debug)]
@@ -19,7 +21,7 @@ pub struct Shader {
 impl Shader {
     /// The source wgpu compiles: the shared prelude, then the stage's file.
     pub fn source(&self) -> String {
-        format!("{SHARED}\n{GEOMETRY}\n{}", self.body)
+        format!("{SHARED}\n{GEOMETRY}\n{IMPACT}\n{}", self.body)
     }
 }
 

@@ -212,6 +212,28 @@ fn shader_constants_match_rust() {
         "const STACK: u32 = {}u;",
         selvedge::low_level::sizes::TRAVERSE_STACK
     )));
+    let impact = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/wgsl/shared/impact.wgsl"
+    ))
+    .unwrap();
+    use selvedge::cpu::ccd::{CCD_DEPTH, CCD_EVALS};
+    assert!(impact.contains(&format!("const CCD_DEPTH: u32 = {CCD_DEPTH}u;")));
+    assert!(impact.contains(&format!("const CCD_EVALS: u32 = {CCD_EVALS}u;")));
+    let f32_const = |name: &str| -> f32 {
+        let line = impact
+            .lines()
+            .find(|l| l.starts_with(&format!("const {name}: f32 = ")))
+            .unwrap_or_else(|| panic!("impact.wgsl: no {name}"));
+        line.split('=')
+            .nth(1)
+            .unwrap()
+            .trim()
+            .trim_end_matches(';')
+            .parse()
+            .unwrap()
+    };
+    assert_eq!(f32_const("CCD_REL"), selvedge::low_level::types::CCD_REL);
     let shared = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/wgsl/shared/types.wgsl"
