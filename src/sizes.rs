@@ -358,12 +358,13 @@ impl Capacities {
         }
     }
 
-    /// The same with room for CCD impacts (at least 64 per list) when `ccd`, none otherwise.
+    /// The same with room for CCD impacts when `ccd` (as given, or four per triangle when 0),
+    /// none otherwise.
     pub fn with_ccd(self, ccd: bool, k: u32) -> Self {
-        let ccd = if ccd {
-            self.ccd.max(k.max(64).saturating_mul(4))
-        } else {
-            0
+        let ccd = match (ccd, self.ccd) {
+            (false, _) => 0,
+            (true, 0) => k.max(64).saturating_mul(4),
+            (true, given) => given,
         };
         Self { ccd, ..self }
     }

@@ -353,3 +353,48 @@ fn engine_vertex_buffers_give_the_host_written_impacts() {
         "end positions in an engine buffer are the engine's to write"
     );
 }
+
+#[test]
+fn ccd_lists_overflow_with_exact_counts_and_regrow() {
+    let g = common::gpu();
+    let (m, e) = sheet_drop();
+    let h = 0.01;
+    let want = gpu_ccd(&m, &e, h);
+    // Room for everything but the impacts.
+    let tiny = selvedge::Capacities {
+        pairs: 1 << 16,
+        vertex_face: 1 << 12,
+        edge_edge: 1 << 12,
+        ccd: 1,
+    };
+    let run = |overflow| {
+        let config = selvedge::Config {
+            ccd: true,
+            capacities: Some(tiny),
+            overflow,
+            ..selvedge::Config::new(h)
+        };
+        let mut det =
+            selvedge::Detector::new(&g.device, &g.queue, g.pipelines.clone(), &m, config).unwrap();
+        det.write_end_positions(&g.queue, &e).unwrap();
+        pollster::block_on(det.detect(&g.device, &g.queue))
+    };
+    match run(selvedge::OverflowPolicy::Error) {
+        Err(selvedge::Error::Overflow {
+            what,
+            needed,
+            capacity,
+        }) => {
+            assert!(what.contains("CCD") && capacity == 1, "{what} {capacity}");
+            let counts = [want.vertex_face_ccd.len(), want.edge_edge_ccd.len()];
+            assert!(
+                counts.contains(&(needed as usize)),
+                "{needed} vs {counts:?}"
+            );
+        }
+        other => panic!("expected an overflow, got {other:?}"),
+    }
+    let grown = run(selvedge::OverflowPolicy::Regrow).unwrap();
+    assert_eq!(grown.vf_ccd_keys(), want.vf_ccd_keys());
+    assert_eq!(grown.ee_ccd_keys(), want.ee_ccd_keys());
+}
