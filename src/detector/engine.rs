@@ -23,6 +23,8 @@ impl Detector {
     /// Like [`Detector::new`], reading positions from the engine's vertex buffer (it needs
     /// `BufferUsages::STORAGE`). Positions are f32 triples at `offset_bytes + i * stride_bytes`
     /// (both multiples of 4). Non-finite values there are detected on the GPU and reported.
+    /// With [`Config::ccd`] the step's end is written with [`Detector::write_end_positions`]
+    /// before each frame (or comes from a second buffer: [`Detector::with_vertex_buffers`]).
     ///
     /// # Errors
     /// As [`Detector::new`], plus [`Error::BadPositionLayout`].
