@@ -180,7 +180,7 @@ pub fn run(opts: Options) -> Result<Report> {
         paper: vec![],
         stages: vec![],
         scaling: vec![],
-        newton: vec![],
+        peer_scenes: vec![],
         published: newton::published(),
         speed_accuracy: vec![],
         stale: vec![],
@@ -202,7 +202,7 @@ pub fn run(opts: Options) -> Result<Report> {
     ctx.bar.set_length(steps as u64);
     let sections: [(&str, Section); 5] = [
         ("paper tables", paper::run),
-        ("newton scenes", newton::run),
+        ("peer scenes", newton::run),
         ("scaling, per-stage and peer", scaling::run),
         ("real frames", real_frames::run),
         ("speed vs accuracy", speed_accuracy::run),

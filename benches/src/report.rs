@@ -115,10 +115,10 @@ fn headline(s: &mut String, r: &Report) {
         s,
         "| scene | triangles | {LEAD_HEAD} | contacts | accuracy |\n|---|---:|---:|---:|---:|---:|---|---:|---:|---:|---|"
     );
-    for x in &r.newton {
+    for x in &r.peer_scenes {
         let _ = writeln!(
             s,
-            "| Newton: {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} |",
             x.scene,
             x.triangles,
             lead(&x.frame),
@@ -139,24 +139,36 @@ fn headline(s: &mut String, r: &Report) {
 }
 
 fn newton(s: &mut String, r: &Report) {
-    if r.newton.is_empty() && r.published.is_empty() {
+    if r.peer_scenes.is_empty() && r.published.is_empty() {
         return;
     }
-    let _ = writeln!(s, "\n## Newton's two-sheet scenes\n");
-    let _ = writeln!(s, "Two 256 × 256-vertex sheets at 0.01 spacing, 0.006 apart, h = 0.012 (`scene::two_sheets(256, 0.01, 0.006)`, every cell split along its (i, j)–(i+1, j+1) diagonal; the other diagonal gives the same counts), and 1024 copies of the 16 × 16 version a sheet's width apart (`scene::sheet_copies(16, 1024, 0.01, 0.006)`). Check values: Newton's counts. Frame passes are GPU medians (timestamps).\n");
-    let _ = writeln!(s, "| scene | triangles | {LEAD_HEAD} | refit | traverse | narrow | canonical order | build GPU | vertex-face | edge-edge | Newton's counts | GPU = Newton | CPU path = Newton | accuracy | Newton's ms (H100) |\n|---|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---|---|---:|");
-    for x in &r.newton {
+    let _ = writeln!(
+        s,
+        "\n## The peers' scenes: Newton's two sheets, Warp's pleated cloth\n"
+    );
+    let _ = writeln!(s, "Newton: two 256 × 256-vertex sheets at 0.01 spacing, 0.006 apart, h = 0.012 (`scene::two_sheets(256, 0.01, 0.006)`, every cell split along its (i, j)–(i+1, j+1) diagonal; the other diagonal gives the same counts), and 1024 copies of the 16 × 16 version a sheet's width apart (`scene::sheet_copies(16, 1024, 0.01, 0.006)`), checked against Newton's counts. Pleated cloth: `scene::pleated_cloth(n, 1)`, an accordion of walls 0.4 cells apart (about 0.8 h), h = half the median edge, checked against the f64 brute force where it fits, else the CPU path (the peer's own pleat generator is not ours: its counts are not comparable one to one). Frame passes are GPU medians (timestamps).\n");
+    let _ = writeln!(s, "| scene | triangles | h | {LEAD_HEAD} | refit | traverse | narrow | canonical order | build GPU | vertex-face | edge-edge | peer's counts | GPU = peer | CPU path = peer | accuracy | peer | peer's ms (H100) |\n|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---|---|---:|");
+    let yes = |b: Option<bool>| match b {
+        Some(true) => "yes",
+        Some(false) => "**no**",
+        None => "–",
+    };
+    for x in &r.peer_scenes {
         let p = |l: &str| {
             x.passes
                 .iter()
                 .find(|(n, _)| n == l)
                 .map_or(0.0, |(_, t)| *t)
         };
+        let check = x
+            .check
+            .map_or("–".to_string(), |(vf, ee)| format!("{vf} / {ee}"));
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} / {} | {} | {} | {} | {} |",
+            "| {} | {} | {:.5} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             x.scene,
             x.triangles,
+            x.h,
             lead(&x.frame),
             f(p("selvedge.refit")),
             f(p("selvedge.traverse")),
@@ -165,12 +177,12 @@ fn newton(s: &mut String, r: &Report) {
             f(x.gpu_build_ms),
             x.vertex_face,
             x.edge_edge,
-            x.check_vertex_face,
-            x.check_edge_edge,
-            if x.matches_check { "yes" } else { "**no**" },
-            if x.cpu_matches_check { "yes" } else { "**no**" },
+            check,
+            yes(x.matches_check),
+            yes(x.cpu_matches_check),
             acc(&x.accuracy),
-            f(x.newton_ms)
+            x.peer,
+            x.peer_ms.map_or("–".to_string(), f)
         );
     }
     let _ = writeln!(s, "\nPeers' own figures (quoted, not measured here; another card and date — compare with care):\n");

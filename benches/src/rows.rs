@@ -232,7 +232,7 @@ pub struct RealRow {
 
 /// Newton's two-sheet scenes (see [`crate::newton`]).
 #[derive(Clone, Debug, Serialize)]
-pub struct NewtonRow {
+pub struct PeerSceneRow {
     pub scene: String,
     pub triangles: usize,
     pub h: f64,
@@ -241,16 +241,16 @@ pub struct NewtonRow {
     pub passes: Vec<(String, f64)>,
     pub vertex_face: usize,
     pub edge_edge: usize,
-    /// Newton's counts for the scene (vertex-face, edge-edge).
-    pub check_vertex_face: usize,
-    pub check_edge_edge: usize,
-    /// GPU counts equal Newton's.
-    pub matches_check: bool,
-    /// CPU path counts equal Newton's.
-    pub cpu_matches_check: bool,
+    /// The peer's counts for the scene (vertex-face, edge-edge), where published.
+    pub check: Option<(usize, usize)>,
+    /// GPU counts equal the peer's.
+    pub matches_check: Option<bool>,
+    /// CPU path counts equal the peer's.
+    pub cpu_matches_check: Option<bool>,
     pub accuracy: Accuracy,
-    /// Newton's own time per detection on its card (see `published`).
-    pub newton_ms: f64,
+    /// The peer (Newton, Warp BVH) and its own time per detection on its card (see `published`).
+    pub peer: String,
+    pub peer_ms: Option<f64>,
     #[serde(flatten)]
     pub frame: FrameFigures,
 }
@@ -281,7 +281,7 @@ pub struct Report {
     pub paper: Vec<PaperRow>,
     pub stages: Vec<StageRow>,
     pub scaling: Vec<ScaleRow>,
-    pub newton: Vec<NewtonRow>,
+    pub peer_scenes: Vec<PeerSceneRow>,
     pub published: Vec<Published>,
     pub speed_accuracy: Vec<AccuracyPoint>,
     pub stale: Vec<StaleRow>,

@@ -44,7 +44,7 @@ enum Command {
     },
     /// Write a generated scene as OBJ (to feed `contacts`, or another tool).
     Scene {
-        /// folded, crumpled or random.
+        /// folded, crumpled, pleated or random.
         kind: String,
         #[arg(long, default_value_t = 36_000)]
         triangles: usize,
@@ -452,8 +452,13 @@ fn write_scene(kind: &str, triangles: usize, seed: u64, out: &std::path::Path) -
     let mesh = match kind {
         "folded" => scene::folded_cloth(triangles, seed),
         "crumpled" => scene::crumpled_cloth(triangles, seed),
+        "pleated" => scene::pleated_cloth(triangles, seed),
         "random" => scene::random_triangles(triangles, 0.02, seed),
-        other => return Err(format!("unknown scene {other:?} (folded, crumpled, random)").into()),
+        other => {
+            return Err(
+                format!("unknown scene {other:?} (folded, crumpled, pleated, random)").into(),
+            )
+        }
     };
     let mut w = std::io::BufWriter::new(std::fs::File::create(out)?);
     selvedge_scenes::mesh_io::write_obj(&mesh, &mut w)?;

@@ -12,9 +12,11 @@
 mod animation;
 pub mod mesh_io;
 pub mod newton;
+mod pleat;
 
 pub use animation::{Animation, Crumpling, FastFlap, FoldClosing};
 pub use newton::{sheet_copies, two_sheets, Diagonal};
+pub use pleat::pleated_cloth;
 
 use glam::Vec3;
 use rand::{Rng, SeedableRng};
@@ -54,7 +56,7 @@ fn splitmix64(mut z: u64) -> u64 {
 
 /// Three values in [-1, 1) from (seed, vertex index): stateless, so vertices can be placed in
 /// parallel and an animation reproduces the same jitter at every frame.
-fn hash_jitter(seed: u64, index: usize) -> [f32; 3] {
+pub(crate) fn hash_jitter(seed: u64, index: usize) -> [f32; 3] {
     let mut h = splitmix64(seed ^ (index as u64).wrapping_mul(0xD1B5_4A32_D192_ED03));
     std::array::from_fn(|_| {
         h = splitmix64(h);
@@ -171,7 +173,7 @@ fn sheet_offset(waves: &[Wave], s: f32, y: f32) -> f32 {
 /// [`Pose::map`]) never makes two of them meet. Partly opened (bend angle < π), it is a
 /// staircase that stays embedded too, which is what lets animations fold without crossing.
 #[derive(Clone, Debug)]
-struct Zigzag {
+pub(crate) struct Zigzag {
     lengths: Vec<f32>,
     spacing: f32,
 }
@@ -208,10 +210,10 @@ impl Segment {
 
 /// A [`Zigzag`] with its bends turned by a given angle.
 #[derive(Clone, Debug)]
-struct Pose(Vec<Segment>);
+pub(crate) struct Pose(Vec<Segment>);
 
 impl Zigzag {
-    fn new(lengths: Vec<f32>, spacing: f32) -> Self {
+    pub(crate) fn new(lengths: Vec<f32>, spacing: f32) -> Self {
         Self { lengths, spacing }
     }
 
@@ -222,7 +224,7 @@ impl Zigzag {
 
     /// The centre line with every bend turned by `theta`: 0 is a straight line, π the closed
     /// stack (first strip along +x at height 0, the next along -x at height `spacing`, ...).
-    fn pose(&self, theta: f32) -> Pose {
+    pub(crate) fn pose(&self, theta: f32) -> Pose {
         let bend = self.bend_len();
         let kappa = theta / bend;
         let mut segments = Vec::with_capacity(2 * self.lengths.len());
@@ -261,7 +263,7 @@ impl Zigzag {
 impl Pose {
     /// The point at arc length `s`, offset by `v` along the left normal. Arc lengths past either
     /// end continue the end strips straight.
-    fn map(&self, s: f32, v: f32) -> [f32; 2] {
+    pub(crate) fn map(&self, s: f32, v: f32) -> [f32; 2] {
         let i = self.0.partition_point(|seg| seg.s0 <= s).saturating_sub(1);
         let Some(seg) = self.0.get(i) else {
             return [s, v];
@@ -274,7 +276,7 @@ impl Pose {
 
 /// Splits `total` arc length into strips proportional to `weights`, separated by bends of arc
 /// length `bend`, using fewer strips (the first weights) until each is at least `min_len`.
-fn strip_lengths(total: f32, bend: f32, weights: &[f32], min_len: f32) -> Vec<f32> {
+pub(crate) fn strip_lengths(total: f32, bend: f32, weights: &[f32], min_len: f32) -> Vec<f32> {
     for n in (2..=weights.len()).rev() {
         let w = &weights[..n];
         let sum: f32 = w.iter().sum();
