@@ -67,6 +67,7 @@ async fn run(adapter: Option<String>) -> selvedge::Result<()> {
             pairs: 1_000,
             vertex_face: 100,
             edge_edge: 100,
+            ..Default::default()
         }),
         ..Config::new(h)
     };

@@ -211,6 +211,7 @@ impl Buffers {
             Res::BlockSums => whole(&self.block_sums),
             Res::Counters => whole(&self.counters),
             Res::Args => whole(&self.args),
+            other => panic!("{other:?} is a cloth_object binding (detector::bind::bind_object)"),
         }
     }
 

@@ -1,6 +1,9 @@
 //! Contact records as the caller reads them, in a canonical order.
 
-use crate::types::{GpuEdgeEdge, GpuVertexFace, ADJACENT_BIT};
+use crate::types::{
+    GpuEdgeEdge, GpuObstacleEdgeEdge, GpuObstacleFaceVertex, GpuObstacleVertexFace,
+    GpuVertexFace, ADJACENT_BIT,
+};
 
 /// Two distinct triangles (a < b) whose boxes, each inflated by h/2, overlap.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -32,12 +35,144 @@ pub struct EdgeEdge {
     pub t: f32,
 }
 
+/// Cloth vertex `vertex` within h of face `face` of obstacle `obstacle`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObstacleVertexFace {
+    pub vertex: u32,
+    pub obstacle: u32,
+    pub face: u32,
+    pub distance: f32,
+    /// Weights of the obstacle face's vertices at the closest point.
+    pub barycentric: [f32; 3],
+}
+
+/// Obstacle vertex `vertex` (of obstacle `obstacle`) within h of cloth face `face`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObstacleFaceVertex {
+    pub face: u32,
+    pub obstacle: u32,
+    pub vertex: u32,
+    pub distance: f32,
+    /// Weights of the cloth face's vertices at the closest point.
+    pub barycentric: [f32; 3],
+}
+
+/// Cloth edge `a` and edge `b` of obstacle `obstacle` within h, each (low, high).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObstacleEdgeEdge {
+    pub a: [u32; 2],
+    pub obstacle: u32,
+    pub b: [u32; 2],
+    pub distance: f32,
+    /// Closest point on `a` is a[0] + s (a[1] - a[0]); on `b`, b[0] + t (b[1] - b[0]).
+    pub s: f32,
+    pub t: f32,
+}
+
+/// Cloth–object contacts, each list sorted by its indices ((vertex, obstacle, face),
+/// (face, obstacle, vertex), (a, obstacle, b)), without duplicates.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ClothObjectContacts {
+    pub vertex_face: Vec<ObstacleVertexFace>,
+    pub face_vertex: Vec<ObstacleFaceVertex>,
+    pub edge_edge: Vec<ObstacleEdgeEdge>,
+}
+
+impl ClothObjectContacts {
+    /// Records as the cloth_object narrow phase lays them out (any order), sorted.
+    pub fn from_gpu_bytes(bytes: [&[u8]; 3]) -> Self {
+        let mut c = Self {
+            vertex_face: records(bytes[0], |c: GpuObstacleVertexFace| ObstacleVertexFace {
+                vertex: c.v,
+                obstacle: c.obstacle,
+                face: c.f,
+                distance: c.dist,
+                barycentric: c.bary,
+            }),
+            face_vertex: records(bytes[1], |c: GpuObstacleFaceVertex| ObstacleFaceVertex {
+                face: c.f,
+                obstacle: c.obstacle,
+                vertex: c.v,
+                distance: c.dist,
+                barycentric: c.bary,
+            }),
+            edge_edge: records(bytes[2], |c: GpuObstacleEdgeEdge| ObstacleEdgeEdge {
+                a: c.a,
+                obstacle: c.obstacle,
+                b: c.b,
+                distance: c.dist,
+                s: c.s,
+                t: c.t,
+            }),
+        };
+        c.sort();
+        c
+    }
+
+    /// Sorts every list into canonical order (duplicates kept).
+    pub fn sort(&mut self) {
+        self.vertex_face
+            .sort_unstable_by_key(|c| (c.vertex, c.obstacle, c.face));
+        self.face_vertex
+            .sort_unstable_by_key(|c| (c.face, c.obstacle, c.vertex));
+        self.edge_edge
+            .sort_unstable_by_key(|c| (c.a, c.obstacle, c.b));
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.vertex_face.is_empty() && self.face_vertex.is_empty() && self.edge_edge.is_empty()
+    }
+
+    pub fn len(&self) -> usize {
+        self.vertex_face.len() + self.face_vertex.len() + self.edge_edge.len()
+    }
+
+    /// `[cloth vertex, obstacle, obstacle face]` per vertex–face contact.
+    pub fn vf_keys(&self) -> Vec<[u32; 3]> {
+        self.vertex_face
+            .iter()
+            .map(|c| [c.vertex, c.obstacle, c.face])
+            .collect()
+    }
+    /// `[cloth face, obstacle, obstacle vertex]` per face–vertex contact.
+    pub fn fv_keys(&self) -> Vec<[u32; 3]> {
+        self.face_vertex
+            .iter()
+            .map(|c| [c.face, c.obstacle, c.vertex])
+            .collect()
+    }
+    /// `[a0, a1, obstacle, b0, b1]` per edge–edge contact.
+    pub fn ee_keys(&self) -> Vec<[u32; 5]> {
+        self.edge_edge
+            .iter()
+            .map(|c| [c.a[0], c.a[1], c.obstacle, c.b[0], c.b[1]])
+            .collect()
+    }
+
+    /// Every list strictly ascending: sorted, and no record twice.
+    pub fn is_canonical(&self) -> bool {
+        fn ascending<K: Ord>(keys: &[K]) -> bool {
+            keys.windows(2).all(|w| w[0] < w[1])
+        }
+        ascending(&self.vf_keys()) && ascending(&self.fv_keys()) && ascending(&self.ee_keys())
+    }
+
+    /// Same index sets (distances may differ in the last bits between GPU and CPU).
+    pub fn same_sets(&self, other: &Self) -> bool {
+        self.vf_keys() == other.vf_keys()
+            && self.fv_keys() == other.fv_keys()
+            && self.ee_keys() == other.ee_keys()
+    }
+}
+
 /// Contacts of one frame, sorted ascending by indices, without duplicates.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Contacts {
     pub triangle_pairs: Vec<TrianglePair>,
     pub vertex_face: Vec<VertexFace>,
     pub edge_edge: Vec<EdgeEdge>,
+    /// Contacts between the cloth and the detector's obstacles (empty without obstacles).
+    pub cloth_object: ClothObjectContacts,
 }
 
 /// Records as the pipeline wrote them (any order).
@@ -110,6 +245,7 @@ impl RawContacts {
             triangle_pairs: self.pairs.into_iter().map(pair).collect(),
             vertex_face: self.vertex_face.iter().map(vertex_face).collect(),
             edge_edge: self.edge_edge.iter().map(edge_edge).collect(),
+            ..Default::default()
         };
         c.sort();
         c
@@ -123,6 +259,7 @@ impl Contacts {
             triangle_pairs: records(bytes[0], pair),
             vertex_face: records(bytes[1], |c: GpuVertexFace| vertex_face(&c)),
             edge_edge: records(bytes[2], |c: GpuEdgeEdge| edge_edge(&c)),
+            ..Default::default()
         }
     }
 
@@ -132,6 +269,7 @@ impl Contacts {
         self.vertex_face
             .sort_unstable_by_key(|c| (c.vertex, c.face));
         self.edge_edge.sort_unstable_by_key(|c| (c.a, c.b));
+        self.cloth_object.sort();
     }
 
     /// Every list strictly ascending by its indices: sorted, and no record twice.
@@ -139,7 +277,10 @@ impl Contacts {
         fn ascending<K: Ord>(keys: &[K]) -> bool {
             keys.windows(2).all(|w| w[0] < w[1])
         }
-        ascending(&self.pair_keys()) && ascending(&self.vf_keys()) && ascending(&self.ee_keys())
+        ascending(&self.pair_keys())
+            && ascending(&self.vf_keys())
+            && ascending(&self.ee_keys())
+            && self.cloth_object.is_canonical()
     }
 
     pub fn pair_keys(&self) -> Vec<(u32, u32)> {
@@ -165,6 +306,11 @@ impl Contacts {
         self.triangle_pairs.hash(&mut h);
         self.vf_keys().hash(&mut h);
         self.ee_keys().hash(&mut h);
+        // Only when present, so fingerprints without obstacles are what they were.
+        if !self.cloth_object.is_empty() {
+            let o = &self.cloth_object;
+            (o.vf_keys(), o.fv_keys(), o.ee_keys()).hash(&mut h);
+        }
         format!("{:016x}", h.finish())
     }
 
@@ -173,5 +319,6 @@ impl Contacts {
         self.triangle_pairs == other.triangle_pairs
             && self.vf_keys() == other.vf_keys()
             && self.ee_keys() == other.ee_keys()
+            && self.cloth_object.same_sets(&other.cloth_object)
     }
 }

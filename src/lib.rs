@@ -47,8 +47,14 @@ mod types;
 pub mod validate;
 
 pub use config::{Config, OverflowPolicy, PassMode};
-pub use contacts::{Contacts, EdgeEdge, RawContacts, TrianglePair, VertexFace};
-pub use detector::{Counts, Detector, FrameId, OutputBuffers, VertexBuffer};
+pub use contacts::{
+    ClothObjectContacts, Contacts, EdgeEdge, ObstacleEdgeEdge, ObstacleFaceVertex,
+    ObstacleVertexFace, RawContacts, TrianglePair, VertexFace,
+};
+pub use detector::{
+    ClothObjectBuffers, Counts, Detector, FrameId, ObstacleBuffers, ObstacleId, OutputBuffers,
+    VertexBuffer,
+};
 pub use error::{Error, Result};
 pub use mesh::Mesh;
 pub use pipelines::Pipelines;

@@ -1,7 +1,7 @@
 //! Every entry point compiled for one device: build once, share (`Arc`) between detectors.
 
 use crate::error::{Error, Result};
-use crate::stages::{Access, Binding, Entry, Kernels, KERNELS};
+use crate::stages::{Access, Binding, Entry, Kernels, ObjectKernels, KERNELS, OBJECT_KERNELS};
 
 /// One compiled entry point.
 #[derive(Debug)]
@@ -15,6 +15,7 @@ pub struct Compiled {
 #[derive(Debug)]
 pub struct Pipelines {
     pub(crate) kernels: Kernels<Compiled>,
+    pub(crate) object: ObjectKernels<Compiled>,
 }
 
 fn layout_entry(binding: &Binding) -> wgpu::BindGroupLayoutEntry {
@@ -43,7 +44,8 @@ impl Pipelines {
     pub async fn new(device: &wgpu::Device) -> Result<Self> {
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let mut modules: Vec<(&str, wgpu::ShaderModule)> = Vec::new();
-        let kernels = KERNELS.map(|entry| {
+        let mut build = |entry: &&'static Entry| {
+            let entry: &'static Entry = entry;
             let shader = entry.shader;
             let module = match modules.iter().find(|(name, _)| *name == shader.name) {
                 Some((_, m)) => m.clone(),
@@ -57,14 +59,16 @@ impl Pipelines {
                 }
             };
             compile(device, entry, &module)
-        });
+        };
+        let kernels = KERNELS.map(&mut build);
+        let object = OBJECT_KERNELS.map(&mut build);
         if let Some(e) = scope.pop().await {
             return Err(Error::Wgpu {
                 context: "compiling the stages' shaders".into(),
                 message: e.to_string(),
             });
         }
-        Ok(Self { kernels })
+        Ok(Self { kernels, object })
     }
 }
 

@@ -1,8 +1,12 @@
-//! WGSL sources. Each stage module owns its [`Shader`]; `wgsl/shared/types.wgsl` is prepended to
-//! every one, so errors name the stage's file.
+//! WGSL sources. Each stage module owns its [`Shader`]; `wgsl/shared/types.wgsl` and
+//! `wgsl/shared/distance.wgsl` are prepended to every one, so errors name the stage's file.
 
 pub const SHARED_PATH: &str = "wgsl/shared/types.wgsl";
-const SHARED: &str = include_str!("../wgsl/shared/types.wgsl");
+const SHARED: &str = concat!(
+    include_str!("../wgsl/shared/types.wgsl"),
+    "\n",
+    include_str!("../wgsl/shared/distance.wgsl")
+);
 
 /// One stage's WGSL file.
 #[derive(Debug)]

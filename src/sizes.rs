@@ -337,6 +337,12 @@ pub struct Capacities {
     pub pairs: u32,
     pub vertex_face: u32,
     pub edge_edge: u32,
+    /// (cloth triangle, obstacle triangle) candidates, all obstacles together.
+    pub cloth_object_pairs: u32,
+    /// Cloth vertex–obstacle face, cloth face–obstacle vertex, cloth edge–obstacle edge.
+    pub cloth_object_vf: u32,
+    pub cloth_object_fv: u32,
+    pub cloth_object_ee: u32,
 }
 
 impl Capacities {
@@ -347,7 +353,54 @@ impl Capacities {
             pairs: base.saturating_mul(8),
             vertex_face: base.saturating_mul(2),
             edge_edge: base.saturating_mul(4),
+            cloth_object_pairs: base.saturating_mul(4),
+            cloth_object_vf: base,
+            cloth_object_fv: base,
+            cloth_object_ee: base.saturating_mul(2),
         }
+    }
+}
+
+/// Byte sizes of the cloth_object buffers (allocated with the first obstacle).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ObjectSizes {
+    pub pairs: u64,
+    pub vf: u64,
+    pub fv: u64,
+    pub ee: u64,
+    /// Per obstacle: its indirect grid (16 bytes) and its pair range (8 bytes).
+    pub args: u64,
+    pub ranges: u64,
+}
+
+impl ObjectSizes {
+    pub fn new(caps: &Capacities, obstacles: u32) -> Self {
+        let n = obstacles.max(1) as u64;
+        Self {
+            pairs: nz(48 * caps.cloth_object_pairs as u64),
+            vf: nz(32 * caps.cloth_object_vf as u64),
+            fv: nz(32 * caps.cloth_object_fv as u64),
+            ee: nz(32 * caps.cloth_object_ee as u64),
+            args: 16 * n,
+            ranges: nz(8 * n),
+        }
+    }
+
+    pub fn total(&self) -> u64 {
+        self.pairs + self.vf + self.fv + self.ee + self.args + self.ranges
+    }
+
+    /// The largest binding, for the device-limit check.
+    pub fn largest(&self) -> (&'static str, u64) {
+        [
+            ("cloth_object pairs", self.pairs),
+            ("cloth_object vertex_face", self.vf),
+            ("cloth_object face_vertex", self.fv),
+            ("cloth_object edge_edge", self.ee),
+        ]
+        .into_iter()
+        .max_by_key(|x| x.1)
+        .unwrap()
     }
 }
 

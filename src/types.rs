@@ -82,6 +82,71 @@ pub struct GpuEdgeEdge {
 }
 const _: () = assert!(std::mem::size_of::<GpuEdgeEdge>() == 32);
 
+/// Per-obstacle values of the cloth_object stage (`ObjectParams` in WGSL).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
+pub struct ObjectParams {
+    pub obstacle: u32,
+    pub num_tris: u32,
+    pub pos_offset: u32,
+    pub pos_stride: u32,
+    pub cap_pairs: u32,
+    pub cap_vf: u32,
+    pub cap_fv: u32,
+    pub cap_ee: u32,
+}
+const _: () = assert!(std::mem::size_of::<ObjectParams>() == 32);
+
+/// A (cloth triangle, obstacle triangle) candidate (`ObjectPair` in WGSL): `tris` = (cloth
+/// triangle, obstacle triangle, cloth mask | obstacle mask << 8, 0), then both triangles' vertices.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
+pub struct ObjectPair {
+    pub tris: [u32; 4],
+    pub cloth: [u32; 4],
+    pub obstacle: [u32; 4],
+}
+const _: () = assert!(std::mem::size_of::<ObjectPair>() == 48);
+
+/// Cloth vertex `v` within h of face `f` of obstacle `obstacle` (`ObstacleVertexFace` in WGSL).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GpuObstacleVertexFace {
+    pub v: u32,
+    pub obstacle: u32,
+    pub f: u32,
+    pub dist: f32,
+    pub bary: [f32; 3],
+    pub _pad: u32,
+}
+const _: () = assert!(std::mem::size_of::<GpuObstacleVertexFace>() == 32);
+
+/// Obstacle vertex `v` within h of cloth face `f` (`ObstacleFaceVertex` in WGSL).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GpuObstacleFaceVertex {
+    pub f: u32,
+    pub obstacle: u32,
+    pub v: u32,
+    pub dist: f32,
+    pub bary: [f32; 3],
+    pub _pad: u32,
+}
+const _: () = assert!(std::mem::size_of::<GpuObstacleFaceVertex>() == 32);
+
+/// Cloth edge `a` and obstacle edge `b`, each (low, high) (`ObstacleEdgeEdge` in WGSL).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GpuObstacleEdgeEdge {
+    pub a: [u32; 2],
+    pub obstacle: u32,
+    pub b: [u32; 2],
+    pub dist: f32,
+    pub s: f32,
+    pub t: f32,
+}
+const _: () = assert!(std::mem::size_of::<GpuObstacleEdgeEdge>() == 32);
+
 /// "No triangle" / sort sentinel.
 pub const NONE: u32 = u32::MAX;
 /// Bit of a pair's second index: the two triangles share a vertex.
@@ -92,7 +157,15 @@ pub const C_VF: usize = 1;
 pub const C_EE: usize = 2;
 pub const C_FLAGS: usize = 3;
 pub const C_VISITS: usize = 4;
-pub const NUM_COUNTERS: usize = 5;
+/// Cloth–object contacts: cloth vertex–obstacle face, cloth face–obstacle vertex, edge–edge.
+pub const C_OVF: usize = 5;
+pub const C_OFV: usize = 6;
+pub const C_OEE: usize = 7;
+// Slots 8 and 9 belong to the CCD stage.
+/// (cloth triangle, obstacle triangle) candidates of every obstacle.
+pub const C_OPAIRS: usize = 10;
+/// Slot 11 is free (keeps the counters 16-byte sized).
+pub const NUM_COUNTERS: usize = 12;
 /// Bits of the flags counter.
 pub const FLAG_NONFINITE: u32 = 1;
 /// A record counter passed 2^32 - 1 (its count is wrong).

@@ -4,8 +4,8 @@
 
 use std::collections::HashSet;
 
-use crate::contacts::{Contacts, RawContacts};
-use crate::cpu::brute_force::Oracle;
+use crate::contacts::{ClothObjectContacts, Contacts, RawContacts};
+use crate::cpu::brute_force::{ObjectOracle, Oracle};
 use crate::mesh::Mesh;
 use crate::sizes::{TreeShape, TRAVERSE_STACK};
 use crate::types::{Node, NONE};
@@ -196,6 +196,21 @@ pub fn compare_with_oracle(found: &Contacts, oracle: &Oracle, band: f64) -> Comp
         "edge-edge",
         &mut out,
     );
+    out
+}
+
+/// [`compare_with_oracle`] for cloth–object contacts, with the same band.
+pub fn compare_cloth_object(
+    found: &ClothObjectContacts,
+    oracle: &ObjectOracle,
+    band: f64,
+) -> Comparison {
+    let h = oracle.h;
+    let mut out = Comparison::default();
+    let (lo, hi) = (h - band, h + band);
+    compare_set(&found.vf_keys(), &oracle.vertex_face, lo, hi, "cloth-object vertex-face", &mut out);
+    compare_set(&found.fv_keys(), &oracle.face_vertex, lo, hi, "cloth-object face-vertex", &mut out);
+    compare_set(&found.ee_keys(), &oracle.edge_edge, lo, hi, "cloth-object edge-edge", &mut out);
     out
 }
 

@@ -93,6 +93,7 @@ fn the_engine_grows_outputs_and_sees_a_new_generation() {
         pairs: 100,
         vertex_face: 10,
         edge_edge: 10,
+        ..Default::default()
     };
     let config = Config {
         capacities: Some(tiny),

@@ -431,6 +431,7 @@ fn over_the_device_limits_is_a_typed_error_naming_the_limit() {
         pairs: too_many,
         vertex_face: 16,
         edge_edge: 16,
+        ..Default::default()
     };
     match selvedge::Detector::new(
         &g.device,

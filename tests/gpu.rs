@@ -244,6 +244,7 @@ fn overflow_reports_exact_count_or_regrows() {
         pairs: 64,
         vertex_face: 16,
         edge_edge: 16,
+        ..Default::default()
     };
     let (_, want) = gpu_contacts(&mesh, Config::new(h));
     let mut det = detector(

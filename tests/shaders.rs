@@ -7,8 +7,11 @@ use std::collections::BTreeMap;
 use naga::valid::GlobalUse;
 use naga::{AddressSpace, StorageAccess};
 use selvedge::low_level::shaders::Shader;
-use selvedge::low_level::stages::{self, Access, KERNELS};
-use selvedge::low_level::types::{GpuEdgeEdge, GpuVertexFace, Node, Params, PassParams};
+use selvedge::low_level::stages::{self, Access, Entry, KERNELS, OBJECT_KERNELS};
+use selvedge::low_level::types::{
+    GpuEdgeEdge, GpuObstacleEdgeEdge, GpuObstacleFaceVertex, GpuObstacleVertexFace, GpuVertexFace,
+    Node, ObjectPair, ObjectParams, Params, PassParams,
+};
 
 /// Parses and validates a stage with naga, as wgpu will; errors name the stage's file.
 fn validate(shader: &Shader) -> (naga::Module, naga::valid::ModuleInfo) {
@@ -31,10 +34,20 @@ const MAX_DYNAMIC_UNIFORM_BUFFERS: usize = 8;
 const MAX_WORKGROUP_STORAGE: u32 = 16_384;
 const MAX_INVOCATIONS: u32 = 256;
 
+/// Every entry point: the one-mesh stages, then the two-mesh ones.
+fn entries() -> impl Iterator<Item = &'static Entry> {
+    KERNELS
+        .iter()
+        .copied()
+        .chain(OBJECT_KERNELS.iter().copied())
+        .collect::<Vec<_>>()
+        .into_iter()
+}
+
 /// Each stage's shader once, in pipeline order.
 fn shaders() -> Vec<&'static Shader> {
     let mut out: Vec<&'static Shader> = Vec::new();
-    for e in KERNELS.iter() {
+    for e in entries() {
         if !out.iter().any(|s| s.name == e.shader.name) {
             out.push(e.shader);
         }
@@ -64,7 +77,8 @@ fn every_stage_file_is_named_after_its_stage() {
             "refit",
             "traverse",
             "narrow_phase",
-            "canonical_order"
+            "canonical_order",
+            "cloth_object"
         ]
     );
     for shader in shaders() {
@@ -102,11 +116,26 @@ fn struct_sizes_match_rust() {
         size_of("EdgeEdge") as usize,
         std::mem::size_of::<GpuEdgeEdge>()
     );
+    for (name, size) in [
+        ("ObjectParams", std::mem::size_of::<ObjectParams>()),
+        ("ObjectPair", std::mem::size_of::<ObjectPair>()),
+        (
+            "ObstacleVertexFace",
+            std::mem::size_of::<GpuObstacleVertexFace>(),
+        ),
+        (
+            "ObstacleFaceVertex",
+            std::mem::size_of::<GpuObstacleFaceVertex>(),
+        ),
+        ("ObstacleEdgeEdge", std::mem::size_of::<GpuObstacleEdgeEdge>()),
+    ] {
+        assert_eq!(size_of(name) as usize, size, "{name}");
+    }
 }
 
 #[test]
 fn bindings_workgroups_and_limits_match() {
-    for entry in KERNELS.iter() {
+    for entry in entries() {
         let desc = entry.shader;
         let (module, info) = validate(desc);
         {
@@ -207,10 +236,12 @@ fn shader_constants_match_rust() {
         "const ST: u32 = {}u;",
         selvedge::low_level::sizes::SUBTREE_SLOTS
     )));
-    assert!(body("traverse").contains(&format!(
-        "const STACK: u32 = {}u;",
-        selvedge::low_level::sizes::TRAVERSE_STACK
-    )));
+    for stage in ["traverse", "cloth_object"] {
+        assert!(body(stage).contains(&format!(
+            "const STACK: u32 = {}u;",
+            selvedge::low_level::sizes::TRAVERSE_STACK
+        )));
+    }
     let shared = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/wgsl/shared/types.wgsl"

@@ -8,7 +8,10 @@
 use glam::DVec3;
 use rayon::prelude::*;
 
+mod cloth_object;
 pub mod distance;
+
+pub use cloth_object::{cloth_object, ObjectOracle};
 
 use crate::mesh::Mesh;
 use crate::topology::Topology;

@@ -6,6 +6,7 @@ pub mod bitonic_sort;
 pub mod brute_force;
 pub mod canonical_order;
 pub mod centroid_aabb;
+pub mod cloth_object;
 pub mod longest_axis;
 pub mod narrow_phase;
 pub mod r_triangle;

@@ -4,7 +4,9 @@
 use crate::buffers::Buffers;
 use crate::pipelines::Pipelines;
 use crate::sizes::Dispatch;
-use crate::stages::Kernels;
+use crate::stages::{Entry, Kernels, ObjectKernels, Res};
+
+use super::obstacle::ObjectBuffers;
 
 pub(super) struct Bound {
     pipeline: wgpu::ComputePipeline,
@@ -39,6 +41,70 @@ impl Bound {
     }
 }
 
+fn whole(buffer: &wgpu::Buffer) -> wgpu::BufferBinding<'_> {
+    wgpu::BufferBinding {
+        buffer,
+        offset: 0,
+        size: None,
+    }
+}
+
+/// `cloth_object`'s bind groups for one obstacle: cloth resources from `cloth`, `Obstacle*` from
+/// `obstacle`, the shared lists from `object` (again after any of them is replaced).
+pub(super) fn bind_object(
+    device: &wgpu::Device,
+    pipelines: &Pipelines,
+    cloth: &Buffers,
+    obstacle: &Buffers,
+    uniform: &wgpu::Buffer,
+    object: &ObjectBuffers,
+) -> ObjectKernels<Bound> {
+    pipelines.object.map(|k| {
+        let resolve = |res: Res| match res {
+            Res::ObjectParams => whole(uniform),
+            Res::ObstacleNodes => obstacle.resolve(Res::Nodes, 0),
+            Res::ObstacleTriangles => obstacle.resolve(Res::Triangles, 0),
+            Res::ObstacleOwned => obstacle.resolve(Res::Owned, 0),
+            Res::ObstaclePositions => obstacle.resolve(Res::Positions, 0),
+            Res::ObjectPairs => whole(&object.pairs),
+            Res::ObjectArgs => whole(&object.args),
+            Res::ObjectRanges => whole(&object.ranges),
+            Res::ObjectVertexFace => whole(&object.vertex_face),
+            Res::ObjectFaceVertex => whole(&object.face_vertex),
+            Res::ObjectEdgeEdge => whole(&object.edge_edge),
+            other => cloth.resolve(other, 0),
+        };
+        let group = make_group(device, k.entry, &k.layout, 0, resolve);
+        Bound {
+            pipeline: k.pipeline.clone(),
+            groups: [group.clone(), group],
+            dynamic: k.entry.dynamic(),
+        }
+    })
+}
+
+fn make_group<'a>(
+    device: &wgpu::Device,
+    entry: &Entry,
+    layout: &wgpu::BindGroupLayout,
+    parity: usize,
+    resolve: impl Fn(Res) -> wgpu::BufferBinding<'a>,
+) -> wgpu::BindGroup {
+    let entries: Vec<_> = entry
+        .bindings
+        .iter()
+        .map(|b| wgpu::BindGroupEntry {
+            binding: b.binding,
+            resource: wgpu::BindingResource::Buffer(resolve(b.res)),
+        })
+        .collect();
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(&format!("{}.{parity}", entry.label())),
+        layout,
+        entries: &entries,
+    })
+}
+
 /// Bind groups for every entry point over `buffers` (again after outputs are regrown).
 pub(super) fn bind_all(
     device: &wgpu::Device,
@@ -46,21 +112,9 @@ pub(super) fn bind_all(
     buffers: &Buffers,
 ) -> Kernels<Bound> {
     pipelines.kernels.map(|k| {
-        let label = k.entry.label();
         let groups = std::array::from_fn(|parity| {
-            let entries: Vec<_> = k
-                .entry
-                .bindings
-                .iter()
-                .map(|b| wgpu::BindGroupEntry {
-                    binding: b.binding,
-                    resource: wgpu::BindingResource::Buffer(buffers.resolve(b.res, parity)),
-                })
-                .collect();
-            device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some(&format!("{label}.{parity}")),
-                layout: &k.layout,
-                entries: &entries,
+            make_group(device, k.entry, &k.layout, parity, |res| {
+                buffers.resolve(res, parity)
             })
         });
         Bound {

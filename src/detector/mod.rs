@@ -4,6 +4,7 @@
 //! (overflow and rebuild).
 
 mod bind;
+mod obstacle;
 mod policy;
 mod readback;
 mod record;
@@ -11,6 +12,7 @@ mod ring;
 
 use std::sync::Arc;
 
+pub use obstacle::{ClothObjectBuffers, ObstacleBuffers, ObstacleId};
 pub use readback::Counts;
 pub use ring::FrameId;
 
@@ -36,6 +38,8 @@ pub struct OutputBuffers<'a> {
     pub vertex_face: &'a wgpu::Buffer,
     pub edge_edge: &'a wgpu::Buffer,
     pub counters: &'a wgpu::Buffer,
+    /// Cloth–object contacts (counters slots 5, 6, 7), as the narrow phase wrote them.
+    pub cloth_object: ClothObjectBuffers<'a>,
     pub capacities: Capacities,
     pub generation: u64,
 }
@@ -70,10 +74,15 @@ pub struct Detector {
     frames: u64,
     /// The last counters read, and their frame.
     last_counts: Option<(FrameId, Counts)>,
-    /// Grow-only staging per list (pairs, vertex-face, edge-edge) for record readback.
-    staging: [Option<wgpu::Buffer>; 3],
+    /// Obstacles, in add order (their index is their [`ObstacleId`]).
+    obstacles: Vec<obstacle::Obstacle>,
+    /// The cloth_object lists (placeholders while there are no obstacles).
+    object: obstacle::ObjectBuffers,
+    /// Grow-only staging per list (pairs, vertex-face, edge-edge, then the cloth–object
+    /// vertex-face, face-vertex, edge-edge) for record readback.
+    staging: [Option<wgpu::Buffer>; 6],
     /// Which staging buffers are mapped now.
-    mapped: [bool; 3],
+    mapped: [bool; 6],
     second_trips: usize,
     host_sorts: usize,
     /// Bumped whenever the output buffers are replaced (bind groups over them go stale).
@@ -117,56 +126,8 @@ impl Detector {
         triangles: &[[u32; 3]],
         config: Config,
     ) -> Result<Self> {
-        let VertexBuffer {
-            buffer: vertex_buffer,
-            offset_bytes,
-            stride_bytes,
-            num_vertices,
-        } = vertices;
-        if !offset_bytes.is_multiple_of(4) || !stride_bytes.is_multiple_of(4) || stride_bytes < 12 {
-            return Err(Error::BadPositionLayout(format!(
-                "offset {offset_bytes} and stride {stride_bytes} must be multiples of 4, stride >= 12"
-            )));
-        }
-        if !vertex_buffer.usage().contains(wgpu::BufferUsages::STORAGE) {
-            return Err(Error::BadPositionLayout(
-                "the vertex buffer needs BufferUsages::STORAGE".into(),
-            ));
-        }
-        let needed = if num_vertices == 0 {
-            0
-        } else {
-            offset_bytes + (num_vertices as u64 - 1) * stride_bytes + 12
-        };
-        if needed > vertex_buffer.size() {
-            return Err(Error::BadPositionLayout(format!(
-                "{num_vertices} positions need {needed} bytes, the buffer has {}",
-                vertex_buffer.size()
-            )));
-        }
-        // Bind only the range the positions span, from an aligned start: the rest of the
-        // engine's buffer may be larger than a binding can be.
-        let align = u64::from(device.limits().min_storage_buffer_offset_alignment);
-        let start = offset_bytes / align * align;
-        let range = needed.saturating_sub(start).max(16).next_multiple_of(4);
-        let limit = device.limits().max_storage_buffer_binding_size;
-        if range > limit {
-            return Err(Error::DeviceLimit {
-                what: "the engine vertex buffer's position range",
-                limit: "max_storage_buffer_binding_size",
-                needed: range,
-                available: limit,
-            });
-        }
-        let topology = Topology::new(num_vertices, triangles)?;
-        let pos = PositionBuffer {
-            buffer: vertex_buffer.clone(),
-            binding_offset: start,
-            binding_size: range.min(vertex_buffer.size() - start),
-            offset_words: ((offset_bytes - start) / 4) as u32,
-            stride_words: (stride_bytes / 4) as u32,
-            owned: false,
-        };
+        let pos = engine_positions(device, vertices)?;
+        let topology = Topology::new(vertices.num_vertices, triangles)?;
         Self::with_topology(device, queue, pipelines, topology, Some(pos), config)
     }
 
@@ -192,7 +153,7 @@ impl Detector {
             &plan,
             config.read_pairs,
         );
-        check_limits(device, &sizes)?;
+        check_limits(device, sizes.largest())?;
         let buffers = Buffers::new(
             device,
             sizes,
@@ -202,23 +163,12 @@ impl Detector {
             &plan.table_bytes(),
         );
         let kernels = bind::bind_all(device, &pipelines, &buffers);
-        let pos = &buffers.positions;
         let params = Params {
-            num_tris: shape.triangles,
-            num_verts: topology.num_vertices,
-            levels: shape.levels,
-            virtual_len: shape.virtual_len,
-            pos_offset: pos.offset_words,
-            pos_stride: pos.stride_words,
-            ownership: config.ownership as u32,
             sort_pairs: config.read_pairs as u32,
-            half_h: config.thickness * 0.5,
-            h2: config.thickness * config.thickness,
-            pad_rel: PAD_REL,
             cap_pairs: capacities.pairs,
             cap_vf: capacities.vertex_face,
             cap_ee: capacities.edge_edge,
-            ..Default::default()
+            ..mesh_params(&topology, &shape, &buffers.positions, &config)
         };
         queue.write_buffer(&buffers.params, 0, bytemuck::bytes_of(&params));
         let order = OrderPlan::new(shape.triangles, topology.num_vertices);
@@ -239,8 +189,10 @@ impl Detector {
                 .collect(),
             frames: 0,
             last_counts: None,
-            staging: [None, None, None],
-            mapped: [false; 3],
+            obstacles: Vec::new(),
+            object: obstacle::ObjectBuffers::new(device, &capacities, 0),
+            staging: Default::default(),
+            mapped: [false; 6],
             second_trips: 0,
             host_sorts: 0,
             generation: 0,
@@ -288,6 +240,13 @@ impl Detector {
         self.params.half_h = h * 0.5;
         self.params.h2 = h * h;
         queue.write_buffer(&self.buffers.params, 0, bytemuck::bytes_of(&self.params));
+        // Obstacle boxes are inflated by h/2 too: refit them at the next frame.
+        for o in &mut self.obstacles {
+            o.params.half_h = h * 0.5;
+            o.params.h2 = h * h;
+            queue.write_buffer(&o.buffers.params, 0, bytemuck::bytes_of(&o.params));
+            o.dirty = true;
+        }
         Ok(())
     }
 
@@ -305,12 +264,21 @@ impl Detector {
     }
     /// Bytes of GPU memory this detector holds (excluding an engine's vertex buffer).
     pub fn gpu_bytes(&self) -> u64 {
-        self.buffers.total_bytes()
-            - if self.buffers.positions.owned {
-                0
-            } else {
-                self.buffers.sizes.positions
-            }
+        let own = |b: &Buffers| {
+            b.total_bytes()
+                - if b.positions.owned {
+                    0
+                } else {
+                    b.sizes.positions
+                }
+        };
+        let obstacles: u64 = self.obstacles.iter().map(|o| own(&o.buffers)).sum();
+        let object = if self.obstacles.is_empty() {
+            0
+        } else {
+            self.object.sizes.total()
+        };
+        own(&self.buffers) + obstacles + object
     }
     pub fn outputs(&self) -> OutputBuffers<'_> {
         OutputBuffers {
@@ -318,6 +286,11 @@ impl Detector {
             vertex_face: &self.buffers.vertex_face_sorted,
             edge_edge: &self.buffers.edge_edge_sorted,
             counters: &self.buffers.counters,
+            cloth_object: ClothObjectBuffers {
+                vertex_face: &self.object.vertex_face,
+                face_vertex: &self.object.face_vertex,
+                edge_edge: &self.object.edge_edge,
+            },
             capacities: self.capacities,
             generation: self.generation,
         }
@@ -329,5 +302,75 @@ impl Detector {
     /// Internal buffers, for stage tests and validators.
     pub fn buffers(&self) -> &Buffers {
         &self.buffers
+    }
+}
+
+/// Checks an engine vertex buffer's layout and binds the range its positions span.
+fn engine_positions(device: &wgpu::Device, vertices: VertexBuffer<'_>) -> Result<PositionBuffer> {
+        let VertexBuffer {
+            buffer: vertex_buffer,
+            offset_bytes,
+            stride_bytes,
+            num_vertices,
+        } = vertices;
+        if !offset_bytes.is_multiple_of(4) || !stride_bytes.is_multiple_of(4) || stride_bytes < 12 {
+            return Err(Error::BadPositionLayout(format!(
+                "offset {offset_bytes} and stride {stride_bytes} must be multiples of 4, stride >= 12"
+            )));
+        }
+        if !vertex_buffer.usage().contains(wgpu::BufferUsages::STORAGE) {
+            return Err(Error::BadPositionLayout(
+                "the vertex buffer needs BufferUsages::STORAGE".into(),
+            ));
+        }
+        let needed = if num_vertices == 0 {
+            0
+        } else {
+            offset_bytes + (num_vertices as u64 - 1) * stride_bytes + 12
+        };
+        if needed > vertex_buffer.size() {
+            return Err(Error::BadPositionLayout(format!(
+                "{num_vertices} positions need {needed} bytes, the buffer has {}",
+                vertex_buffer.size()
+            )));
+        }
+        // Bind only the range the positions span, from an aligned start: the rest of the
+        // engine's buffer may be larger than a binding can be.
+        let align = u64::from(device.limits().min_storage_buffer_offset_alignment);
+        let start = offset_bytes / align * align;
+        let range = needed.saturating_sub(start).max(16).next_multiple_of(4);
+        let limit = device.limits().max_storage_buffer_binding_size;
+        if range > limit {
+            return Err(Error::DeviceLimit {
+                what: "the engine vertex buffer's position range",
+                limit: "max_storage_buffer_binding_size",
+                needed: range,
+                available: limit,
+            });
+        }
+        Ok(PositionBuffer {
+            buffer: vertex_buffer.clone(),
+            binding_offset: start,
+            binding_size: range.min(vertex_buffer.size() - start),
+            offset_words: ((offset_bytes - start) / 4) as u32,
+            stride_words: (stride_bytes / 4) as u32,
+            owned: false,
+        })
+}
+
+/// A mesh's tree parameters (the cloth adds its capacities; an obstacle has no self lists).
+fn mesh_params(topology: &Topology, shape: &TreeShape, pos: &PositionBuffer, config: &Config) -> Params {
+    Params {
+        num_tris: shape.triangles,
+        num_verts: topology.num_vertices,
+        levels: shape.levels,
+        virtual_len: shape.virtual_len,
+        pos_offset: pos.offset_words,
+        pos_stride: pos.stride_words,
+        ownership: config.ownership as u32,
+        half_h: config.thickness * 0.5,
+        h2: config.thickness * config.thickness,
+        pad_rel: PAD_REL,
+        ..Default::default()
     }
 }

@@ -3,7 +3,7 @@
 use super::Counts;
 use super::{bind, Detector};
 use crate::error::{Error, Result};
-use crate::sizes::{BufferSizes, Capacities};
+use crate::sizes::{BufferSizes, Capacities, ObjectSizes};
 use crate::types::FLAG_NONFINITE;
 
 impl Detector {
@@ -25,6 +25,26 @@ impl Detector {
             ("triangle pairs", c.pairs, caps.pairs),
             ("vertex-face contacts", c.vertex_face, caps.vertex_face),
             ("edge-edge contacts", c.edge_edge, caps.edge_edge),
+            (
+                "cloth-object triangle pairs",
+                c.cloth_object_pairs,
+                caps.cloth_object_pairs,
+            ),
+            (
+                "cloth-object vertex-face contacts",
+                c.cloth_object_vf,
+                caps.cloth_object_vf,
+            ),
+            (
+                "cloth-object face-vertex contacts",
+                c.cloth_object_fv,
+                caps.cloth_object_fv,
+            ),
+            (
+                "cloth-object edge-edge contacts",
+                c.cloth_object_ee,
+                caps.cloth_object_ee,
+            ),
         ] {
             if needed > capacity {
                 return Err(Error::Overflow {
@@ -57,9 +77,29 @@ impl Detector {
             pairs: grow(c.pairs, self.capacities.pairs),
             vertex_face: grow(c.vertex_face, self.capacities.vertex_face),
             edge_edge: grow(c.edge_edge, self.capacities.edge_edge),
+            cloth_object_pairs: grow(c.cloth_object_pairs, self.capacities.cloth_object_pairs),
+            cloth_object_vf: grow(c.cloth_object_vf, self.capacities.cloth_object_vf),
+            cloth_object_fv: grow(c.cloth_object_fv, self.capacities.cloth_object_fv),
+            cloth_object_ee: grow(c.cloth_object_ee, self.capacities.cloth_object_ee),
         };
         if caps == self.capacities {
             return Ok(false);
+        }
+        let old = self.capacities;
+        let object_grew = (
+            caps.cloth_object_pairs,
+            caps.cloth_object_vf,
+            caps.cloth_object_fv,
+            caps.cloth_object_ee,
+        ) != (
+            old.cloth_object_pairs,
+            old.cloth_object_vf,
+            old.cloth_object_fv,
+            old.cloth_object_ee,
+        );
+        if object_grew && !self.obstacles.is_empty() {
+            let n = self.obstacles.len() as u32;
+            check_limits(device, ObjectSizes::new(&caps, n).largest())?;
         }
         let sizes = BufferSizes::new(
             self.topology.num_vertices,
@@ -69,7 +109,7 @@ impl Detector {
             &self.plan,
             self.config.read_pairs,
         );
-        check_limits(device, &sizes)?;
+        check_limits(device, sizes.largest())?;
         self.buffers.regrow_outputs(device, sizes);
         self.capacities = caps;
         self.params.cap_pairs = caps.pairs;
@@ -78,6 +118,9 @@ impl Detector {
         queue.write_buffer(&self.buffers.params, 0, bytemuck::bytes_of(&self.params));
         self.kernels = bind::bind_all(device, &self.pipelines, &self.buffers);
         self.generation += 1;
+        if object_grew && !self.obstacles.is_empty() {
+            self.regrow_object(queue);
+        }
         Ok(true)
     }
 
@@ -119,9 +162,9 @@ impl Detector {
     }
 }
 
-pub(super) fn check_limits(device: &wgpu::Device, sizes: &BufferSizes) -> Result<()> {
+/// Whether the largest binding, `(what, needed)` bytes, fits the device.
+pub(super) fn check_limits(device: &wgpu::Device, (what, needed): (&'static str, u64)) -> Result<()> {
     let limits = device.limits();
-    let (what, needed) = sizes.largest();
     for (limit, available) in [
         (
             "max_storage_buffer_binding_size",

@@ -3,7 +3,7 @@
 
 use super::Detector;
 use crate::config::{OverflowPolicy, PassMode};
-use crate::contacts::{Contacts, RawContacts};
+use crate::contacts::{ClothObjectContacts, Contacts, RawContacts};
 use crate::error::{Error, Result};
 use crate::gpu::map_read;
 use crate::sizes::Capacities;
@@ -18,6 +18,11 @@ pub struct Counts {
     pub flags: u32,
     /// Nodes the traversal tested (its cost; grows as a refitted tree goes stale).
     pub visits: u32,
+    /// Cloth–object candidates (all obstacles) and contacts.
+    pub cloth_object_pairs: u32,
+    pub cloth_object_vf: u32,
+    pub cloth_object_fv: u32,
+    pub cloth_object_ee: u32,
     pub capacities: Capacities,
 }
 
@@ -25,13 +30,21 @@ impl Counts {
     /// Whether any list needed more room than it had (see [`Detector::grow`]).
     pub fn overflowed(&self) -> bool {
         let c = &self.capacities;
-        self.pairs > c.pairs || self.vertex_face > c.vertex_face || self.edge_edge > c.edge_edge
+        self.pairs > c.pairs
+            || self.vertex_face > c.vertex_face
+            || self.edge_edge > c.edge_edge
+            || self.cloth_object_pairs > c.cloth_object_pairs
+            || self.cloth_object_vf > c.cloth_object_vf
+            || self.cloth_object_fv > c.cloth_object_fv
+            || self.cloth_object_ee > c.cloth_object_ee
     }
 
     /// Whether `vertex_face` and `edge_edge` are exact. After a pair overflow the narrow phase
     /// saw only the pairs that fit, so they are lower bounds; after a counter wrap nothing is.
     pub fn contacts_exact(&self) -> bool {
-        self.pairs <= self.capacities.pairs && !self.wrapped()
+        self.pairs <= self.capacities.pairs
+            && self.cloth_object_pairs <= self.capacities.cloth_object_pairs
+            && !self.wrapped()
     }
 
     /// A record counter passed 2^32 - 1: the counts are meaningless (and reported as an error).
@@ -53,9 +66,9 @@ fn bytes_of(view: &Option<wgpu::BufferView>) -> &[u8] {
     view.as_deref().unwrap_or(&[])
 }
 
-/// Records to copy per list (pairs, vertex-face, edge-edge).
-type Lens = [u64; 3];
-const RECORD_BYTES: Lens = [8, 24, 32];
+/// Records to copy per list (pairs, vertex-face, edge-edge, then the cloth–object lists).
+type Lens = [u64; 6];
+const RECORD_BYTES: Lens = [8, 24, 32, 32, 32, 32];
 
 impl Detector {
     /// Counters of the last recorded frame (waits for them; cached once read).
@@ -86,15 +99,17 @@ impl Detector {
     ) -> Result<RawContacts> {
         let c = self.counts(device).await?;
         self.check(&c)?;
-        let lens = [c.pairs, c.vertex_face, c.edge_edge].map(u64::from);
+        let lens = [c.pairs, c.vertex_face, c.edge_edge, 0, 0, 0].map(u64::from);
         let mut encoder = device.create_command_encoder(&Default::default());
         let b = &self.buffers;
-        let raw = [&b.pairs, &b.vertex_face, &b.edge_edge].map(Clone::clone);
+        let mut raw = self.sorted_outputs();
+        raw[..3].clone_from_slice(&[&b.pairs, &b.vertex_face, &b.edge_edge].map(Clone::clone));
         self.copy_records(device, &mut encoder, raw, lens);
         queue.submit([encoder.finish()]);
         self.map_staging(device, lens).await?;
         let views = self.staged_bytes(lens)?;
-        let raw = RawContacts::from_gpu_bytes(views.each_ref().map(bytes_of));
+        let bytes = views.each_ref().map(bytes_of);
+        let raw = RawContacts::from_gpu_bytes([bytes[0], bytes[1], bytes[2]]);
         drop(views);
         self.unmap_staging();
         Ok(raw)
@@ -162,7 +177,10 @@ impl Detector {
                 self.second_trips += 1;
             }
             let views = self.staged_bytes(need)?;
-            let mut contacts = Contacts::from_gpu_bytes(views.each_ref().map(bytes_of));
+            let bytes = views.each_ref().map(bytes_of);
+            let mut contacts = Contacts::from_gpu_bytes([bytes[0], bytes[1], bytes[2]]);
+            // Ordered on the host (the lists are short next to the self lists).
+            contacts.cloth_object = ClothObjectContacts::from_gpu_bytes([bytes[3], bytes[4], bytes[5]]);
             drop(views);
             self.unmap_staging();
             if c.flags & FLAG_UNORDERED != 0 {
@@ -187,28 +205,54 @@ impl Detector {
         self.second_trips
     }
 
-    fn sorted_outputs(&self) -> [wgpu::Buffer; 3] {
-        let b = &self.buffers;
-        [&b.pairs_sorted, &b.vertex_face_sorted, &b.edge_edge_sorted].map(Clone::clone)
+    fn sorted_outputs(&self) -> [wgpu::Buffer; 6] {
+        let (b, o) = (&self.buffers, &self.object);
+        [
+            &b.pairs_sorted,
+            &b.vertex_face_sorted,
+            &b.edge_edge_sorted,
+            &o.vertex_face,
+            &o.face_vertex,
+            &o.edge_edge,
+        ]
+        .map(Clone::clone)
     }
 
     /// Records of each list the caller gets from `c` (pairs only on request).
     fn wanted(&self, c: &Counts) -> Lens {
         let pairs = if self.config.read_pairs { c.pairs } else { 0 };
-        [pairs, c.vertex_face, c.edge_edge].map(u64::from)
+        [
+            pairs,
+            c.vertex_face,
+            c.edge_edge,
+            c.cloth_object_vf,
+            c.cloth_object_fv,
+            c.cloth_object_ee,
+        ]
+        .map(u64::from)
     }
 
     /// This frame's guess: the last frame's counts plus a quarter, within the capacities (a
     /// first frame reads one record per triangle of each list).
     fn guess(&self) -> Lens {
         let caps = self.capacities;
-        let caps = [caps.pairs, caps.vertex_face, caps.edge_edge].map(u64::from);
+        // Without obstacles the cloth–object lists read nothing.
+        let object = |cap: u32| if self.obstacles.is_empty() { 0 } else { cap };
+        let caps = [
+            caps.pairs,
+            caps.vertex_face,
+            caps.edge_edge,
+            object(caps.cloth_object_vf),
+            object(caps.cloth_object_fv),
+            object(caps.cloth_object_ee),
+        ]
+        .map(u64::from);
         let last = match self.last_counts {
             Some((_, c)) => self.wanted(&c),
             None => {
                 let k = u64::from(self.plan.shape.triangles);
                 let pairs = if self.config.read_pairs { k } else { 0 };
-                [pairs, k, k]
+                [pairs, k, k, k, k, k]
             }
         };
         std::array::from_fn(|i| {
@@ -226,10 +270,10 @@ impl Detector {
         &mut self,
         device: &wgpu::Device,
         encoder: &mut wgpu::CommandEncoder,
-        sources: [wgpu::Buffer; 3],
+        sources: [wgpu::Buffer; 6],
         lens: Lens,
     ) {
-        for i in 0..3 {
+        for i in 0..6 {
             let bytes = lens[i] * RECORD_BYTES[i];
             if bytes == 0 {
                 continue;
@@ -245,7 +289,7 @@ impl Detector {
     }
 
     async fn map_staging(&mut self, device: &wgpu::Device, lens: Lens) -> Result<()> {
-        let parts: Vec<_> = (0..3)
+        let parts: Vec<_> = (0..6)
             .filter(|&i| lens[i] > 0)
             .map(|i| {
                 (
@@ -260,7 +304,7 @@ impl Detector {
     }
 
     /// The mapped bytes of the first `lens` records of each list.
-    fn staged_bytes(&self, lens: Lens) -> Result<[Option<wgpu::BufferView>; 3]> {
+    fn staged_bytes(&self, lens: Lens) -> Result<[Option<wgpu::BufferView>; 6]> {
         let view = |i: usize| -> Result<Option<wgpu::BufferView>> {
             let bytes = lens[i] * RECORD_BYTES[i];
             let Some(s) = self.staging[i].as_ref().filter(|_| bytes > 0) else {
@@ -272,7 +316,7 @@ impl Detector {
                 .map_err(|e| Error::Poll(e.to_string()))?;
             Ok(Some(v))
         };
-        Ok([view(0)?, view(1)?, view(2)?])
+        Ok([view(0)?, view(1)?, view(2)?, view(3)?, view(4)?, view(5)?])
     }
 
     fn unmap_staging(&mut self) {

@@ -1,10 +1,13 @@
 //! Recording into the caller's encoder: the only place that lists the stages in order.
 
+use super::bind::Bound;
 use super::ring::{FrameId, COUNTERS_BYTES};
 use super::Detector;
+use crate::buffers::Buffers;
 use crate::config::PassMode;
 use crate::profile::Profiler;
-use crate::sizes::{fold_groups, Dispatch, SortStep, WG_TRAVERSE, WG_WIDE};
+use crate::sizes::{fold_groups, Dispatch, Plan, SortStep, WG_TRAVERSE, WG_WIDE};
+use crate::stages::Kernels;
 
 /// Byte offset of `canonical_order`'s indirect grid in the args buffer (WGSL ARGS = word 4).
 const ORDER_ARGS: u64 = 16;
@@ -41,7 +44,9 @@ impl Detector {
         mode: PassMode,
         profiler: Option<&mut Profiler>,
     ) {
-        self.record_build_until(encoder, mode, profiler, None);
+        let mut profiler = profiler;
+        self.record_build_until(encoder, mode, profiler.as_deref_mut(), None);
+        self.record_obstacle_builds(encoder, mode, profiler);
         self.built = true;
         // A new tree: the next observed frame sets the rebuild policy's baseline.
         self.visits_at_build = None;
@@ -55,82 +60,40 @@ impl Detector {
         mut profiler: Option<&mut Profiler>,
         stop: Option<u32>,
     ) {
-        let (b, kn) = (&self.buffers, &self.kernels);
-        let k = self.plan.shape.triangles;
-        encoder.clear_buffer(&b.node_bounds, 0, None);
-        encoder.clear_buffer(&b.vertex_owner, 0, None);
-        encoder.clear_buffer(&b.edge_owner, 0, None);
-        if k == 0 {
-            return;
-        }
-        {
-            let mut pass = begin(encoder, "selvedge.centroid_aabb", &mut profiler);
-            let groups = [fold_groups(self.plan.shape.virtual_len, WG_WIDE)[0], 1];
-            kn.centroids
-                .dispatch(&mut pass, 0, Dispatch { slot: 0, groups });
-        }
-        {
-            let mut pass = begin(encoder, "selvedge.r_triangle", &mut profiler);
-            kn.r_triangle_claim.dispatch(&mut pass, 0, wide(k));
-            kn.r_triangle_mark.dispatch(&mut pass, 0, wide(k));
-        }
-        let mut fused = (mode == PassMode::Fused)
-            .then(|| begin(encoder, "selvedge.build_levels", &mut profiler));
-        // In PerStage mode each stage of each level gets its own timestamped pass.
-        let mut pass_for =
-            |label: &'static str,
-             encoder: &mut wgpu::CommandEncoder,
-             fused: &mut Option<wgpu::ComputePass<'static>>,
-             f: &mut dyn FnMut(&mut wgpu::ComputePass<'_>)| {
-                match fused {
-                    Some(pass) => f(pass),
-                    None => f(&mut begin(encoder, label, &mut profiler)),
-                }
-            };
-        // The bottom levels go to one `subtree` dispatch, except for stage tests that stop
-        // after a level's sort (they read that level's keys, which `subtree` keeps on chip).
-        let subtree = self.plan.subtree.filter(|_| stop.is_none());
-        let levels = match subtree {
-            Some(_) => self.plan.per_level(),
-            None => &self.plan.levels[..],
-        };
-        // Per level: centroid_aabb.bounds -> longest_axis -> bitonic_sort -> subdivide.
-        for lp in levels {
-            let parity = (lp.level % 2) as usize;
-            let at = |groups| Dispatch {
-                slot: lp.slot,
-                groups,
-            };
-            pass_for("selvedge.centroid_aabb", encoder, &mut fused, &mut |p| {
-                kn.bounds.dispatch(p, parity, at(lp.slot_groups))
-            });
-            pass_for("selvedge.longest_axis", encoder, &mut fused, &mut |p| {
-                kn.longest_axis.dispatch(p, parity, at(lp.node_groups))
-            });
-            pass_for("selvedge.bitonic_sort", encoder, &mut fused, &mut |p| {
-                for step in &lp.sort {
-                    match *step {
-                        SortStep::Local(d) => kn.sort_local.dispatch(p, parity, d),
-                        SortStep::Global(d) => kn.merge_global.dispatch(p, parity, d),
-                    }
-                }
-            });
-            if stop == Some(lp.level) {
-                return;
-            }
-            pass_for("selvedge.subdivide", encoder, &mut fused, &mut |p| {
-                kn.subdivide.dispatch(p, parity, at(lp.slot_groups))
-            });
-        }
-        if let Some((first, d)) = subtree {
-            pass_for("selvedge.subtree", encoder, &mut fused, &mut |p| {
-                kn.subtree.dispatch(p, (first % 2) as usize, d)
-            });
+        record_tree(
+            encoder,
+            mode,
+            &mut profiler,
+            stop,
+            (&self.plan, &self.buffers, &self.kernels),
+        );
+    }
+
+    /// Builds and refits every obstacle tree not built yet (static ones stay as built).
+    fn record_obstacle_builds(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        mode: PassMode,
+        mut profiler: Option<&mut Profiler>,
+    ) {
+        for o in self.obstacles.iter_mut().filter(|o| !o.built) {
+            record_tree(
+                encoder,
+                mode,
+                &mut profiler,
+                None,
+                (&o.plan, &o.buffers, &o.kernels),
+            );
+            let mut pass = begin(encoder, "selvedge.refit", &mut profiler);
+            record_refit(&mut pass, &o.plan, &o.kernels);
+            o.built = true;
+            o.dirty = false;
         }
     }
 
     /// Records one frame: refit (chunks of levels, deepest first), traversal, narrow
-    /// phase, the canonical ordering of the records, and a copy of the counters into a ring
+    /// phase, the canonical ordering of the records, then with obstacles the refit of moved
+    /// ones and `cloth_object` per obstacle, and a copy of the counters into a ring
     /// slot of their own (read with [`Detector::map_counts`] + [`Detector::try_counts`], or
     /// [`Detector::counts`]). Allocates nothing, unless more frames are in flight than the ring
     /// has slots (it then grows by one).
@@ -152,9 +115,7 @@ impl Detector {
         if k > 0 {
             {
                 let mut pass = begin(encoder, "selvedge.refit", &mut profiler);
-                for &d in &self.plan.refit {
-                    kn.refit.dispatch(&mut pass, 0, d);
-                }
+                record_refit(&mut pass, &self.plan, kn);
             }
             {
                 let mut pass = begin(encoder, "selvedge.traverse", &mut profiler);
@@ -193,9 +154,139 @@ impl Detector {
                     .dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
             }
         }
+        if k > 0 && !self.obstacles.is_empty() {
+            self.record_cloth_object(encoder, &mut profiler);
+        }
         let device = self.device.clone();
         let slot = self.claim_slot(&device);
         encoder.copy_buffer_to_buffer(&self.buffers.counters, 0, &slot, 0, COUNTERS_BYTES);
         self.last_frame()
+    }
+}
+
+impl Detector {
+    /// Obstacles not built yet are built; moving (or rewritten) ones refitted; then per obstacle
+    /// the two-tree traversal, its pair range and the narrow phase over that range.
+    fn record_cloth_object(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        profiler: &mut Option<&mut Profiler>,
+    ) {
+        self.record_obstacle_builds(encoder, PassMode::Fused, profiler.as_deref_mut());
+        if self.obstacles.iter().any(|o| o.moving || o.dirty) {
+            let mut pass = begin(encoder, "selvedge.refit", profiler);
+            for o in self.obstacles.iter_mut().filter(|o| o.moving || o.dirty) {
+                record_refit(&mut pass, &o.plan, &o.kernels);
+                o.dirty = false;
+            }
+        }
+        let k = self.plan.shape.triangles;
+        let mut pass = begin(encoder, "selvedge.cloth_object", profiler);
+        let one = Dispatch {
+            slot: 0,
+            groups: [1, 1],
+        };
+        for (i, o) in self.obstacles.iter().enumerate() {
+            let kn = o.object.as_ref().expect("cloth_object bound");
+            let groups = fold_groups(k, WG_TRAVERSE);
+            kn.traverse
+                .dispatch(&mut pass, 0, Dispatch { slot: 0, groups });
+            kn.prepare.dispatch(&mut pass, 0, one);
+            kn.narrow_phase
+                .dispatch_indirect(&mut pass, &self.object.args, 16 * i as u64);
+        }
+    }
+}
+
+/// One mesh's tree: its plan, buffers and the stages bound over them.
+type Tree<'a> = (&'a Plan, &'a Buffers, &'a Kernels<Bound>);
+
+/// The tree build of one mesh (the cloth's or an obstacle's), stopped after the sort of level
+/// `stop` when given.
+fn record_tree(
+    encoder: &mut wgpu::CommandEncoder,
+    mode: PassMode,
+    profiler: &mut Option<&mut Profiler>,
+    stop: Option<u32>,
+    tree: Tree<'_>,
+) {
+    let (plan, b, kn) = tree;
+let k = plan.shape.triangles;
+    encoder.clear_buffer(&b.node_bounds, 0, None);
+    encoder.clear_buffer(&b.vertex_owner, 0, None);
+    encoder.clear_buffer(&b.edge_owner, 0, None);
+    if k == 0 {
+        return;
+    }
+    {
+        let mut pass = begin(encoder, "selvedge.centroid_aabb", profiler);
+        let groups = [fold_groups(plan.shape.virtual_len, WG_WIDE)[0], 1];
+        kn.centroids
+            .dispatch(&mut pass, 0, Dispatch { slot: 0, groups });
+    }
+    {
+        let mut pass = begin(encoder, "selvedge.r_triangle", profiler);
+        kn.r_triangle_claim.dispatch(&mut pass, 0, wide(k));
+        kn.r_triangle_mark.dispatch(&mut pass, 0, wide(k));
+    }
+    let mut fused = (mode == PassMode::Fused)
+        .then(|| begin(encoder, "selvedge.build_levels", profiler));
+    // In PerStage mode each stage of each level gets its own timestamped pass.
+    let mut pass_for =
+        |label: &'static str,
+         encoder: &mut wgpu::CommandEncoder,
+         fused: &mut Option<wgpu::ComputePass<'static>>,
+         f: &mut dyn FnMut(&mut wgpu::ComputePass<'_>)| {
+            match fused {
+                Some(pass) => f(pass),
+                None => f(&mut begin(encoder, label, profiler)),
+            }
+        };
+    // The bottom levels go to one `subtree` dispatch, except for stage tests that stop
+    // after a level's sort (they read that level's keys, which `subtree` keeps on chip).
+    let subtree = plan.subtree.filter(|_| stop.is_none());
+    let levels = match subtree {
+        Some(_) => plan.per_level(),
+        None => &plan.levels[..],
+    };
+    // Per level: centroid_aabb.bounds -> longest_axis -> bitonic_sort -> subdivide.
+    for lp in levels {
+        let parity = (lp.level % 2) as usize;
+        let at = |groups| Dispatch {
+            slot: lp.slot,
+            groups,
+        };
+        pass_for("selvedge.centroid_aabb", encoder, &mut fused, &mut |p| {
+            kn.bounds.dispatch(p, parity, at(lp.slot_groups))
+        });
+        pass_for("selvedge.longest_axis", encoder, &mut fused, &mut |p| {
+            kn.longest_axis.dispatch(p, parity, at(lp.node_groups))
+        });
+        pass_for("selvedge.bitonic_sort", encoder, &mut fused, &mut |p| {
+            for step in &lp.sort {
+                match *step {
+                    SortStep::Local(d) => kn.sort_local.dispatch(p, parity, d),
+                    SortStep::Global(d) => kn.merge_global.dispatch(p, parity, d),
+                }
+            }
+        });
+        if stop == Some(lp.level) {
+            return;
+        }
+        pass_for("selvedge.subdivide", encoder, &mut fused, &mut |p| {
+            kn.subdivide.dispatch(p, parity, at(lp.slot_groups))
+        });
+    }
+    if let Some((first, d)) = subtree {
+        pass_for("selvedge.subtree", encoder, &mut fused, &mut |p| {
+            kn.subtree.dispatch(p, (first % 2) as usize, d)
+        });
+    }
+}
+
+/// Refit of one mesh's tree (chunks of levels, deepest first), into an open pass.
+fn record_refit(pass: &mut wgpu::ComputePass<'_>, plan: &Plan, kn: &Kernels<Bound>) {
+    for &d in &plan.refit {
+        kn.refit.dispatch(pass, 0, d);
     }
 }

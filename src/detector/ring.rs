@@ -9,7 +9,9 @@ use super::readback::Counts;
 use super::Detector;
 use crate::error::{Error, Result};
 use crate::sizes::Capacities;
-use crate::types::{C_EE, C_FLAGS, C_PAIRS, C_VF, C_VISITS, NUM_COUNTERS};
+use crate::types::{
+    C_EE, C_FLAGS, C_OEE, C_OFV, C_OPAIRS, C_OVF, C_PAIRS, C_VF, C_VISITS, NUM_COUNTERS,
+};
 
 /// A frame recorded by [`Detector::record_frame`]: pass it to [`Detector::map_counts`] after
 /// submitting, then to [`Detector::try_counts`].
@@ -160,6 +162,10 @@ impl Detector {
                 edge_edge: c[C_EE],
                 flags: c[C_FLAGS],
                 visits: c[C_VISITS],
+                cloth_object_pairs: c[C_OPAIRS],
+                cloth_object_vf: c[C_OVF],
+                cloth_object_fv: c[C_OFV],
+                cloth_object_ee: c[C_OEE],
                 capacities: slot.capacities,
             }
         };

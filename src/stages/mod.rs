@@ -6,6 +6,7 @@
 pub mod bitonic_sort;
 pub mod canonical_order;
 pub mod centroid_aabb;
+pub mod cloth_object;
 pub mod longest_axis;
 pub mod narrow_phase;
 pub mod r_triangle;
@@ -48,6 +49,18 @@ pub enum Res {
     BlockSums,
     Counters,
     Args,
+    /// `cloth_object`'s: one obstacle's uniform and tree, and the lists shared by all obstacles.
+    ObjectParams,
+    ObstacleNodes,
+    ObstacleTriangles,
+    ObstacleOwned,
+    ObstaclePositions,
+    ObjectPairs,
+    ObjectArgs,
+    ObjectRanges,
+    ObjectVertexFace,
+    ObjectFaceVertex,
+    ObjectEdgeEdge,
 }
 
 /// How a binding is accessed.
@@ -181,6 +194,36 @@ impl<T> Kernels<T> {
         }
     }
 }
+
+/// The two-mesh entry points (`cloth_object`), bound once per obstacle over the cloth's and that
+/// obstacle's buffers. Apart from [`Kernels`] so that a detector without obstacles binds none.
+#[derive(Clone, Debug)]
+pub struct ObjectKernels<T> {
+    pub traverse: T,
+    pub prepare: T,
+    pub narrow_phase: T,
+}
+
+impl<T> ObjectKernels<T> {
+    pub fn iter(&self) -> impl Iterator<Item = &T> {
+        [&self.traverse, &self.prepare, &self.narrow_phase].into_iter()
+    }
+
+    pub fn map<U>(&self, mut f: impl FnMut(&T) -> U) -> ObjectKernels<U> {
+        ObjectKernels {
+            traverse: f(&self.traverse),
+            prepare: f(&self.prepare),
+            narrow_phase: f(&self.narrow_phase),
+        }
+    }
+}
+
+/// Every cloth–object entry point.
+pub const OBJECT_KERNELS: ObjectKernels<&'static Entry> = ObjectKernels {
+    traverse: &cloth_object::TRAVERSE,
+    prepare: &cloth_object::PREPARE,
+    narrow_phase: &cloth_object::NARROW_PHASE,
+};
 
 /// Every entry point of every stage.
 pub const KERNELS: Kernels<&'static Entry> = Kernels {

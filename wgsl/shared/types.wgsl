@@ -62,6 +62,62 @@ struct EdgeEdge {
     _pad: u32,
 }
 
+// Per-obstacle values of the cloth_object stage (one uniform per obstacle).
+struct ObjectParams {
+    obstacle: u32,   // the obstacle's id (index in add order)
+    num_tris: u32,   // its triangles (leaves of its tree)
+    pos_offset: u32, // its positions' layout, as Params.pos_offset / pos_stride
+    pos_stride: u32,
+    cap_pairs: u32,  // capacities of the cloth_object lists (shared by every obstacle)
+    cap_vf: u32,
+    cap_fv: u32,
+    cap_ee: u32,
+}
+
+// A (cloth triangle, obstacle triangle) candidate: indices, both ownership masks (cloth in bits
+// 0..5, obstacle in 8..13) and both triangles' vertices, so the narrow phase binds no topology.
+struct ObjectPair {
+    tris: vec4<u32>,     // cloth triangle, obstacle triangle, masks, 0
+    cloth: vec4<u32>,    // cloth triangle's vertices, 0
+    obstacle: vec4<u32>, // obstacle triangle's vertices, 0
+}
+
+// Cloth vertex v within h of face f of obstacle `obstacle`; b* weights of that face's vertices.
+struct ObstacleVertexFace {
+    v: u32,
+    obstacle: u32,
+    f: u32,
+    dist: f32,
+    b0: f32,
+    b1: f32,
+    b2: f32,
+    _pad: u32,
+}
+
+// Obstacle vertex v within h of cloth face f; b* weights of the cloth face's vertices.
+struct ObstacleFaceVertex {
+    f: u32,
+    obstacle: u32,
+    v: u32,
+    dist: f32,
+    b0: f32,
+    b1: f32,
+    b2: f32,
+    _pad: u32,
+}
+
+// Cloth edge (a0 < a1) and obstacle edge (b0 < b1); closest points a0 + s(a1 - a0), b0 + t(b1 - b0).
+struct ObstacleEdgeEdge {
+    a0: u32,
+    a1: u32,
+    obstacle: u32,
+    b0: u32,
+    b1: u32,
+    dist: f32,
+    s: f32,
+    t: f32,
+}
+
 const NONE: u32 = 0xffffffffu;
 // counters[] slots
 const C_PAIRS: u32 = 0u;
@@ -69,6 +125,11 @@ const C_VF: u32 = 1u;
 const C_EE: u32 = 2u;
 const C_FLAGS: u32 = 3u;
 const C_VISITS: u32 = 4u;  // nodes the traversal tested: the tree's cost, for the rebuild policy
+const C_OVF: u32 = 5u;     // cloth vertex - obstacle face
+const C_OFV: u32 = 6u;     // cloth face - obstacle vertex
+const C_OEE: u32 = 7u;     // cloth edge - obstacle edge
+// (slots 8 and 9 belong to the CCD stage)
+const C_OPAIRS: u32 = 10u; // (cloth triangle, obstacle triangle) candidates, all obstacles
 // bits of counters[C_FLAGS]
 const FLAG_NONFINITE: u32 = 1u;
 const FLAG_WRAPPED: u32 = 2u;         // a record counter passed 2^32 - 1: its count is wrong

@@ -135,6 +135,7 @@ async fn tiny_capacities_regrow_to_the_cpu_result() {
         pairs: 1,
         vertex_face: 1,
         edge_edge: 1,
+        ..Default::default()
     };
     let r = run_scene(&g, Scene::Folded, 2000, 0.5, |h| Config {
         capacities: Some(tiny),
@@ -163,6 +164,7 @@ async fn overflow_error_reports_the_exact_count() {
             pairs: u32::MAX / 64,
             vertex_face: 1,
             edge_edge: u32::MAX / 64,
+            ..Default::default()
         }),
         overflow: OverflowPolicy::Error,
         ..Config::new(h)
@@ -177,6 +179,7 @@ async fn overflow_error_reports_the_exact_count() {
             pairs: 1 << 16,
             vertex_face: 1,
             edge_edge: 1 << 16,
+            ..Default::default()
         }),
         ..config
     };

@@ -1,0 +1,280 @@
+//! Obstacles: meshes the cloth collides with, each with its own tree (built by the same stages
+//! as the cloth's), static (built and refitted once) or moving (refitted every frame).
+
+use super::bind::{self, Bound};
+use super::policy::check_limits;
+use super::{engine_positions, mesh_params, Detector, VertexBuffer};
+use crate::buffers::{Buffers, PositionBuffer};
+use crate::error::Result;
+use crate::mesh::Mesh;
+use crate::sizes::{BufferSizes, Capacities, ObjectSizes, Plan, TreeShape};
+use crate::stages::{Kernels, ObjectKernels};
+use crate::topology::{check_positions, Topology};
+use crate::types::{ObjectParams, Params};
+
+/// An obstacle of one detector: its index in add order (0, 1, ...).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ObstacleId(pub u32);
+
+/// An obstacle's GPU buffers, for a response or render pass. Positions are f32 triples at word
+/// `offset_words + i * stride_words` of `positions` (the bound range of an engine buffer).
+pub struct ObstacleBuffers<'a> {
+    pub positions: &'a wgpu::Buffer,
+    pub offset_words: u32,
+    pub stride_words: u32,
+    pub triangles: &'a wgpu::Buffer,
+    pub num_vertices: u32,
+    pub num_triangles: u32,
+}
+
+/// The cloth–object lists on the GPU (unordered: `Detector::detect` returns them sorted).
+/// Counts in `counters` slots `C_OVF`, `C_OFV`, `C_OEE` (5, 6, 7).
+pub struct ClothObjectBuffers<'a> {
+    pub vertex_face: &'a wgpu::Buffer,
+    pub face_vertex: &'a wgpu::Buffer,
+    pub edge_edge: &'a wgpu::Buffer,
+}
+
+pub(super) struct Obstacle {
+    pub topology: Topology,
+    pub plan: Plan,
+    pub params: Params,
+    /// Its tree's buffers (self-contact outputs at their minimum size: they are never used).
+    pub buffers: Buffers,
+    /// The build and refit stages over its buffers.
+    pub kernels: Kernels<Bound>,
+    /// `cloth_object` over the cloth's and its buffers; its `ObjectParams` uniform.
+    pub object: Option<ObjectKernels<Bound>>,
+    pub uniform: wgpu::Buffer,
+    pub moving: bool,
+    /// Positions written since its last refit.
+    pub dirty: bool,
+    pub built: bool,
+}
+
+/// The lists all obstacles append to, and each obstacle's pair range and indirect grid.
+pub(crate) struct ObjectBuffers {
+    pub sizes: ObjectSizes,
+    pub pairs: wgpu::Buffer,
+    pub vertex_face: wgpu::Buffer,
+    pub face_vertex: wgpu::Buffer,
+    pub edge_edge: wgpu::Buffer,
+    pub args: wgpu::Buffer,
+    pub ranges: wgpu::Buffer,
+}
+
+impl ObjectBuffers {
+    /// Sized for `caps` and `obstacles` (placeholders of 16 bytes while there are none).
+    pub fn new(device: &wgpu::Device, caps: &Capacities, obstacles: u32) -> Self {
+        let caps = if obstacles == 0 {
+            Capacities::default()
+        } else {
+            *caps
+        };
+        let sizes = ObjectSizes::new(&caps, obstacles);
+        let st = wgpu::BufferUsages::STORAGE
+            | wgpu::BufferUsages::COPY_SRC
+            | wgpu::BufferUsages::COPY_DST;
+        let make = |label: &str, size: u64, usage: wgpu::BufferUsages| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        Self {
+            pairs: make("selvedge.cloth_object.pairs", sizes.pairs, st),
+            vertex_face: make("selvedge.cloth_object.vertex_face", sizes.vf, st),
+            face_vertex: make("selvedge.cloth_object.face_vertex", sizes.fv, st),
+            edge_edge: make("selvedge.cloth_object.edge_edge", sizes.ee, st),
+            args: make(
+                "selvedge.cloth_object.args",
+                sizes.args,
+                wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::INDIRECT,
+            ),
+            ranges: make("selvedge.cloth_object.ranges", sizes.ranges, st),
+            sizes,
+        }
+    }
+}
+
+impl Detector {
+    /// Adds an obstacle mesh with its own tree (built by the next `record_build`, or by the
+    /// next `record_frame` if the cloth's tree is already built). Host positions.
+    ///
+    /// # Errors
+    /// Bad indices, non-finite positions, or buffers over the device's limits.
+    pub fn add_obstacle(&mut self, queue: &wgpu::Queue, mesh: &Mesh) -> Result<ObstacleId> {
+        check_positions(&mesh.positions)?;
+        let topology = Topology::new(mesh.num_vertices(), &mesh.triangles)?;
+        let id = self.add_obstacle_topology(queue, topology, None)?;
+        let o = &self.obstacles[id.0 as usize];
+        queue.write_buffer(
+            &o.buffers.positions.buffer,
+            0,
+            bytemuck::cast_slice(&mesh.positions),
+        );
+        Ok(id)
+    }
+
+    /// Adds an obstacle whose positions are in an engine's vertex buffer (same layout rules as
+    /// [`Detector::with_vertex_buffer`]). Static until [`Detector::set_obstacle_moving`].
+    ///
+    /// # Errors
+    /// As [`Detector::add_obstacle`], plus [`Error::BadPositionLayout`].
+    pub fn add_obstacle_vertex_buffer(
+        &mut self,
+        queue: &wgpu::Queue,
+        vertices: VertexBuffer<'_>,
+        triangles: &[[u32; 3]],
+    ) -> Result<ObstacleId> {
+        let pos = engine_positions(&self.device, vertices)?;
+        let topology = Topology::new(vertices.num_vertices, triangles)?;
+        self.add_obstacle_topology(queue, topology, Some(pos))
+    }
+
+    fn add_obstacle_topology(
+        &mut self,
+        queue: &wgpu::Queue,
+        topology: Topology,
+        positions: Option<PositionBuffer>,
+    ) -> Result<ObstacleId> {
+        let device = self.device.clone();
+        let shape = TreeShape::new(topology.num_triangles());
+        let plan = Plan::new(shape, self.config.schedule);
+        let sizes = BufferSizes::new(
+            topology.num_vertices,
+            topology.edges.len() as u32,
+            &shape,
+            &Capacities::default(),
+            &plan,
+            false,
+        );
+        check_limits(&device, sizes.largest())?;
+        let object_sizes = ObjectSizes::new(&self.capacities, self.obstacles.len() as u32 + 1);
+        check_limits(&device, object_sizes.largest())?;
+        let buffers = Buffers::new(
+            &device,
+            sizes,
+            positions,
+            bytemuck::cast_slice(&topology.triangles),
+            bytemuck::cast_slice(&topology.tri_edges),
+            &plan.table_bytes(),
+        );
+        let params = mesh_params(&topology, &shape, &buffers.positions, &self.config);
+        queue.write_buffer(&buffers.params, 0, bytemuck::bytes_of(&params));
+        let kernels = bind::bind_all(&device, &self.pipelines, &buffers);
+        let uniform = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("selvedge.cloth_object.params"),
+            size: std::mem::size_of::<ObjectParams>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let id = ObstacleId(self.obstacles.len() as u32);
+        self.obstacles.push(Obstacle {
+            topology,
+            plan,
+            params,
+            buffers,
+            kernels,
+            object: None,
+            uniform,
+            moving: false,
+            dirty: false,
+            built: false,
+        });
+        // Per-obstacle grids and ranges grow with the count: new lists, bound again.
+        self.regrow_object(queue);
+        Ok(id)
+    }
+
+    /// Replaces the cloth_object buffers (sized from the capacities and obstacle count), writes
+    /// every obstacle's uniform and binds its `cloth_object` kernels again.
+    pub(super) fn regrow_object(&mut self, queue: &wgpu::Queue) {
+        let n = self.obstacles.len() as u32;
+        self.object = ObjectBuffers::new(&self.device, &self.capacities, n);
+        let caps = self.capacities;
+        for (i, o) in self.obstacles.iter_mut().enumerate() {
+            let uniform = ObjectParams {
+                obstacle: i as u32,
+                num_tris: o.topology.num_triangles(),
+                pos_offset: o.buffers.positions.offset_words,
+                pos_stride: o.buffers.positions.stride_words,
+                cap_pairs: caps.cloth_object_pairs,
+                cap_vf: caps.cloth_object_vf,
+                cap_fv: caps.cloth_object_fv,
+                cap_ee: caps.cloth_object_ee,
+            };
+            queue.write_buffer(&o.uniform, 0, bytemuck::bytes_of(&uniform));
+            o.object = Some(bind::bind_object(
+                &self.device,
+                &self.pipelines,
+                &self.buffers,
+                &o.buffers,
+                &o.uniform,
+                &self.object,
+            ));
+        }
+        self.generation += 1;
+    }
+
+    /// New host positions for an obstacle (same count); the next `record_frame` refits its tree.
+    ///
+    /// # Panics
+    /// On a wrong count, or an obstacle reading an engine's vertex buffer (write that instead
+    /// and mark it moving).
+    pub fn write_obstacle_positions(
+        &mut self,
+        queue: &wgpu::Queue,
+        id: ObstacleId,
+        positions: &[[f32; 3]],
+    ) {
+        let o = &mut self.obstacles[id.0 as usize];
+        assert_eq!(
+            positions.len(),
+            o.topology.num_vertices as usize,
+            "obstacle {id:?}: position count"
+        );
+        assert!(
+            o.buffers.positions.owned,
+            "obstacle {id:?} reads an engine buffer"
+        );
+        queue.write_buffer(
+            &o.buffers.positions.buffer,
+            0,
+            bytemuck::cast_slice(positions),
+        );
+        o.dirty = true;
+    }
+
+    /// Marks an obstacle as moving: `record_frame` refits its tree every frame.
+    pub fn set_obstacle_moving(&mut self, id: ObstacleId, moving: bool) {
+        self.obstacles[id.0 as usize].moving = moving;
+    }
+
+    /// Obstacles added so far.
+    pub fn num_obstacles(&self) -> usize {
+        self.obstacles.len()
+    }
+
+    /// The obstacle's GPU buffers (positions and triangles), for a response or render pass.
+    pub fn obstacle_buffers(&self, id: ObstacleId) -> ObstacleBuffers<'_> {
+        let o = &self.obstacles[id.0 as usize];
+        ObstacleBuffers {
+            positions: &o.buffers.positions.buffer,
+            // From the buffer's start (an engine buffer is bound from an aligned offset).
+            offset_words: (o.buffers.positions.binding_offset / 4) as u32
+                + o.buffers.positions.offset_words,
+            stride_words: o.buffers.positions.stride_words,
+            triangles: &o.buffers.triangles,
+            num_vertices: o.topology.num_vertices,
+            num_triangles: o.topology.num_triangles(),
+        }
+    }
+
+    /// The obstacle's mesh topology.
+    pub fn obstacle_topology(&self, id: ObstacleId) -> &Topology {
+        &self.obstacles[id.0 as usize].topology
+    }
+}

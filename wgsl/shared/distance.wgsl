@@ -1,0 +1,104 @@
+// Shared closest-distance geometry, prepended after types.wgsl to every stage shader: the
+// self narrow phase and cloth_object use one body (mirrored by cpu::narrow_phase::f32x).
+
+// Parameter of the point of segment [a, b] closest to p.
+fn segment_param(p: vec3<f32>, a: vec3<f32>, b: vec3<f32>) -> f32 {
+    let ab = b - a;
+    let l2 = dot(ab, ab);
+    if (l2 <= 0.0) {
+        return 0.0;
+    }
+    return clamp(dot(p - a, ab) / l2, 0.0, 1.0);
+}
+
+fn dist2(a: vec3<f32>, b: vec3<f32>) -> f32 {
+    let d = a - b;
+    return dot(d, d);
+}
+
+// Squared distance from p to triangle (a, b, c) and the closest point's barycentric weights.
+// Candidates: the projection onto the plane when it falls inside, and the nearest point of each
+// edge. Every candidate is measured to an actual point of the triangle and the smallest wins, so
+// a (nearly) degenerate triangle, whose plane is rounding noise, cannot produce a wrong distance.
+fn point_triangle(p: vec3<f32>, a: vec3<f32>, b: vec3<f32>, c: vec3<f32>) -> vec4<f32> {
+    let tab = segment_param(p, a, b);
+    let tbc = segment_param(p, b, c);
+    let tca = segment_param(p, c, a);
+    var best = vec4<f32>(dist2(p, a + (b - a) * tab), 1.0 - tab, tab, 0.0);
+    let dbc = dist2(p, b + (c - b) * tbc);
+    if (dbc < best.x) {
+        best = vec4<f32>(dbc, 0.0, 1.0 - tbc, tbc);
+    }
+    let dca = dist2(p, c + (a - c) * tca);
+    if (dca < best.x) {
+        best = vec4<f32>(dca, tca, 0.0, 1.0 - tca);
+    }
+    let n = cross(b - a, c - a);
+    let nn = dot(n, n);
+    if (nn > 0.0) {
+        let wa = dot(cross(b - p, c - p), n);
+        let wb = dot(cross(c - p, a - p), n);
+        let wc = dot(cross(a - p, b - p), n);
+        let sum = wa + wb + wc;
+        if (wa >= 0.0 && wb >= 0.0 && wc >= 0.0 && sum > 0.0) {
+            let w = vec3<f32>(wa, wb, wc) / sum;
+            let d = dist2(p, a * w.x + b * w.y + c * w.z);
+            if (d < best.x) {
+                best = vec4<f32>(d, w.x, w.y, w.z);
+            }
+        }
+    }
+    return best;
+}
+
+// Squared distance between segments [p1, q1] and [p2, q2] and the parameters (s, t) of the
+// closest points. The interior critical point (Ericson, Real-Time Collision Detection 5.1.9)
+// competes with the four endpoint-to-segment distances, which keeps (near-)parallel and
+// degenerate segments exact to rounding.
+fn segment_segment(p1: vec3<f32>, q1: vec3<f32>, p2: vec3<f32>, q2: vec3<f32>) -> vec3<f32> {
+    let d1 = q1 - p1;
+    let d2 = q2 - p2;
+    let r = p1 - p2;
+    let a = dot(d1, d1);
+    let e = dot(d2, d2);
+    let f = dot(d2, r);
+    var best = vec3<f32>(dist2(p1, p2), 0.0, 0.0);
+    if (a > 0.0 && e > 0.0) {
+        let b = dot(d1, d2);
+        let c = dot(d1, r);
+        // |d1 x d2|^2, not a e - b^2: the Gram form cancels to rounding noise for nearly
+        // parallel edges and loses the crossing (tests/oracle.rs).
+        let n = cross(d1, d2);
+        let denom = dot(n, n);
+        if (denom > 0.0) {
+            let s = clamp(dot(cross(-r, d2), n) / denom, 0.0, 1.0);
+            let t = clamp((b * s + f) / e, 0.0, 1.0);
+            let s2 = clamp((b * t - c) / a, 0.0, 1.0);
+            let d = dist2(p1 + d1 * s2, p2 + d2 * t);
+            if (d < best.x) {
+                best = vec3<f32>(d, s2, t);
+            }
+        }
+    }
+    let t0 = segment_param(p1, p2, q2);
+    let d0 = dist2(p1, p2 + d2 * t0);
+    if (d0 < best.x) {
+        best = vec3<f32>(d0, 0.0, t0);
+    }
+    let t1 = segment_param(q1, p2, q2);
+    let dq = dist2(q1, p2 + d2 * t1);
+    if (dq < best.x) {
+        best = vec3<f32>(dq, 1.0, t1);
+    }
+    let s0 = segment_param(p2, p1, q1);
+    let dp = dist2(p2, p1 + d1 * s0);
+    if (dp < best.x) {
+        best = vec3<f32>(dp, s0, 0.0);
+    }
+    let s1 = segment_param(q2, p1, q1);
+    let dr = dist2(q2, p1 + d1 * s1);
+    if (dr < best.x) {
+        best = vec3<f32>(dr, s1, 1.0);
+    }
+    return best;
+}
