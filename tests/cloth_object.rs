@@ -1,0 +1,429 @@
+//! Cloth–object contacts (issue 11, item 1): GPU == CPU mirror == f64 brute force outside the
+//! borderline band (tests/oracle.rs's rule: a contact whose exact distance lies within
+//! `validate::band` of h may go either way; every other one must match exactly), each contact
+//! once, in canonical order; generated pairs and the real ipc-toolkit files.
+
+mod common;
+
+use common::gpu;
+use selvedge::cpu::brute_force;
+use selvedge::cpu::cloth_object::CpuObstacle;
+use selvedge::cpu::CpuPipeline;
+use selvedge::{
+    Capacities, ClothObjectContacts, Config, Detector, Error, Mesh, ObstacleId, OverflowPolicy,
+    Topology, VertexBuffer,
+};
+use selvedge_scenes as scene;
+
+/// A UV sphere: `rings` latitude bands, `segments` longitude ones.
+fn sphere(center: [f32; 3], r: f32, rings: u32, segments: u32) -> Mesh {
+    let mut p = vec![[center[0], center[1], center[2] + r]];
+    for i in 1..rings {
+        let th = std::f32::consts::PI * i as f32 / rings as f32;
+        for j in 0..segments {
+            let ph = std::f32::consts::TAU * j as f32 / segments as f32;
+            p.push([
+                center[0] + r * th.sin() * ph.cos(),
+                center[1] + r * th.sin() * ph.sin(),
+                center[2] + r * th.cos(),
+            ]);
+        }
+    }
+    p.push([center[0], center[1], center[2] - r]);
+    let last = p.len() as u32 - 1;
+    let at = |i: u32, j: u32| 1 + (i - 1) * segments + j % segments;
+    let mut t = Vec::new();
+    for j in 0..segments {
+        t.push([0, at(1, j), at(1, j + 1)]);
+        t.push([last, at(rings - 1, j + 1), at(rings - 1, j)]);
+    }
+    for i in 1..rings - 1 {
+        for j in 0..segments {
+            t.push([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
+            t.push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
+        }
+    }
+    Mesh::new(p, t)
+}
+
+/// An axis-aligned box from `lo` to `hi`, each face a 2x2 grid of quads.
+fn cube(lo: [f32; 3], hi: [f32; 3]) -> Mesh {
+    let mut mesh = Mesh::new(Vec::new(), Vec::new());
+    for axis in 0..3 {
+        for side in [0.0f32, 1.0] {
+            let face = scene::grid_sheet(2, 2, 0.5);
+            let base = mesh.positions.len() as u32;
+            for q in &face.positions {
+                let mut c = [0.0; 3];
+                c[axis] = side;
+                c[(axis + 1) % 3] = q[0];
+                c[(axis + 2) % 3] = q[1];
+                mesh.positions
+                    .push(std::array::from_fn(|i| lo[i] + c[i] * (hi[i] - lo[i])));
+            }
+            mesh.triangles
+                .extend(face.triangles.iter().map(|t| t.map(|v| v + base)));
+        }
+    }
+    mesh
+}
+
+/// A sheet of 2 n^2 triangles, side 1, centred on (0, 0) at height z.
+fn sheet(n: u32, z: f32) -> Mesh {
+    let mut m = scene::grid_sheet(n, n, 1.0 / n as f32);
+    for p in &mut m.positions {
+        *p = [p[0] - 0.5, p[1] - 0.5, z];
+    }
+    m
+}
+
+fn moved(mesh: &Mesh, d: [f32; 3]) -> Vec<[f32; 3]> {
+    mesh.positions
+        .iter()
+        .map(|p| [p[0] + d[0], p[1] + d[1], p[2] + d[2]])
+        .collect()
+}
+
+fn with_obstacles(cloth: &Mesh, obstacles: &[&Mesh], config: Config) -> Detector {
+    let g = gpu();
+    let mut det = Detector::new(&g.device, &g.queue, g.pipelines.clone(), cloth, config).unwrap();
+    for (i, o) in obstacles.iter().enumerate() {
+        assert_eq!(det.add_obstacle(&g.queue, o).unwrap(), ObstacleId(i as u32));
+    }
+    det
+}
+
+fn cpu_cloth_object(cloth: &Mesh, obstacles: &[&Mesh], h: f32) -> ClothObjectContacts {
+    let topo = Topology::new(cloth.num_vertices(), &cloth.triangles).unwrap();
+    let cpu = CpuPipeline::new(&topo, &cloth.positions, true);
+    let built: Vec<CpuObstacle> = obstacles
+        .iter()
+        .map(|o| {
+            let t = Topology::new(o.num_vertices(), &o.triangles).unwrap();
+            CpuObstacle::new(t, &o.positions, true)
+        })
+        .collect();
+    let with: Vec<_> = built
+        .iter()
+        .zip(obstacles)
+        .map(|(b, o)| (b, &o.positions[..]))
+        .collect();
+    cpu.cloth_object(&topo, &cloth.positions, &with, h)
+}
+
+/// GPU (canonical, no duplicates) and CPU mirror, each exact against the brute force outside
+/// the band, with few contacts in the band. Returns the GPU's contacts.
+fn check_found(
+    name: &str,
+    gpu_found: &ClothObjectContacts,
+    cloth: &Mesh,
+    obstacles: &[&Mesh],
+    h: f32,
+) {
+    assert!(gpu_found.is_canonical(), "{name}: GPU lists not canonical");
+    let mut all = cloth.positions.clone();
+    obstacles
+        .iter()
+        .for_each(|o| all.extend_from_slice(&o.positions));
+    let band = selvedge::validate::band(&all, h);
+    let oracle = brute_force::cloth_object(cloth, obstacles, h as f64, band);
+    let cpu = cpu_cloth_object(cloth, obstacles, h);
+    assert!(cpu.is_canonical(), "{name}: CPU lists not canonical");
+    for (who, found) in [("gpu", gpu_found), ("cpu", &cpu)] {
+        let cmp = selvedge::validate::compare_cloth_object(found, &oracle, band);
+        assert!(
+            cmp.is_exact(),
+            "{name} h={h} {who}: {} missing, {} extra (first: {:?} {:?})",
+            cmp.missing.len(),
+            cmp.extra.len(),
+            cmp.missing.first(),
+            cmp.extra.first()
+        );
+        assert!(
+            cmp.borderline <= 2 + cmp.sure / 100,
+            "{name} h={h}: {} borderline of {}",
+            cmp.borderline,
+            cmp.sure
+        );
+    }
+    eprintln!(
+        "{name}: h = {h}: {} VF, {} FV, {} EE; exact vs brute force (band {band:.1e})",
+        gpu_found.vertex_face.len(),
+        gpu_found.face_vertex.len(),
+        gpu_found.edge_edge.len()
+    );
+}
+
+fn check(name: &str, cloth: &Mesh, obstacles: &[&Mesh], h: f32) -> ClothObjectContacts {
+    let g = gpu();
+    let mut det = with_obstacles(cloth, obstacles, Config::new(h));
+    let found = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+    check_found(name, &found.cloth_object, cloth, obstacles, h);
+    found.cloth_object
+}
+
+#[test]
+fn sheet_over_a_sphere_at_several_h() {
+    let cloth = sheet(12, 0.0);
+    let ball = sphere([0.05, -0.03, -0.41], 0.4, 10, 16);
+    let mut last = 0;
+    for h in [0.02, 0.05, 0.12] {
+        let c = check("sheet over sphere", &cloth, &[&ball], h);
+        assert!(c.len() > last, "h = {h}: more contacts at larger h");
+        last = c.len();
+    }
+}
+
+#[test]
+fn sheet_through_a_box() {
+    // The sheet cuts the box: crossing edges, vertices near faces on both sides.
+    let cloth = sheet(10, 0.013);
+    // Box sides off the sheet's grid lines by amounts other than h (no distance is h exactly).
+    let block = cube([-0.317, -0.251, -0.2], [0.263, 0.309, 0.2]);
+    let c = check("sheet through box", &cloth, &[&block], 0.035);
+    assert!(!c.vertex_face.is_empty() && !c.face_vertex.is_empty() && !c.edge_edge.is_empty());
+}
+
+#[test]
+fn two_obstacles_each_by_id() {
+    let cloth = sheet(10, 0.0);
+    let ball = sphere([-0.2, 0.0, -0.25], 0.24, 8, 12);
+    let block = cube([0.1, -0.2, -0.3], [0.4, 0.2, 0.01]);
+    let c = check("two obstacles", &cloth, &[&ball, &block], 0.04);
+    for id in [0, 1] {
+        assert!(
+            c.vertex_face.iter().any(|x| x.obstacle == id),
+            "obstacle {id}"
+        );
+    }
+}
+
+#[test]
+fn a_moving_obstacle_is_refitted_every_frame() {
+    let g = gpu();
+    let h = 0.04;
+    let cloth = sheet(10, 0.0);
+    let ball = sphere([0.0, 0.0, -0.6], 0.3, 8, 12);
+    let mut det = with_obstacles(&cloth, &[&ball], Config::new(h));
+    let mut counts = Vec::new();
+    for frame in 0..4 {
+        let d = [0.01 * frame as f32, 0.0, 0.15 * frame as f32];
+        let at = Mesh::new(moved(&ball, d), ball.triangles.clone());
+        det.write_obstacle_positions(&g.queue, ObstacleId(0), &at.positions);
+        let found = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+        check_found(
+            &format!("moving frame {frame}"),
+            &found.cloth_object,
+            &cloth,
+            &[&at],
+            h,
+        );
+        counts.push(found.cloth_object.len());
+    }
+    // Far below the sheet (top at -0.3, then -0.15), then touching it, then through it.
+    assert_eq!(counts[0], 0, "{counts:?}");
+    assert!(counts[2] > 0 && counts[3] > 0, "{counts:?}");
+}
+
+#[test]
+fn an_engine_buffer_obstacle_marked_moving() {
+    let g = gpu();
+    let h = 0.05;
+    let cloth = sheet(8, 0.0);
+    let ball = sphere([0.0, 0.0, -0.8], 0.3, 8, 12);
+    // vec4 positions, as an engine lays them out.
+    let words = |p: &[[f32; 3]]| -> Vec<f32> {
+        p.iter().flat_map(|q| [q[0], q[1], q[2], 1.0]).collect()
+    };
+    let buffer = g.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("engine obstacle"),
+        size: 16 * ball.num_vertices() as u64,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    g.queue
+        .write_buffer(&buffer, 0, bytemuck::cast_slice(&words(&ball.positions)));
+    let mut det = with_obstacles(&cloth, &[], Config::new(h));
+    let vb = VertexBuffer {
+        buffer: &buffer,
+        offset_bytes: 0,
+        stride_bytes: 16,
+        num_vertices: ball.num_vertices(),
+    };
+    let id = det
+        .add_obstacle_vertex_buffer(&g.queue, vb, &ball.triangles)
+        .unwrap();
+    let far = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+    assert!(far.cloth_object.is_empty());
+    det.set_obstacle_moving(id, true);
+    let near = moved(&ball, [0.0, 0.0, 0.52]);
+    g.queue
+        .write_buffer(&buffer, 0, bytemuck::cast_slice(&words(&near)));
+    let found = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+    let at = Mesh::new(near, ball.triangles.clone());
+    check_found("engine obstacle", &found.cloth_object, &cloth, &[&at], h);
+    assert!(!found.cloth_object.is_empty());
+    let b = det.obstacle_buffers(id);
+    assert_eq!((b.offset_words, b.stride_words), (0, 4));
+    assert_eq!(b.num_triangles as usize, ball.num_triangles());
+}
+
+#[test]
+fn tiny_capacities_regrow_to_the_same_set_or_report_the_exact_count() {
+    let g = gpu();
+    let h = 0.05;
+    let cloth = sheet(10, 0.0);
+    let ball = sphere([0.0, 0.0, -0.32], 0.3, 8, 12);
+    let want = check("regrow reference", &cloth, &[&ball], h);
+    let tiny = Capacities {
+        pairs: 1,
+        vertex_face: 1,
+        edge_edge: 1,
+        cloth_object_pairs: 1,
+        cloth_object_vf: 1,
+        cloth_object_fv: 1,
+        cloth_object_ee: 1,
+    };
+    let config = Config {
+        capacities: Some(tiny),
+        ..Config::new(h)
+    };
+    let mut det = with_obstacles(&cloth, &[&ball], config);
+    let found = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+    assert!(found.cloth_object.same_sets(&want));
+    let caps = det.capacities();
+    assert!(caps.cloth_object_pairs > 1 && caps.cloth_object_vf as usize >= want.vertex_face.len());
+
+    // OverflowPolicy::Error: the exact count of the list that overflowed.
+    let roomy = Capacities {
+        cloth_object_vf: 1,
+        cloth_object_fv: 1 << 12,
+        cloth_object_ee: 1 << 12,
+        ..Capacities::for_triangles(1 << 12)
+    };
+    let config = Config {
+        capacities: Some(roomy),
+        overflow: OverflowPolicy::Error,
+        ..Config::new(h)
+    };
+    let mut det = with_obstacles(&cloth, &[&ball], config);
+    match pollster::block_on(det.detect(&g.device, &g.queue)) {
+        Err(Error::Overflow {
+            needed, capacity, ..
+        }) => {
+            assert_eq!(capacity, 1);
+            assert_eq!(needed as usize, want.vertex_face.len());
+        }
+        other => panic!("expected an overflow, got {other:?}"),
+    }
+}
+
+#[test]
+fn zero_obstacles_leave_the_self_contacts_unchanged() {
+    let g = gpu();
+    let mesh = scene::folded_cloth(600, 2);
+    let h = scene::median_edge_length(&mesh);
+    let mut plain = with_obstacles(&mesh, &[], Config::new(h));
+    let bytes = plain.gpu_bytes();
+    let a = pollster::block_on(plain.detect(&g.device, &g.queue)).unwrap();
+    assert!(a.cloth_object.is_empty());
+    // An obstacle far away adds its own lists and nothing to the self contacts.
+    let far = sphere([100.0, 0.0, 0.0], 1.0, 6, 8);
+    let mut with = with_obstacles(&mesh, &[&far], Config::new(h));
+    assert!(with.gpu_bytes() > bytes);
+    let b = pollster::block_on(with.detect(&g.device, &g.queue)).unwrap();
+    assert!(a.same_sets(&b) && b.cloth_object.is_empty());
+    assert!(!a.vertex_face.is_empty());
+}
+
+fn external(path: &str) -> Mesh {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data/external/ipc-toolkit-tests-data")
+        .join(path);
+    selvedge_scenes::mesh_io::load_mesh(&p)
+        .unwrap_or_else(|e| panic!("loading {}: {e}", p.display()))
+        .mesh
+}
+
+/// The mesh's connected components (by shared vertices), each re-indexed, in order of their
+/// lowest vertex.
+fn components(mesh: &Mesh) -> Vec<Mesh> {
+    let mut parent: Vec<usize> = (0..mesh.num_vertices()).collect();
+    fn root(p: &mut [usize], mut x: usize) -> usize {
+        while p[x] != x {
+            p[x] = p[p[x]];
+            x = p[x];
+        }
+        x
+    }
+    for t in &mesh.triangles {
+        for s in 1..3 {
+            let (a, b) = (root(&mut parent, t[0] as usize), root(&mut parent, t[s] as usize));
+            parent[a.max(b)] = a.min(b);
+        }
+    }
+    let mut out: Vec<(usize, Mesh, Vec<u32>)> = Vec::new();
+    for t in &mesh.triangles {
+        let r = root(&mut parent, t[0] as usize);
+        let i = match out.iter().position(|c| c.0 == r) {
+            Some(i) => i,
+            None => {
+                out.push((
+                    r,
+                    Mesh::new(Vec::new(), Vec::new()),
+                    vec![u32::MAX; mesh.num_vertices()],
+                ));
+                out.len() - 1
+            }
+        };
+        let (_, m, map) = &mut out[i];
+        let t = t.map(|v| {
+            if map[v as usize] == u32::MAX {
+                map[v as usize] = m.positions.len() as u32;
+                m.positions.push(mesh.positions[v as usize]);
+            }
+            map[v as usize]
+        });
+        m.triangles.push(t);
+    }
+    out.sort_by_key(|c| c.0);
+    out.into_iter().map(|c| c.1).collect()
+}
+
+#[test]
+fn two_cubes_close_one_cloth_one_obstacle() {
+    let both = external("two-cubes-close.ply");
+    let parts = components(&both);
+    assert_eq!(parts.len(), 2, "two cubes");
+    let h = scene::median_edge_length(&both) * 0.5;
+    let c = check("two-cubes-close", &parts[0], &[&parts[1]], h);
+    assert!(!c.is_empty(), "the cubes are close: contacts at h = {h}");
+}
+
+#[test]
+fn bunny_obstacle_under_a_sheet() {
+    let bunny = external("bunny.ply");
+    let (lo, hi) = bunny.positions.iter().fold(
+        ([f32::MAX; 3], [f32::MIN; 3]),
+        |(lo, hi), p| {
+            (
+                std::array::from_fn(|i| lo[i].min(p[i])),
+                std::array::from_fn(|i| hi[i].max(p[i])),
+            )
+        },
+    );
+    // A sheet across the bunny's middle (along the longest horizontal extent), cutting it.
+    let size = (0..3).map(|i| hi[i] - lo[i]).fold(0.0, f32::max);
+    let mut cloth = scene::grid_sheet(16, 16, 1.2 * size / 16.0);
+    let mid: [f32; 3] = std::array::from_fn(|i| 0.5 * (lo[i] + hi[i]));
+    for p in &mut cloth.positions {
+        *p = [
+            p[0] + mid[0] - 0.6 * size,
+            mid[1] + 0.013 * size,
+            p[1] + mid[2] - 0.6 * size,
+        ];
+    }
+    let h = scene::median_edge_length(&bunny) * 0.5;
+    let c = check("bunny under a sheet", &cloth, &[&bunny], h);
+    assert!(!c.edge_edge.is_empty(), "the sheet cuts the bunny");
+}
