@@ -41,6 +41,10 @@ enum Command {
         /// Also run the f64 brute force and report any difference.
         #[arg(long)]
         check: bool,
+        /// An obstacle mesh (OBJ or PLY; repeat for more): adds the "cloth_object" lists,
+        /// indices into each file, obstacles numbered in the order given.
+        #[arg(long = "obstacle")]
+        obstacles: Vec<PathBuf>,
     },
     /// Write a generated scene as OBJ (to feed `contacts`, or another tool).
     Scene {
@@ -102,8 +106,10 @@ fn main() {
             json,
             cpu,
             check,
+            obstacles,
         }) => pollster::block_on(contacts(
             &mesh,
+            &obstacles,
             thickness,
             json,
             cpu,
@@ -200,7 +206,17 @@ fn counts(c: &Contacts) -> String {
         c.triangle_pairs.iter().filter(|p| p.adjacent).count(),
         c.vertex_face.len(),
         c.edge_edge.len()
-    )
+    ) + &if c.cloth_object.is_empty() {
+        String::new()
+    } else {
+        let o = &c.cloth_object;
+        format!(
+            "; cloth-object {} vertex-face, {} face-vertex, {} edge-edge",
+            o.vertex_face.len(),
+            o.face_vertex.len(),
+            o.edge_edge.len()
+        )
+    }
 }
 
 async fn default_job(filter: Option<&str>) -> Res<()> {
@@ -348,6 +364,7 @@ fn print_table(fused: &GpuTimes, split: &GpuTimes, c: &CpuTimes) {
 
 async fn contacts(
     path: &std::path::Path,
+    obstacle_paths: &[PathBuf],
     h: f32,
     json: Option<PathBuf>,
     use_cpu: bool,
@@ -370,9 +387,26 @@ async fn contacts(
             String::new()
         }
     );
+    let mut obstacles = Vec::new();
+    for p in obstacle_paths {
+        let o = selvedge_scenes::mesh_io::load_mesh(p)?.mesh;
+        selvedge::check_positions(&o.positions)?;
+        println!(
+            "obstacle {}: {}: {} vertices, {} triangles",
+            obstacles.len(),
+            p.display(),
+            o.num_vertices(),
+            o.num_triangles()
+        );
+        obstacles.push(o);
+    }
+    let obstacles: Vec<&Mesh> = obstacles.iter().collect();
     let t0 = Instant::now();
     let (adapter_name, found) = if use_cpu {
-        let (contacts, t) = timing::run_cpu(&topo, &mesh.positions, h);
+        let (mut contacts, t) = timing::run_cpu(&topo, &mesh.positions, h);
+        if !obstacles.is_empty() {
+            contacts.cloth_object = cpu_cloth_object(&topo, mesh, &obstacles, h)?;
+        }
         println!(
             "CPU path: build {} frame {}",
             ms(t.build + t.r_triangle),
@@ -385,6 +419,9 @@ async fn contacts(
         println!("adapter: {}", gpu::describe(&info));
         let sampling = Sampling::for_adapter(&info, 6);
         let mut det = Detector::new(&device, &queue, pipelines, mesh, Config::new(h))?;
+        for o in &obstacles {
+            det.add_obstacle(&queue, o)?;
+        }
         let d = timing::time_detect(&mut det, &device, &queue, sampling).await?;
         // The pairs of the last `detect` (before `time_gpu` records frames of its own).
         let c = selvedge_bench::measure::with_pairs(&mut det, &device, &queue, d.contacts.clone())
@@ -429,6 +466,9 @@ async fn contacts(
             )
             .into());
         }
+        if !obstacles.is_empty() {
+            check_cloth_object(&topo, mesh, &obstacles, &found, h)?;
+        }
     }
     if let Some(out) = json {
         let doc = serde_json::json!({
@@ -442,8 +482,76 @@ async fn contacts(
             "vertex_face": found.vf_keys().iter().map(|p| [p.0, p.1]).collect::<Vec<_>>(),
             "edge_edge": found.ee_keys(),
         });
+        let mut doc = doc;
+        if !obstacles.is_empty() {
+            let o = &found.cloth_object;
+            doc["cloth_object"] = serde_json::json!({
+                "vertex_face": o.vf_keys(),
+                "face_vertex": o.fv_keys(),
+                "edge_edge": o.ee_keys(),
+            });
+        }
         std::fs::write(&out, serde_json::to_string(&doc)?)?;
         println!("wrote {}", out.display());
+    }
+    Ok(())
+}
+
+/// The cloth–object lists on the CPU path (mirror of the GPU stages).
+fn cpu_cloth_object(
+    topo: &Topology,
+    mesh: &Mesh,
+    obstacles: &[&Mesh],
+    h: f32,
+) -> Res<selvedge::ClothObjectContacts> {
+    use selvedge::cpu::cloth_object::CpuObstacle;
+    let cpu = selvedge::cpu::CpuPipeline::new(topo, &mesh.positions, true);
+    let mut built = Vec::new();
+    for o in obstacles {
+        let t = Topology::new(o.num_vertices(), &o.triangles)?;
+        built.push(CpuObstacle::new(t, &o.positions, true));
+    }
+    let with: Vec<_> = built
+        .iter()
+        .zip(obstacles)
+        .map(|(b, o)| (b, &o.positions[..]))
+        .collect();
+    Ok(cpu.cloth_object(topo, &mesh.positions, &with, h))
+}
+
+/// `--check` for the cloth–object lists: the found ones and the CPU mirror's, each exact against
+/// the f64 brute force outside the band.
+fn check_cloth_object(
+    topo: &Topology,
+    mesh: &Mesh,
+    obstacles: &[&Mesh],
+    found: &Contacts,
+    h: f32,
+) -> Res<()> {
+    let mut all = mesh.positions.clone();
+    obstacles
+        .iter()
+        .for_each(|o| all.extend_from_slice(&o.positions));
+    let band = selvedge::validate::band(&all, h);
+    let oracle = selvedge::cpu::brute_force::cloth_object(mesh, obstacles, h as f64, band);
+    let mirror = cpu_cloth_object(topo, mesh, obstacles, h)?;
+    for (who, lists) in [("found", &found.cloth_object), ("CPU mirror", &mirror)] {
+        let cmp = selvedge::validate::compare_cloth_object(lists, &oracle, band);
+        println!(
+            "cloth-object, {who} vs brute force (f64): {} missing, {} extra, {} borderline within {band:.2e} of h ({} of them reported)",
+            cmp.missing.len(),
+            cmp.extra.len(),
+            cmp.borderline,
+            cmp.borderline_found
+        );
+        if !cmp.is_exact() || !lists.is_canonical() {
+            return Err(format!(
+                "cloth-object lists ({who}) differ from brute force or are not canonical: {:?} {:?}",
+                cmp.missing.first(),
+                cmp.extra.first()
+            )
+            .into());
+        }
     }
     Ok(())
 }

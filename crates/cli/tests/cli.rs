@@ -87,3 +87,68 @@ fn contacts_json_gpu_equals_cpu_equals_brute_force() {
         .iter()
         .all(|e| e[0] < e[1] && e[2] < e[3] && (e[0], e[1]) < (e[2], e[3])));
 }
+
+/// `contacts CLOTH --obstacle A --obstacle B`: the "cloth_object" lists, GPU == `--cpu`, passing
+/// `--check`, each sorted without duplicates, obstacles numbered in the order given.
+#[test]
+fn contacts_with_obstacles_json() {
+    let dir = std::env::temp_dir().join(format!("selvedge-cli-obst-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let write = |name: &str, mesh: &selvedge::Mesh| {
+        let path = dir.join(name);
+        let mut f = std::fs::File::create(&path).unwrap();
+        selvedge_scenes::mesh_io::write_obj(mesh, &mut f).unwrap();
+        path.to_str().unwrap().to_string()
+    };
+    let cloth = selvedge_scenes::grid_sheet(12, 12, 1.0 / 12.0);
+    // A tilted plane through the cloth, and a small sheet just above it.
+    let mut tilted = selvedge_scenes::grid_sheet(6, 6, 0.2);
+    for p in &mut tilted.positions {
+        *p = [p[0] - 0.1, p[1] - 0.07, 0.3 * p[0] - 0.1];
+    }
+    let mut above = selvedge_scenes::grid_sheet(4, 4, 0.11);
+    for p in &mut above.positions {
+        *p = [p[0] + 0.413, p[1] + 0.37, 0.021];
+    }
+    let (c, a, b) = (
+        write("cloth.obj", &cloth),
+        write("tilted.obj", &tilted),
+        write("above.obj", &above),
+    );
+    let (gpu, cpu) = (dir.join("gpu.json"), dir.join("cpu.json"));
+    let adapter = std::env::var("SELVEDGE_TEST_ADAPTER").unwrap_or_else(|_| "llvmpipe".into());
+    let common = ["contacts", &c, "--obstacle", &a, "--obstacle", &b, "--thickness", "0.03"];
+    let out = selvedge(
+        &[
+            &common[..],
+            &["--json", gpu.to_str().unwrap(), "--check", "--adapter", &adapter],
+        ]
+        .concat(),
+    );
+    assert!(out.contains("cloth-object, found vs brute force (f64): 0 missing, 0 extra"));
+    selvedge(&[&common[..], &["--json", cpu.to_str().unwrap(), "--cpu"]].concat());
+    let read = |p: &std::path::Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+    };
+    let (g, c) = (read(&gpu), read(&cpu));
+    assert_eq!(g["cloth_object"], c["cloth_object"]);
+    let list = |key: &str| -> Vec<Vec<u64>> {
+        g["cloth_object"][key]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r.as_array().unwrap().iter().map(|x| x.as_u64().unwrap()).collect())
+            .collect()
+    };
+    for key in ["vertex_face", "face_vertex", "edge_edge"] {
+        let l = list(key);
+        assert!(!l.is_empty(), "{key}");
+        assert!(l.windows(2).all(|w| w[0] < w[1]), "{key}: sorted, unique");
+    }
+    let ee = list("edge_edge");
+    assert!(ee.iter().all(|e| e.len() == 5 && e[0] < e[1] && e[3] < e[4]));
+    // Obstacle ids: both obstacles have contacts.
+    for id in [0, 1] {
+        assert!(list("vertex_face").iter().any(|r| r[1] == id), "obstacle {id}");
+    }
+}
