@@ -79,9 +79,9 @@ pub struct ClothObjectContacts {
 }
 
 impl ClothObjectContacts {
-    /// Records as the cloth_object narrow phase lays them out (any order), sorted.
+    /// Records as the GPU lays them out, converted as they are (no sort, no dedup).
     pub fn from_gpu_bytes(bytes: [&[u8]; 3]) -> Self {
-        let mut c = Self {
+        Self {
             vertex_face: records(bytes[0], |c: GpuObstacleVertexFace| ObstacleVertexFace {
                 vertex: c.v,
                 obstacle: c.obstacle,
@@ -104,9 +104,7 @@ impl ClothObjectContacts {
                 s: c.s,
                 t: c.t,
             }),
-        };
-        c.sort();
-        c
+        }
     }
 
     /// Sorts every list into canonical order (duplicates kept).

@@ -368,7 +368,8 @@ pub struct ObjectSizes {
     pub vf: u64,
     pub fv: u64,
     pub ee: u64,
-    /// Per obstacle: its indirect grid (16 bytes) and its pair range (8 bytes).
+    /// The ordering's indirect grid and, per obstacle, its own (16 bytes each); per obstacle its
+    /// pair range (8 bytes). The sorted lists are the size of the lists.
     pub args: u64,
     pub ranges: u64,
 }
@@ -381,13 +382,13 @@ impl ObjectSizes {
             vf: nz(32 * caps.cloth_object_vf as u64),
             fv: nz(32 * caps.cloth_object_fv as u64),
             ee: nz(32 * caps.cloth_object_ee as u64),
-            args: 16 * n,
+            args: 16 * (n + 1),
             ranges: nz(8 * n),
         }
     }
 
     pub fn total(&self) -> u64 {
-        self.pairs + self.vf + self.fv + self.ee + self.args + self.ranges
+        self.pairs + 2 * (self.vf + self.fv + self.ee) + self.args + self.ranges
     }
 
     /// The largest binding, for the device-limit check.

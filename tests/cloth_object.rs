@@ -159,6 +159,8 @@ fn check(name: &str, cloth: &Mesh, obstacles: &[&Mesh], h: f32) -> ClothObjectCo
     let mut det = with_obstacles(cloth, obstacles, Config::new(h));
     let found = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
     check_found(name, &found.cloth_object, cloth, obstacles, h);
+    // Ordered by cloth_object_order on the GPU, not by the host fallback.
+    assert_eq!(det.host_sorts(), 0, "{name}: host sort");
     found.cloth_object
 }
 

@@ -78,7 +78,8 @@ fn every_stage_file_is_named_after_its_stage() {
             "traverse",
             "narrow_phase",
             "canonical_order",
-            "cloth_object"
+            "cloth_object",
+            "cloth_object_order"
         ]
     );
     for shader in shaders() {

@@ -5,7 +5,8 @@
 //   skip: the trees differ, so every overlapping (cloth triangle, obstacle triangle) pair is
 //   found once, by its cloth leaf). Writes ObjectPair records, counting past cap_pairs.
 // `prepare` (one thread): this obstacle's pair range [start, end) (start: the previous
-//   obstacle's end) and the indirect grid of `narrow_phase` over it, at args[4 * obstacle].
+//   obstacle's end) and the indirect grid of `narrow_phase` over it, at args[4 * (obstacle + 1)]
+//   (args[0..3] is cloth_object_order's).
 // `narrow_phase` (one thread per pair of the range): the self narrow phase's tests with the same
 //   h^2 and f32 distance functions (shared/distance.wgsl), on the features each side owns (both
 //   meshes' R-triangle ownership), so each contact is produced by exactly one pair.
@@ -100,9 +101,10 @@ fn prepare() {
     ranges[o] = vec2<u32>(start, end);
     let groups = (end - start + WG - 1u) / WG;
     let x = min(groups, MAX_X);
-    args[4u * o] = x;
-    args[4u * o + 1u] = select(0u, (groups + MAX_X - 1u) / MAX_X, groups > 0u);
-    args[4u * o + 2u] = 1u;
+    let a = 4u * (o + 1u);
+    args[a] = x;
+    args[a + 1u] = select(0u, (groups + MAX_X - 1u) / MAX_X, groups > 0u);
+    args[a + 2u] = 1u;
 }
 
 fn cloth_vertex(i: u32) -> vec3<f32> {

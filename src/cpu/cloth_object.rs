@@ -211,6 +211,8 @@ impl super::CpuPipeline {
             bytemuck::cast_slice(&raw.1),
             bytemuck::cast_slice(&raw.2),
         ];
-        ClothObjectContacts::from_gpu_bytes(bytes)
+        let mut c = ClothObjectContacts::from_gpu_bytes(bytes);
+        c.sort();
+        c
     }
 }

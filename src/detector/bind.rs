@@ -72,6 +72,9 @@ pub(super) fn bind_object(
             Res::ObjectVertexFace => whole(&object.vertex_face),
             Res::ObjectFaceVertex => whole(&object.face_vertex),
             Res::ObjectEdgeEdge => whole(&object.edge_edge),
+            Res::ObjectVertexFaceSorted => whole(&object.vertex_face_sorted),
+            Res::ObjectFaceVertexSorted => whole(&object.face_vertex_sorted),
+            Res::ObjectEdgeEdgeSorted => whole(&object.edge_edge_sorted),
             other => cloth.resolve(other, 0),
         };
         let group = make_group(device, k.entry, &k.layout, 0, resolve);

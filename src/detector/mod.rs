@@ -38,7 +38,7 @@ pub struct OutputBuffers<'a> {
     pub vertex_face: &'a wgpu::Buffer,
     pub edge_edge: &'a wgpu::Buffer,
     pub counters: &'a wgpu::Buffer,
-    /// Cloth–object contacts (counters slots 5, 6, 7), as the narrow phase wrote them.
+    /// Cloth–object contacts (counters slots 5, 6, 7), in canonical order.
     pub cloth_object: ClothObjectBuffers<'a>,
     pub capacities: Capacities,
     pub generation: u64,
@@ -287,9 +287,9 @@ impl Detector {
             edge_edge: &self.buffers.edge_edge_sorted,
             counters: &self.buffers.counters,
             cloth_object: ClothObjectBuffers {
-                vertex_face: &self.object.vertex_face,
-                face_vertex: &self.object.face_vertex,
-                edge_edge: &self.object.edge_edge,
+                vertex_face: &self.object.vertex_face_sorted,
+                face_vertex: &self.object.face_vertex_sorted,
+                edge_edge: &self.object.edge_edge_sorted,
             },
             capacities: self.capacities,
             generation: self.generation,

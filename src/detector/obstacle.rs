@@ -27,7 +27,8 @@ pub struct ObstacleBuffers<'a> {
     pub num_triangles: u32,
 }
 
-/// The cloth–object lists on the GPU (unordered: `Detector::detect` returns them sorted).
+/// The cloth–object lists on the GPU, in canonical order (unless the frame's flags have
+/// `FLAG_UNORDERED`, as for the self lists).
 /// Counts in `counters` slots `C_OVF`, `C_OFV`, `C_OEE` (5, 6, 7).
 pub struct ClothObjectBuffers<'a> {
     pub vertex_face: &'a wgpu::Buffer,
@@ -59,6 +60,11 @@ pub(crate) struct ObjectBuffers {
     pub vertex_face: wgpu::Buffer,
     pub face_vertex: wgpu::Buffer,
     pub edge_edge: wgpu::Buffer,
+    /// The same lists in canonical order (`cloth_object_order`).
+    pub vertex_face_sorted: wgpu::Buffer,
+    pub face_vertex_sorted: wgpu::Buffer,
+    pub edge_edge_sorted: wgpu::Buffer,
+    /// The ordering's indirect grid at 0, obstacle o's narrow-phase grid at 16 (o + 1).
     pub args: wgpu::Buffer,
     pub ranges: wgpu::Buffer,
 }
@@ -88,6 +94,9 @@ impl ObjectBuffers {
             vertex_face: make("selvedge.cloth_object.vertex_face", sizes.vf, st),
             face_vertex: make("selvedge.cloth_object.face_vertex", sizes.fv, st),
             edge_edge: make("selvedge.cloth_object.edge_edge", sizes.ee, st),
+            vertex_face_sorted: make("selvedge.cloth_object.vertex_face_sorted", sizes.vf, st),
+            face_vertex_sorted: make("selvedge.cloth_object.face_vertex_sorted", sizes.fv, st),
+            edge_edge_sorted: make("selvedge.cloth_object.edge_edge_sorted", sizes.ee, st),
             args: make(
                 "selvedge.cloth_object.args",
                 sizes.args,

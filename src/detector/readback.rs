@@ -179,12 +179,13 @@ impl Detector {
             let views = self.staged_bytes(need)?;
             let bytes = views.each_ref().map(bytes_of);
             let mut contacts = Contacts::from_gpu_bytes([bytes[0], bytes[1], bytes[2]]);
-            // Ordered on the host (the lists are short next to the self lists).
-            contacts.cloth_object = ClothObjectContacts::from_gpu_bytes([bytes[3], bytes[4], bytes[5]]);
+            contacts.cloth_object =
+                ClothObjectContacts::from_gpu_bytes([bytes[3], bytes[4], bytes[5]]);
             drop(views);
             self.unmap_staging();
             if c.flags & FLAG_UNORDERED != 0 {
-                // The adapter cut canonical_order short (see its shader): order it here.
+                // The adapter cut canonical_order or cloth_object_order short (see their
+                // shaders): order every list here.
                 contacts.sort();
                 self.host_sorts += 1;
             }
@@ -211,9 +212,9 @@ impl Detector {
             &b.pairs_sorted,
             &b.vertex_face_sorted,
             &b.edge_edge_sorted,
-            &o.vertex_face,
-            &o.face_vertex,
-            &o.edge_edge,
+            &o.vertex_face_sorted,
+            &o.face_vertex_sorted,
+            &o.edge_edge_sorted,
         ]
         .map(Clone::clone)
     }

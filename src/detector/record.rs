@@ -193,8 +193,23 @@ impl Detector {
                 .dispatch(&mut pass, 0, Dispatch { slot: 0, groups });
             kn.prepare.dispatch(&mut pass, 0, one);
             kn.narrow_phase
-                .dispatch_indirect(&mut pass, &self.object.args, 16 * i as u64);
+                .dispatch_indirect(&mut pass, &self.object.args, 16 * (i as u64 + 1));
         }
+        drop(pass);
+        // cloth_object_order over the cloth's buckets, with canonical_order's scan.
+        let (b, cloth, order) = (&self.buffers, &self.kernels, &self.order);
+        let kn = self.obstacles[0].object.as_ref().expect("cloth_object bound");
+        encoder.clear_buffer(&b.buckets, 0, None);
+        let mut pass = begin(encoder, "selvedge.cloth_object_order", profiler);
+        let args = &self.object.args;
+        kn.order_prepare.dispatch(&mut pass, 0, one);
+        kn.order_count.dispatch_indirect(&mut pass, args, 0);
+        cloth.scan_blocks.dispatch(&mut pass, 0, order.blocks);
+        cloth.scan_sums.dispatch(&mut pass, 0, one);
+        cloth.scan_add.dispatch(&mut pass, 0, order.blocks);
+        kn.order_scatter.dispatch_indirect(&mut pass, args, 0);
+        kn.order_sort_segments.dispatch(&mut pass, 0, order.buckets);
+        kn.order_check.dispatch_indirect(&mut pass, args, 0);
     }
 }
 

@@ -7,6 +7,7 @@ pub mod bitonic_sort;
 pub mod canonical_order;
 pub mod centroid_aabb;
 pub mod cloth_object;
+pub mod cloth_object_order;
 pub mod longest_axis;
 pub mod narrow_phase;
 pub mod r_triangle;
@@ -61,6 +62,10 @@ pub enum Res {
     ObjectVertexFace,
     ObjectFaceVertex,
     ObjectEdgeEdge,
+    /// `cloth_object_order`'s outputs: the same lists in canonical order.
+    ObjectVertexFaceSorted,
+    ObjectFaceVertexSorted,
+    ObjectEdgeEdgeSorted,
 }
 
 /// How a binding is accessed.
@@ -202,11 +207,27 @@ pub struct ObjectKernels<T> {
     pub traverse: T,
     pub prepare: T,
     pub narrow_phase: T,
+    /// `cloth_object_order` (dispatched once per frame, with obstacle 0's bind groups).
+    pub order_prepare: T,
+    pub order_count: T,
+    pub order_scatter: T,
+    pub order_sort_segments: T,
+    pub order_check: T,
 }
 
 impl<T> ObjectKernels<T> {
     pub fn iter(&self) -> impl Iterator<Item = &T> {
-        [&self.traverse, &self.prepare, &self.narrow_phase].into_iter()
+        [
+            &self.traverse,
+            &self.prepare,
+            &self.narrow_phase,
+            &self.order_prepare,
+            &self.order_count,
+            &self.order_scatter,
+            &self.order_sort_segments,
+            &self.order_check,
+        ]
+        .into_iter()
     }
 
     pub fn map<U>(&self, mut f: impl FnMut(&T) -> U) -> ObjectKernels<U> {
@@ -214,6 +235,11 @@ impl<T> ObjectKernels<T> {
             traverse: f(&self.traverse),
             prepare: f(&self.prepare),
             narrow_phase: f(&self.narrow_phase),
+            order_prepare: f(&self.order_prepare),
+            order_count: f(&self.order_count),
+            order_scatter: f(&self.order_scatter),
+            order_sort_segments: f(&self.order_sort_segments),
+            order_check: f(&self.order_check),
         }
     }
 }
@@ -223,6 +249,11 @@ pub const OBJECT_KERNELS: ObjectKernels<&'static Entry> = ObjectKernels {
     traverse: &cloth_object::TRAVERSE,
     prepare: &cloth_object::PREPARE,
     narrow_phase: &cloth_object::NARROW_PHASE,
+    order_prepare: &cloth_object_order::PREPARE,
+    order_count: &cloth_object_order::COUNT,
+    order_scatter: &cloth_object_order::SCATTER,
+    order_sort_segments: &cloth_object_order::SORT_SEGMENTS,
+    order_check: &cloth_object_order::CHECK_ORDER,
 };
 
 /// Every entry point of every stage.
