@@ -198,7 +198,10 @@ impl Detector {
         drop(pass);
         // cloth_object_order over the cloth's buckets, with canonical_order's scan.
         let (b, cloth, order) = (&self.buffers, &self.kernels, &self.order);
-        let kn = self.obstacles[0].object.as_ref().expect("cloth_object bound");
+        let kn = self.obstacles[0]
+            .object
+            .as_ref()
+            .expect("cloth_object bound");
         encoder.clear_buffer(&b.buckets, 0, None);
         let mut pass = begin(encoder, "selvedge.cloth_object_order", profiler);
         let args = &self.object.args;
@@ -226,7 +229,7 @@ fn record_tree(
     tree: Tree<'_>,
 ) {
     let (plan, b, kn) = tree;
-let k = plan.shape.triangles;
+    let k = plan.shape.triangles;
     encoder.clear_buffer(&b.node_bounds, 0, None);
     encoder.clear_buffer(&b.vertex_owner, 0, None);
     encoder.clear_buffer(&b.edge_owner, 0, None);
@@ -244,19 +247,18 @@ let k = plan.shape.triangles;
         kn.r_triangle_claim.dispatch(&mut pass, 0, wide(k));
         kn.r_triangle_mark.dispatch(&mut pass, 0, wide(k));
     }
-    let mut fused = (mode == PassMode::Fused)
-        .then(|| begin(encoder, "selvedge.build_levels", profiler));
+    let mut fused =
+        (mode == PassMode::Fused).then(|| begin(encoder, "selvedge.build_levels", profiler));
     // In PerStage mode each stage of each level gets its own timestamped pass.
-    let mut pass_for =
-        |label: &'static str,
-         encoder: &mut wgpu::CommandEncoder,
-         fused: &mut Option<wgpu::ComputePass<'static>>,
-         f: &mut dyn FnMut(&mut wgpu::ComputePass<'_>)| {
-            match fused {
-                Some(pass) => f(pass),
-                None => f(&mut begin(encoder, label, profiler)),
-            }
-        };
+    let mut pass_for = |label: &'static str,
+                        encoder: &mut wgpu::CommandEncoder,
+                        fused: &mut Option<wgpu::ComputePass<'static>>,
+                        f: &mut dyn FnMut(&mut wgpu::ComputePass<'_>)| {
+        match fused {
+            Some(pass) => f(pass),
+            None => f(&mut begin(encoder, label, profiler)),
+        }
+    };
     // The bottom levels go to one `subtree` dispatch, except for stage tests that stop
     // after a level's sort (they read that level's keys, which `subtree` keeps on chip).
     let subtree = plan.subtree.filter(|_| stop.is_none());

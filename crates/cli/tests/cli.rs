@@ -117,11 +117,26 @@ fn contacts_with_obstacles_json() {
     );
     let (gpu, cpu) = (dir.join("gpu.json"), dir.join("cpu.json"));
     let adapter = std::env::var("SELVEDGE_TEST_ADAPTER").unwrap_or_else(|_| "llvmpipe".into());
-    let common = ["contacts", &c, "--obstacle", &a, "--obstacle", &b, "--thickness", "0.03"];
+    let common = [
+        "contacts",
+        &c,
+        "--obstacle",
+        &a,
+        "--obstacle",
+        &b,
+        "--thickness",
+        "0.03",
+    ];
     let out = selvedge(
         &[
             &common[..],
-            &["--json", gpu.to_str().unwrap(), "--check", "--adapter", &adapter],
+            &[
+                "--json",
+                gpu.to_str().unwrap(),
+                "--check",
+                "--adapter",
+                &adapter,
+            ],
         ]
         .concat(),
     );
@@ -137,7 +152,13 @@ fn contacts_with_obstacles_json() {
             .as_array()
             .unwrap()
             .iter()
-            .map(|r| r.as_array().unwrap().iter().map(|x| x.as_u64().unwrap()).collect())
+            .map(|r| {
+                r.as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.as_u64().unwrap())
+                    .collect()
+            })
             .collect()
     };
     for key in ["vertex_face", "face_vertex", "edge_edge"] {
@@ -146,9 +167,14 @@ fn contacts_with_obstacles_json() {
         assert!(l.windows(2).all(|w| w[0] < w[1]), "{key}: sorted, unique");
     }
     let ee = list("edge_edge");
-    assert!(ee.iter().all(|e| e.len() == 5 && e[0] < e[1] && e[3] < e[4]));
+    assert!(ee
+        .iter()
+        .all(|e| e.len() == 5 && e[0] < e[1] && e[3] < e[4]));
     // Obstacle ids: both obstacles have contacts.
     for id in [0, 1] {
-        assert!(list("vertex_face").iter().any(|r| r[1] == id), "obstacle {id}");
+        assert!(
+            list("vertex_face").iter().any(|r| r[1] == id),
+            "obstacle {id}"
+        );
     }
 }
