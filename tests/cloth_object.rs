@@ -267,6 +267,14 @@ fn an_engine_buffer_obstacle_marked_moving() {
     let b = det.obstacle_buffers(id);
     assert_eq!((b.offset_words, b.stride_words), (0, 4));
     assert_eq!(b.num_triangles as usize, ball.num_triangles());
+    // A NaN in the engine's buffer is found by the obstacle's refit and reported.
+    let mut bad = words(&at.positions);
+    bad[4] = f32::NAN;
+    g.queue.write_buffer(&buffer, 0, bytemuck::cast_slice(&bad));
+    match pollster::block_on(det.detect(&g.device, &g.queue)) {
+        Err(Error::NonFiniteOnGpu) => {}
+        other => panic!("expected NonFiniteOnGpu, got {other:?}"),
+    }
 }
 
 #[test]
@@ -335,6 +343,14 @@ fn zero_obstacles_leave_the_self_contacts_unchanged() {
     let b = pollster::block_on(with.detect(&g.device, &g.queue)).unwrap();
     assert!(a.same_sets(&b) && b.cloth_object.is_empty());
     assert!(!a.vertex_face.is_empty());
+    // An obstacle added after the cloth's tree is built: the next frame builds its tree.
+    let p = mesh.positions[0];
+    let near = sphere([p[0], p[1], p[2] - 0.2 * h], 2.0 * h, 6, 8);
+    plain.add_obstacle(&g.queue, &near).unwrap();
+    let c = pollster::block_on(plain.detect(&g.device, &g.queue)).unwrap();
+    assert!(a.vertex_face == c.vertex_face && a.edge_edge == c.edge_edge);
+    check_found("added late", &c.cloth_object, &mesh, &[&near], h);
+    assert!(!c.cloth_object.is_empty());
 }
 
 fn external(path: &str) -> Mesh {

@@ -114,10 +114,22 @@ pub(super) fn bind_all(
     pipelines: &Pipelines,
     buffers: &Buffers,
 ) -> Kernels<Bound> {
+    bind_all_counting_into(device, pipelines, buffers, &buffers.counters)
+}
+
+/// As [`bind_all`], with `counters` for the counters: an obstacle's refit flags non-finite
+/// positions in the cloth's counters, where the frame's check reads them.
+pub(super) fn bind_all_counting_into(
+    device: &wgpu::Device,
+    pipelines: &Pipelines,
+    buffers: &Buffers,
+    counters: &wgpu::Buffer,
+) -> Kernels<Bound> {
     pipelines.kernels.map(|k| {
         let groups = std::array::from_fn(|parity| {
-            make_group(device, k.entry, &k.layout, parity, |res| {
-                buffers.resolve(res, parity)
+            make_group(device, k.entry, &k.layout, parity, |res| match res {
+                Res::Counters => whole(counters),
+                other => buffers.resolve(other, parity),
             })
         });
         Bound {

@@ -173,7 +173,12 @@ impl Detector {
         );
         let params = mesh_params(&topology, &shape, &buffers.positions, &self.config);
         queue.write_buffer(&buffers.params, 0, bytemuck::bytes_of(&params));
-        let kernels = bind::bind_all(&device, &self.pipelines, &buffers);
+        let kernels = bind::bind_all_counting_into(
+            &device,
+            &self.pipelines,
+            &buffers,
+            &self.buffers.counters,
+        );
         let uniform = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("selvedge.cloth_object.params"),
             size: std::mem::size_of::<ObjectParams>() as u64,
