@@ -66,6 +66,7 @@ pub use topology::{check_positions, check_thickness, Topology};
 /// of the WGSL structs, the stage binding lists and their sources. Not part of the stable API.
 pub mod low_level {
     pub use crate::buffers::{Buffers, PositionBuffer};
+    pub use crate::detector::ObjectBuffers;
     pub mod shaders {
         pub use crate::shaders::*;
     }

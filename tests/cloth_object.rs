@@ -9,6 +9,7 @@ use common::gpu;
 use selvedge::cpu::brute_force;
 use selvedge::cpu::cloth_object::CpuObstacle;
 use selvedge::cpu::CpuPipeline;
+use selvedge::low_level::types::ObjectPair;
 use selvedge::{
     Capacities, ClothObjectContacts, Config, Detector, Error, Mesh, ObstacleId, OverflowPolicy,
     Topology, VertexBuffer,
@@ -184,6 +185,51 @@ fn sheet_through_a_box() {
     let block = cube([-0.317, -0.251, -0.2], [0.263, 0.309, 0.2]);
     let c = check("sheet through box", &cloth, &[&block], 0.035);
     assert!(!c.vertex_face.is_empty() && !c.face_vertex.is_empty() && !c.edge_edge.is_empty());
+}
+
+/// The two-tree traversal's candidate pairs, GPU == CPU mirror exactly (the same f32 box
+/// arithmetic on both sides), each (cloth triangle, obstacle triangle) once.
+#[test]
+fn traverse_pairs_gpu_equal_cpu() {
+    let g = gpu();
+    let h = 0.05;
+    let cloth = sheet(10, 0.0);
+    let ball = sphere([0.03, 0.0, -0.3], 0.3, 8, 12);
+    let mut det = with_obstacles(&cloth, &[&ball], Config::new(h));
+    pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+    let n = pollster::block_on(det.counts(&g.device))
+        .unwrap()
+        .cloth_object_pairs as usize;
+    let pairs = det.cloth_object_buffers().pairs.clone();
+    let mut gpu_pairs: Vec<ObjectPair> = common::read(&pairs, n);
+    let topo = Topology::new(cloth.num_vertices(), &cloth.triangles).unwrap();
+    let cpu = CpuPipeline::new(&topo, &cloth.positions, true);
+    let (nodes, _) =
+        selvedge::cpu::refit(&cloth.positions, &topo.triangles, &cpu.tree, &cpu.plan, h);
+    let ot = Topology::new(ball.num_vertices(), &ball.triangles).unwrap();
+    let o = CpuObstacle::new(ot, &ball.positions, true);
+    let (onodes, _) =
+        selvedge::cpu::refit(&ball.positions, &o.topology.triangles, &o.tree, &o.plan, h);
+    let mut cpu_pairs = selvedge::cpu::cloth_object::traverse(
+        &nodes,
+        &topo.triangles,
+        &cpu.owned,
+        &onodes,
+        &o.topology.triangles,
+        &o.owned,
+    );
+    let key = |p: &ObjectPair| (p.tris[0], p.tris[1]);
+    gpu_pairs.sort_by_key(key);
+    cpu_pairs.sort_by_key(key);
+    assert!(n > 0);
+    assert!(
+        gpu_pairs == cpu_pairs,
+        "GPU and CPU cloth_object pairs differ"
+    );
+    assert!(
+        gpu_pairs.windows(2).all(|w| key(&w[0]) < key(&w[1])),
+        "a pair twice"
+    );
 }
 
 #[test]

@@ -12,7 +12,7 @@ mod ring;
 
 use std::sync::Arc;
 
-pub use obstacle::{ClothObjectBuffers, ObstacleBuffers, ObstacleId};
+pub use obstacle::{ClothObjectBuffers, ObjectBuffers, ObstacleBuffers, ObstacleId};
 pub use readback::Counts;
 pub use ring::FrameId;
 

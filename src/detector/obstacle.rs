@@ -54,7 +54,7 @@ pub(super) struct Obstacle {
 }
 
 /// The lists all obstacles append to, and each obstacle's pair range and indirect grid.
-pub(crate) struct ObjectBuffers {
+pub struct ObjectBuffers {
     pub sizes: ObjectSizes,
     pub pairs: wgpu::Buffer,
     pub vertex_face: wgpu::Buffer,
@@ -285,6 +285,11 @@ impl Detector {
             num_vertices: o.topology.num_vertices,
             num_triangles: o.topology.num_triangles(),
         }
+    }
+
+    /// The cloth_object buffers (candidate pairs, raw and ordered lists), for stage tests.
+    pub fn cloth_object_buffers(&self) -> &ObjectBuffers {
+        &self.object
     }
 
     /// The obstacle's mesh topology.
