@@ -158,7 +158,7 @@ pub(crate) fn run(ctx: &Ctx, report: &mut Report) -> Result<()> {
             Some(_) => Reference::CpuPath,
             None => Reference::Auto,
         };
-        let m = match ctx.measure(&mesh, h, reference) {
+        let mut m = match ctx.measure(&mesh, h, reference) {
             Ok(m) => m,
             Err(e) => {
                 // The GPU can't hold it (lavapipe binds 128 MiB at most): the CPU path's
@@ -221,6 +221,10 @@ pub(crate) fn run(ctx: &Ctx, report: &mut Report) -> Result<()> {
             peer_ms: s.peer_ms,
             frame: m.frame(),
         });
+        // The dense scenes' per-stage and per-level profile, beside the folded cloth's.
+        report
+            .stages
+            .push(crate::scaling::stage_row(ctx, s.name, &mesh, h, &mut m)?);
         ctx.done();
     }
     Ok(())

@@ -297,7 +297,8 @@ fn stages(s: &mut String, r: &Report) {
     for st in &r.stages {
         let _ = writeln!(
             s,
-            "**{} triangles** — fused build {} ms GPU / {} ms wall ({} dispatches); frame {} ms GPU / {} ms wall ({} dispatches)\n",
+            "**{}, {} triangles** — fused build {} ms GPU / {} ms wall ({} dispatches); frame {} ms GPU / {} ms wall ({} dispatches)\n",
+            st.scene,
             st.triangles,
             f(st.build_fused_gpu_ms),
             f(st.build_fused_wall_ms),
@@ -320,6 +321,13 @@ fn stages(s: &mut String, r: &Report) {
         let _ = writeln!(s, "| pass | GPU ms |\n|---|---:|");
         for (l, t) in &st.passes {
             let _ = writeln!(s, "| `{l}` | {} |", f(*t));
+        }
+        if !st.levels.is_empty() {
+            let _ = writeln!(s, "\nPer level of the pass-per-stage build (top level first; each pass's median, GPU ms):\n");
+            for (l, v) in &st.levels {
+                let each: Vec<String> = v.iter().map(|&t| f(t)).collect();
+                let _ = writeln!(s, "- `{l}`: {}", each.join(", "));
+            }
         }
         let _ = writeln!(s);
     }

@@ -125,9 +125,13 @@ pub struct PaperRow {
 /// Per-pass GPU time and host wall time at one size.
 #[derive(Clone, Debug, Serialize)]
 pub struct StageRow {
+    pub scene: String,
     pub triangles: usize,
     /// (pass label, median GPU ms) from a pass-per-stage build and the frame's passes.
     pub passes: Vec<(String, f64)>,
+    /// Per pass label recorded more than once in that build, its median GPU ms at each
+    /// occurrence in recording order (the levels, top-down).
+    pub levels: Vec<(String, Vec<f64>)>,
     pub build_fused_gpu_ms: f64,
     pub build_fused_wall_ms: f64,
     pub build_dispatches: usize,

@@ -33,7 +33,9 @@ pub(crate) fn run(ctx: &Ctx, report: &mut Report) -> Result<()> {
         report.scaling.push(scale_row(&mesh, &m));
         ctx.done();
         ctx.step(format!("per-stage and peer, {k} triangles"));
-        report.stages.push(stage_row(ctx, &mesh, h, &mut m)?);
+        report
+            .stages
+            .push(stage_row(ctx, "folded cloth", &mesh, h, &mut m)?);
         let t = &m.gpu;
         report.peers.push(crate::peer::row(
             &mesh,
@@ -64,7 +66,13 @@ fn scale_row(mesh: &selvedge::Mesh, m: &Measured) -> ScaleRow {
 }
 
 /// Per-pass times from a pass-per-stage build, and the same mesh under `Schedule::PER_LEVEL`.
-fn stage_row(ctx: &Ctx, mesh: &selvedge::Mesh, h: f32, m: &mut Measured) -> Result<StageRow> {
+pub(crate) fn stage_row(
+    ctx: &Ctx,
+    scene: &str,
+    mesh: &selvedge::Mesh,
+    h: f32,
+    m: &mut Measured,
+) -> Result<StageRow> {
     let split = ctx.time(&mut m.det, PassMode::PerStage)?;
     let mut flat = ctx.detector_with(
         mesh,
@@ -85,8 +93,18 @@ fn stage_row(ctx: &Ctx, mesh: &selvedge::Mesh, h: f32, m: &mut Measured) -> Resu
         same_contacts: same,
     };
     let t = &m.gpu;
+    let mut levels: Vec<(String, Vec<f64>)> = Vec::new();
+    for &(l, d) in &split.build_sequence {
+        match levels.iter_mut().find(|(n, _)| n == l) {
+            Some((_, v)) => v.push(ms(d)),
+            None => levels.push((l.to_string(), vec![ms(d)])),
+        }
+    }
+    levels.retain(|(_, v)| v.len() > 1);
     Ok(StageRow {
+        scene: scene.into(),
         triangles: mesh.num_triangles(),
+        levels,
         passes: split
             .passes
             .iter()

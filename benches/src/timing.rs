@@ -133,6 +133,9 @@ pub struct WarmupLog {
 pub struct GpuTimes {
     /// Median GPU time per pass label (summed over passes with the same label in one run).
     pub passes: BTreeMap<&'static str, Duration>,
+    /// The build's passes in recording order (levels top-down), each its median over the runs:
+    /// a pass-per-stage build's per-level breakdown.
+    pub build_sequence: Vec<(&'static str, Duration)>,
     /// GPU time of the whole build / frame (sum of its passes; zero without timestamps).
     pub build_gpu: Stat,
     pub frame_gpu: Stat,
@@ -298,6 +301,7 @@ pub async fn time_gpu(
     .await?;
     let warmup = warm_up(det, device, queue, sampling.warmup).await?;
     let mut per: BTreeMap<&'static str, Vec<Duration>> = BTreeMap::new();
+    let mut sequence: Vec<(&'static str, Vec<Duration>)> = Vec::new();
     let mut rounds: [Vec<Vec<Duration>>; 4] = Default::default();
     let (t0, mut done) = (Instant::now(), 0);
     for _ in 0..sampling.rounds {
@@ -320,6 +324,12 @@ pub async fn time_gpu(
                 det.wait_counts(device, f).await?;
             }
             this[0].push(bpasses.iter().map(|p| p.1).sum());
+            if sequence.is_empty() {
+                sequence = bpasses.iter().map(|&(l, _)| (l, Vec::new())).collect();
+            }
+            for ((_, v), &(_, d)) in sequence.iter_mut().zip(&bpasses) {
+                v.push(d);
+            }
             this[1].push(fpasses.iter().map(|p| p.1).sum());
             this[2].push(bwall);
             this[3].push(fwall);
@@ -338,6 +348,7 @@ pub async fn time_gpu(
     let [bg, fg, bw, fw] = rounds.map(|r| Stat::of(&r));
     Ok(GpuTimes {
         passes: per.into_iter().map(|(l, v)| (l, median(v))).collect(),
+        build_sequence: sequence.into_iter().map(|(l, v)| (l, median(v))).collect(),
         build_gpu: bg,
         frame_gpu: fg,
         build_wall: bw,
