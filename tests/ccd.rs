@@ -366,6 +366,7 @@ fn ccd_lists_overflow_with_exact_counts_and_regrow() {
         vertex_face: 1 << 12,
         edge_edge: 1 << 12,
         ccd: 1,
+        ..Default::default()
     };
     let run = |overflow| {
         let config = selvedge::Config {

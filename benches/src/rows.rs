@@ -125,9 +125,13 @@ pub struct PaperRow {
 /// Per-pass GPU time and host wall time at one size.
 #[derive(Clone, Debug, Serialize)]
 pub struct StageRow {
+    pub scene: String,
     pub triangles: usize,
     /// (pass label, median GPU ms) from a pass-per-stage build and the frame's passes.
     pub passes: Vec<(String, f64)>,
+    /// Per pass label recorded more than once in that build, its median GPU ms at each
+    /// occurrence in recording order (the levels, top-down).
+    pub levels: Vec<(String, Vec<f64>)>,
     pub build_fused_gpu_ms: f64,
     pub build_fused_wall_ms: f64,
     pub build_dispatches: usize,
@@ -251,7 +255,7 @@ pub struct RealRow {
 
 /// Newton's two-sheet scenes (see [`crate::newton`]).
 #[derive(Clone, Debug, Serialize)]
-pub struct NewtonRow {
+pub struct PeerSceneRow {
     pub scene: String,
     pub triangles: usize,
     pub h: f64,
@@ -260,16 +264,16 @@ pub struct NewtonRow {
     pub passes: Vec<(String, f64)>,
     pub vertex_face: usize,
     pub edge_edge: usize,
-    /// Newton's counts for the scene (vertex-face, edge-edge).
-    pub check_vertex_face: usize,
-    pub check_edge_edge: usize,
-    /// GPU counts equal Newton's.
-    pub matches_check: bool,
-    /// CPU path counts equal Newton's.
-    pub cpu_matches_check: bool,
+    /// The peer's counts for the scene (vertex-face, edge-edge), where published.
+    pub check: Option<(usize, usize)>,
+    /// GPU counts equal the peer's.
+    pub matches_check: Option<bool>,
+    /// CPU path counts equal the peer's.
+    pub cpu_matches_check: Option<bool>,
     pub accuracy: Accuracy,
-    /// Newton's own time per detection on its card (see `published`).
-    pub newton_ms: f64,
+    /// The peer (Newton, Warp BVH) and its own time per detection on its card (see `published`).
+    pub peer: String,
+    pub peer_ms: Option<f64>,
     #[serde(flatten)]
     pub frame: FrameFigures,
 }
@@ -300,7 +304,7 @@ pub struct Report {
     pub paper: Vec<PaperRow>,
     pub stages: Vec<StageRow>,
     pub scaling: Vec<ScaleRow>,
-    pub newton: Vec<NewtonRow>,
+    pub peer_scenes: Vec<PeerSceneRow>,
     pub published: Vec<Published>,
     pub speed_accuracy: Vec<AccuracyPoint>,
     pub stale: Vec<StaleRow>,

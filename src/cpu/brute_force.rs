@@ -9,7 +9,10 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 pub mod ccd;
+mod cloth_object;
 pub mod distance;
+
+pub use cloth_object::{cloth_object, ObjectOracle};
 
 use crate::mesh::Mesh;
 use crate::topology::Topology;

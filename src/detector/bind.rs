@@ -4,7 +4,9 @@
 use crate::buffers::Buffers;
 use crate::pipelines::Pipelines;
 use crate::sizes::Dispatch;
-use crate::stages::Kernels;
+use crate::stages::{Entry, Kernels, ObjectKernels, Res};
+
+use super::obstacle::ObjectBuffers;
 
 pub(super) struct Bound {
     pipeline: wgpu::ComputePipeline,
@@ -39,28 +41,95 @@ impl Bound {
     }
 }
 
+fn whole(buffer: &wgpu::Buffer) -> wgpu::BufferBinding<'_> {
+    wgpu::BufferBinding {
+        buffer,
+        offset: 0,
+        size: None,
+    }
+}
+
+/// `cloth_object`'s bind groups for one obstacle: cloth resources from `cloth`, `Obstacle*` from
+/// `obstacle`, the shared lists from `object` (again after any of them is replaced).
+pub(super) fn bind_object(
+    device: &wgpu::Device,
+    pipelines: &Pipelines,
+    cloth: &Buffers,
+    obstacle: &Buffers,
+    uniform: &wgpu::Buffer,
+    object: &ObjectBuffers,
+) -> ObjectKernels<Bound> {
+    pipelines.object.map(|k| {
+        let resolve = |res: Res| match res {
+            Res::ObjectParams => whole(uniform),
+            Res::ObstacleNodes => obstacle.resolve(Res::Nodes, 0),
+            Res::ObstacleTriangles => obstacle.resolve(Res::Triangles, 0),
+            Res::ObstacleOwned => obstacle.resolve(Res::Owned, 0),
+            Res::ObstaclePositions => obstacle.resolve(Res::Positions, 0),
+            Res::ObjectPairs => whole(&object.pairs),
+            Res::ObjectArgs => whole(&object.args),
+            Res::ObjectRanges => whole(&object.ranges),
+            Res::ObjectVertexFace => whole(&object.vertex_face),
+            Res::ObjectFaceVertex => whole(&object.face_vertex),
+            Res::ObjectEdgeEdge => whole(&object.edge_edge),
+            Res::ObjectVertexFaceSorted => whole(&object.vertex_face_sorted),
+            Res::ObjectFaceVertexSorted => whole(&object.face_vertex_sorted),
+            Res::ObjectEdgeEdgeSorted => whole(&object.edge_edge_sorted),
+            other => cloth.resolve(other, 0),
+        };
+        let group = make_group(device, k.entry, &k.layout, 0, resolve);
+        Bound {
+            pipeline: k.pipeline.clone(),
+            groups: [group.clone(), group],
+            dynamic: k.entry.dynamic(),
+        }
+    })
+}
+
+fn make_group<'a>(
+    device: &wgpu::Device,
+    entry: &Entry,
+    layout: &wgpu::BindGroupLayout,
+    parity: usize,
+    resolve: impl Fn(Res) -> wgpu::BufferBinding<'a>,
+) -> wgpu::BindGroup {
+    let entries: Vec<_> = entry
+        .bindings
+        .iter()
+        .map(|b| wgpu::BindGroupEntry {
+            binding: b.binding,
+            resource: wgpu::BindingResource::Buffer(resolve(b.res)),
+        })
+        .collect();
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(&format!("{}.{parity}", entry.label())),
+        layout,
+        entries: &entries,
+    })
+}
+
 /// Bind groups for every entry point over `buffers` (again after outputs are regrown).
 pub(super) fn bind_all(
     device: &wgpu::Device,
     pipelines: &Pipelines,
     buffers: &Buffers,
 ) -> Kernels<Bound> {
+    bind_all_counting_into(device, pipelines, buffers, &buffers.counters)
+}
+
+/// As [`bind_all`], with `counters` for the counters: an obstacle's refit flags non-finite
+/// positions in the cloth's counters, where the frame's check reads them.
+pub(super) fn bind_all_counting_into(
+    device: &wgpu::Device,
+    pipelines: &Pipelines,
+    buffers: &Buffers,
+    counters: &wgpu::Buffer,
+) -> Kernels<Bound> {
     pipelines.kernels.map(|k| {
-        let label = k.entry.label();
         let groups = std::array::from_fn(|parity| {
-            let entries: Vec<_> = k
-                .entry
-                .bindings
-                .iter()
-                .map(|b| wgpu::BindGroupEntry {
-                    binding: b.binding,
-                    resource: wgpu::BindingResource::Buffer(buffers.resolve(b.res, parity)),
-                })
-                .collect();
-            device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some(&format!("{label}.{parity}")),
-                layout: &k.layout,
-                entries: &entries,
+            make_group(device, k.entry, &k.layout, parity, |res| match res {
+                Res::Counters => whole(counters),
+                other => buffers.resolve(other, parity),
             })
         });
         Bound {

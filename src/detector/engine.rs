@@ -83,7 +83,10 @@ impl Detector {
 
 /// The bound range of an engine's vertex buffer, after checking its layout and the device's
 /// binding limit.
-fn engine_positions(device: &wgpu::Device, vertices: VertexBuffer<'_>) -> Result<PositionBuffer> {
+pub(super) fn engine_positions(
+    device: &wgpu::Device,
+    vertices: VertexBuffer<'_>,
+) -> Result<PositionBuffer> {
     let VertexBuffer {
         buffer: vertex_buffer,
         offset_bytes,

@@ -5,6 +5,7 @@
 
 mod bind;
 mod engine;
+mod obstacle;
 mod policy;
 mod readback;
 mod record;
@@ -13,6 +14,7 @@ mod ring;
 use std::sync::Arc;
 
 pub use engine::VertexBuffer;
+pub use obstacle::{ClothObjectBuffers, ObjectBuffers, ObstacleBuffers, ObstacleId};
 pub use readback::Counts;
 pub use ring::FrameId;
 
@@ -43,6 +45,8 @@ pub struct OutputBuffers<'a> {
     pub vertex_face_ccd: &'a wgpu::Buffer,
     pub edge_edge_ccd: &'a wgpu::Buffer,
     pub counters: &'a wgpu::Buffer,
+    /// Cloth–object contacts (counters slots 5, 6, 7), in canonical order.
+    pub cloth_object: ClothObjectBuffers<'a>,
     pub capacities: Capacities,
     pub generation: u64,
 }
@@ -68,7 +72,12 @@ pub struct Detector {
     frames: u64,
     /// The last counters read, and their frame.
     last_counts: Option<(FrameId, Counts)>,
-    /// Grow-only staging per list (pairs, vertex-face, edge-edge, the CCD lists) for readback.
+    /// Obstacles, in add order (their index is their [`ObstacleId`]).
+    obstacles: Vec<obstacle::Obstacle>,
+    /// The cloth_object lists (placeholders while there are no obstacles).
+    object: obstacle::ObjectBuffers,
+    /// Grow-only staging per list (pairs, vertex-face, edge-edge, the CCD lists, then the
+    /// cloth–object vertex-face, face-vertex, edge-edge) for record readback.
     staging: [Option<wgpu::Buffer>; readback::LISTS],
     /// Which staging buffers are mapped now.
     mapped: [bool; readback::LISTS],
@@ -129,7 +138,7 @@ impl Detector {
             &plan,
             config.read_pairs,
         );
-        check_limits(device, &sizes)?;
+        check_limits(device, sizes.largest())?;
         let buffers = Buffers::new(
             device,
             sizes,
@@ -140,24 +149,14 @@ impl Detector {
             &plan.table_bytes(),
         );
         let kernels = bind::bind_all(device, &pipelines, &buffers);
-        let pos = &buffers.positions;
         let params = Params {
-            num_tris: shape.triangles,
-            num_verts: topology.num_vertices,
-            levels: shape.levels,
-            virtual_len: shape.virtual_len,
-            pos_offset: pos.offset_words,
-            pos_stride: pos.stride_words,
-            ownership: config.ownership as u32,
             sort_pairs: config.read_pairs as u32,
-            half_h: config.thickness * 0.5,
-            h2: config.thickness * config.thickness,
-            pad_rel: PAD_REL,
             cap_pairs: capacities.pairs,
             cap_vf: capacities.vertex_face,
             cap_ee: capacities.edge_edge,
             end_offset: buffers.end_positions.offset_words,
             cap_ccd: capacities.ccd,
+            ..mesh_params(&topology, &shape, &buffers.positions, &config)
         };
         queue.write_buffer(&buffers.params, 0, bytemuck::bytes_of(&params));
         let order = OrderPlan::new(shape.triangles, topology.num_vertices);
@@ -178,6 +177,8 @@ impl Detector {
                 .collect(),
             frames: 0,
             last_counts: None,
+            obstacles: Vec::new(),
+            object: obstacle::ObjectBuffers::new(device, &capacities, 0),
             staging: Default::default(),
             mapped: [false; readback::LISTS],
             second_trips: 0,
@@ -256,6 +257,13 @@ impl Detector {
         self.params.half_h = h * 0.5;
         self.params.h2 = h * h;
         queue.write_buffer(&self.buffers.params, 0, bytemuck::bytes_of(&self.params));
+        // Obstacle boxes are inflated by h/2 too: refit them at the next frame.
+        for o in &mut self.obstacles {
+            o.params.half_h = h * 0.5;
+            o.params.h2 = h * h;
+            queue.write_buffer(&o.buffers.params, 0, bytemuck::bytes_of(&o.params));
+            o.dirty = true;
+        }
         Ok(())
     }
 
@@ -274,10 +282,18 @@ impl Detector {
     /// Bytes of GPU memory this detector holds (excluding an engine's vertex buffer).
     pub fn gpu_bytes(&self) -> u64 {
         let engine = |p: &PositionBuffer, size: u64| if p.owned { 0 } else { size };
-        let b = &self.buffers;
-        b.total_bytes()
-            - engine(&b.positions, b.sizes.positions)
-            - engine(&b.end_positions, b.sizes.end_positions)
+        let own = |b: &Buffers| {
+            b.total_bytes()
+                - engine(&b.positions, b.sizes.positions)
+                - engine(&b.end_positions, b.sizes.end_positions)
+        };
+        let obstacles: u64 = self.obstacles.iter().map(|o| own(&o.buffers)).sum();
+        let object = if self.obstacles.is_empty() {
+            0
+        } else {
+            self.object.sizes.total()
+        };
+        own(&self.buffers) + obstacles + object
     }
     pub fn outputs(&self) -> OutputBuffers<'_> {
         OutputBuffers {
@@ -287,6 +303,11 @@ impl Detector {
             vertex_face_ccd: &self.buffers.vertex_face_ccd,
             edge_edge_ccd: &self.buffers.edge_edge_ccd,
             counters: &self.buffers.counters,
+            cloth_object: ClothObjectBuffers {
+                vertex_face: &self.object.vertex_face_sorted,
+                face_vertex: &self.object.face_vertex_sorted,
+                edge_edge: &self.object.edge_edge_sorted,
+            },
             capacities: self.capacities,
             generation: self.generation,
         }
@@ -298,5 +319,27 @@ impl Detector {
     /// Internal buffers, for stage tests and validators.
     pub fn buffers(&self) -> &Buffers {
         &self.buffers
+    }
+}
+
+/// A mesh's tree parameters (the cloth adds its capacities; an obstacle has no self lists).
+fn mesh_params(
+    topology: &Topology,
+    shape: &TreeShape,
+    pos: &PositionBuffer,
+    config: &Config,
+) -> Params {
+    Params {
+        num_tris: shape.triangles,
+        num_verts: topology.num_vertices,
+        levels: shape.levels,
+        virtual_len: shape.virtual_len,
+        pos_offset: pos.offset_words,
+        pos_stride: pos.stride_words,
+        ownership: config.ownership as u32,
+        half_h: config.thickness * 0.5,
+        h2: config.thickness * config.thickness,
+        pad_rel: PAD_REL,
+        ..Default::default()
     }
 }

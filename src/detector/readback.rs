@@ -3,7 +3,7 @@
 
 use super::Detector;
 use crate::config::{OverflowPolicy, PassMode};
-use crate::contacts::{Contacts, RawContacts};
+use crate::contacts::{ClothObjectContacts, Contacts, RawContacts};
 use crate::error::{Error, Result};
 use crate::gpu::map_read;
 use crate::sizes::Capacities;
@@ -21,6 +21,11 @@ pub struct Counts {
     pub flags: u32,
     /// Nodes the traversal tested (its cost; grows as a refitted tree goes stale).
     pub visits: u32,
+    /// Cloth–object candidates (all obstacles) and contacts.
+    pub cloth_object_pairs: u32,
+    pub cloth_object_vf: u32,
+    pub cloth_object_fv: u32,
+    pub cloth_object_ee: u32,
     pub capacities: Capacities,
 }
 
@@ -33,23 +38,33 @@ impl Counts {
             || self.edge_edge > c.edge_edge
             || self.vertex_face_ccd > c.ccd
             || self.edge_edge_ccd > c.ccd
+            || self.cloth_object_pairs > c.cloth_object_pairs
+            || self.cloth_object_vf > c.cloth_object_vf
+            || self.cloth_object_fv > c.cloth_object_fv
+            || self.cloth_object_ee > c.cloth_object_ee
     }
 
-    /// Records of each list: pairs, vertex-face, edge-edge and the two CCD lists.
-    pub fn lists(&self) -> [u32; 5] {
+    /// Records of each list, in readback order: pairs, vertex-face, edge-edge, the two CCD
+    /// lists, then the cloth–object vertex-face, face-vertex and edge-edge lists.
+    pub fn lists(&self) -> [u32; LISTS] {
         [
             self.pairs,
             self.vertex_face,
             self.edge_edge,
             self.vertex_face_ccd,
             self.edge_edge_ccd,
+            self.cloth_object_vf,
+            self.cloth_object_fv,
+            self.cloth_object_ee,
         ]
     }
 
     /// Whether `vertex_face` and `edge_edge` are exact. After a pair overflow the narrow phase
     /// saw only the pairs that fit, so they are lower bounds; after a counter wrap nothing is.
     pub fn contacts_exact(&self) -> bool {
-        self.pairs <= self.capacities.pairs && !self.wrapped()
+        self.pairs <= self.capacities.pairs
+            && self.cloth_object_pairs <= self.capacities.cloth_object_pairs
+            && !self.wrapped()
     }
 
     /// A record counter passed 2^32 - 1: the counts are meaningless (and reported as an error).
@@ -71,11 +86,12 @@ fn bytes_of(view: &Option<wgpu::BufferView>) -> &[u8] {
     view.as_deref().unwrap_or(&[])
 }
 
-/// Lists read back: pairs, vertex-face, edge-edge, and the two CCD lists.
-pub(super) const LISTS: usize = 5;
+/// Lists read back: pairs, vertex-face, edge-edge, the two CCD lists, then the cloth–object
+/// vertex-face, face-vertex and edge-edge lists.
+pub(super) const LISTS: usize = 8;
 /// Records to copy per list.
 type Lens = [u64; LISTS];
-const RECORD_BYTES: Lens = [8, 24, 32, 24, 32];
+const RECORD_BYTES: Lens = [8, 24, 32, 24, 32, 32, 32, 32];
 
 impl Detector {
     /// Counters of the last recorded frame (waits for them; cached once read).
@@ -106,22 +122,28 @@ impl Detector {
     ) -> Result<RawContacts> {
         let c = self.counts(device).await?;
         self.check(&c)?;
-        let lens = c.lists().map(u64::from);
+        let mut lens = c.lists().map(u64::from);
+        // The cloth–object lists have no unordered copy to read.
+        lens[5..].fill(0);
         let mut encoder = device.create_command_encoder(&Default::default());
         let b = &self.buffers;
-        let raw = [
-            &b.pairs,
-            &b.vertex_face,
-            &b.edge_edge,
-            &b.vertex_face_ccd,
-            &b.edge_edge_ccd,
-        ]
-        .map(Clone::clone);
+        let mut raw = self.sorted_outputs();
+        raw[..5].clone_from_slice(
+            &[
+                &b.pairs,
+                &b.vertex_face,
+                &b.edge_edge,
+                &b.vertex_face_ccd,
+                &b.edge_edge_ccd,
+            ]
+            .map(Clone::clone),
+        );
         self.copy_records(device, &mut encoder, raw, lens);
         queue.submit([encoder.finish()]);
         self.map_staging(device, lens).await?;
         let views = self.staged_bytes(lens)?;
-        let raw = RawContacts::from_gpu_bytes(views.each_ref().map(bytes_of));
+        let bytes = views.each_ref().map(bytes_of);
+        let raw = RawContacts::from_gpu_bytes([bytes[0], bytes[1], bytes[2], bytes[3], bytes[4]]);
         drop(views);
         self.unmap_staging();
         Ok(raw)
@@ -189,11 +211,16 @@ impl Detector {
                 self.second_trips += 1;
             }
             let views = self.staged_bytes(need)?;
-            let mut contacts = Contacts::from_gpu_bytes(views.each_ref().map(bytes_of));
+            let bytes = views.each_ref().map(bytes_of);
+            let mut contacts =
+                Contacts::from_gpu_bytes([bytes[0], bytes[1], bytes[2], bytes[3], bytes[4]]);
+            contacts.cloth_object =
+                ClothObjectContacts::from_gpu_bytes([bytes[5], bytes[6], bytes[7]]);
             drop(views);
             self.unmap_staging();
             if c.flags & FLAG_UNORDERED != 0 {
-                // The adapter cut canonical_order short (see its shader): order it here.
+                // The adapter cut canonical_order or cloth_object_order short (see their
+                // shaders): order every list here.
                 contacts.sort();
                 self.host_sorts += 1;
             }
@@ -214,15 +241,19 @@ impl Detector {
         self.second_trips
     }
 
-    /// What `detect` reads: the lists in canonical order, and the CCD lists as written.
+    /// What `detect` reads: the lists in canonical order, the CCD lists as written, then the
+    /// cloth–object lists in canonical order.
     fn sorted_outputs(&self) -> [wgpu::Buffer; LISTS] {
-        let b = &self.buffers;
+        let (b, o) = (&self.buffers, &self.object);
         [
             &b.pairs_sorted,
             &b.vertex_face_sorted,
             &b.edge_edge_sorted,
             &b.vertex_face_ccd,
             &b.edge_edge_ccd,
+            &o.vertex_face_sorted,
+            &o.face_vertex_sorted,
+            &o.edge_edge_sorted,
         ]
         .map(Clone::clone)
     }
@@ -240,12 +271,17 @@ impl Detector {
     /// first frame reads one record per triangle of each list).
     fn guess(&self) -> Lens {
         let caps = self.capacities;
+        // Without obstacles the cloth–object lists read nothing.
+        let object = |cap: u32| if self.obstacles.is_empty() { 0 } else { cap };
         let caps = [
             caps.pairs,
             caps.vertex_face,
             caps.edge_edge,
             caps.ccd,
             caps.ccd,
+            object(caps.cloth_object_vf),
+            object(caps.cloth_object_fv),
+            object(caps.cloth_object_ee),
         ]
         .map(u64::from);
         let last = match self.last_counts {
@@ -253,7 +289,7 @@ impl Detector {
             None => {
                 let k = u64::from(self.plan.shape.triangles);
                 let pairs = if self.config.read_pairs { k } else { 0 };
-                [pairs, k, k, k, k]
+                [pairs, k, k, k, k, k, k, k]
             }
         };
         std::array::from_fn(|i| {
@@ -317,7 +353,16 @@ impl Detector {
                 .map_err(|e| Error::Poll(e.to_string()))?;
             Ok(Some(v))
         };
-        Ok([view(0)?, view(1)?, view(2)?, view(3)?, view(4)?])
+        Ok([
+            view(0)?,
+            view(1)?,
+            view(2)?,
+            view(3)?,
+            view(4)?,
+            view(5)?,
+            view(6)?,
+            view(7)?,
+        ])
     }
 
     fn unmap_staging(&mut self) {

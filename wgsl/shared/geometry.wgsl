@@ -1,5 +1,5 @@
-// Geometry shared by narrow_phase and ccd (prepended after types.wgsl): distances between
-// features with their closest-point parameters, and the canonical form of an edge pair.
+// Geometry shared by narrow_phase, ccd and cloth_object (prepended after types.wgsl): distances
+// between features with their closest-point parameters, and the canonical form of an edge pair.
 // Mirrored in src/cpu/narrow_phase.rs (one body for f32 and f64).
 
 // Parameter of the point of segment [a, b] closest to p.
