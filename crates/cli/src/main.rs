@@ -1,5 +1,8 @@
-//! `selvedge`: the main job on an embedded default scene, `contacts` on a mesh file, `bench`,
-//! `adapters`.
+//! `selvedge`: the main job (the drape scene at the paper's largest size), `scene` (the cloth
+//! scenes and their pictures, or a static generated mesh as OBJ), `timings` (per-stage detector
+//! timings on a folded cloth, GPU vs CPU), `contacts` on a mesh file, `bench`, `soak`, `adapters`.
+
+mod scene_run;
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -42,17 +45,36 @@ enum Command {
         #[arg(long)]
         check: bool,
     },
-    /// Write a generated scene as OBJ (to feed `contacts`, or another tool).
+    /// Run a cloth scene (drape, fold, crumple, twist) and write its pictures, OBJ frames, a
+    /// per-frame CSV and a plot into --out; or write a static generated mesh (folded, crumpled,
+    /// random) as one OBJ file --out.
     Scene {
-        /// folded, crumpled or random.
+        /// drape, fold, crumple, twist; or folded, crumpled, random (static OBJ).
         kind: String,
-        #[arg(long, default_value_t = 36_000)]
-        triangles: usize,
+        /// About this many triangles (default: 2244 for cloth scenes, 36000 for static meshes).
+        #[arg(long)]
+        triangles: Option<usize>,
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Output folder (cloth scenes; default scene-out/KIND) or OBJ file (static meshes).
         #[arg(long)]
-        out: PathBuf,
+        out: Option<PathBuf>,
+        /// Frames to run (cloth scenes), each a few steps.
+        #[arg(long, default_value_t = 60)]
+        frames: u32,
+        /// PNG + OBJ frames to write, evenly spaced (cloth scenes).
+        #[arg(long, default_value_t = 6)]
+        pictures: u32,
+        /// Picture width in pixels (a multiple of 32; height 3/4 of it).
+        #[arg(long, default_value_t = 512)]
+        width: u32,
+        /// Also print GPU time per stage and check the last state's contacts against the CPU path.
+        #[arg(long)]
+        report: bool,
     },
+    /// Per-stage timings of the detector on a folded cloth of about 36k triangles, GPU and CPU
+    /// path, and whether their contact sets agree.
+    Timings,
     /// The benchmark suite: Markdown report, JSON and SVG charts into --out.
     Bench {
         /// Scaling sizes in triangles (default: from the adapter).
@@ -95,7 +117,8 @@ fn main() {
     env_logger::init();
     let cli = Cli::parse();
     let result = match cli.command {
-        None => pollster::block_on(default_job(cli.adapter.as_deref())),
+        None => pollster::block_on(main_job(cli.adapter.clone())),
+        Some(Command::Timings) => pollster::block_on(default_job(cli.adapter.as_deref())),
         Some(Command::Contacts {
             mesh,
             thickness,
@@ -115,7 +138,35 @@ fn main() {
             triangles,
             seed,
             out,
-        }) => write_scene(&kind, triangles, seed, &out),
+            frames,
+            pictures,
+            width,
+            report,
+        }) if selvedge_cloth::SCENES.contains(&kind.as_str()) => {
+            let out = out.unwrap_or_else(|| PathBuf::from("scene-out").join(&kind));
+            let o = scene_run::Options {
+                name: kind,
+                triangles: triangles.unwrap_or(2_244),
+                seed,
+                frames,
+                pictures,
+                width,
+                out,
+                adapter: cli.adapter.clone(),
+                report,
+            };
+            pollster::block_on(scene_run::run(&o)).map(|_| ())
+        }
+        Some(Command::Scene {
+            kind,
+            triangles,
+            seed,
+            out,
+            ..
+        }) => match out {
+            Some(out) => write_scene(&kind, triangles.unwrap_or(36_000), seed, &out),
+            None => Err("--out FILE is needed for a static mesh".into()),
+        },
         Some(Command::Bench {
             sizes,
             out,
@@ -201,6 +252,28 @@ fn counts(c: &Contacts) -> String {
         c.vertex_face.len(),
         c.edge_edge.len()
     )
+}
+
+/// The main job: the drape scene at the paper's largest size (about 36k triangles), a short run
+/// with per-stage GPU times, contacts, penetrations and pictures in selvedge-out/drape.
+async fn main_job(adapter: Option<String>) -> Res<()> {
+    let o = scene_run::Options {
+        name: "drape".into(),
+        triangles: 36_000,
+        seed: 1,
+        frames: 12,
+        pictures: 3,
+        width: 512,
+        out: PathBuf::from("selvedge-out/drape"),
+        adapter,
+        report: true,
+    };
+    let rows = scene_run::run(&o).await?;
+    let pen: usize = rows.iter().map(|r| r.penetrations + r.obstacle_penetrations).sum();
+    if pen > 0 {
+        return Err(format!("{pen} penetrating triangle pairs over the run").into());
+    }
+    Ok(())
 }
 
 async fn default_job(filter: Option<&str>) -> Res<()> {
@@ -453,7 +526,7 @@ fn write_scene(kind: &str, triangles: usize, seed: u64, out: &std::path::Path) -
         "folded" => scene::folded_cloth(triangles, seed),
         "crumpled" => scene::crumpled_cloth(triangles, seed),
         "random" => scene::random_triangles(triangles, 0.02, seed),
-        other => return Err(format!("unknown scene {other:?} (folded, crumpled, random)").into()),
+        other => return Err(format!("unknown scene {other:?} (drape, fold, crumple, twist; static: folded, crumpled, random)").into()),
     };
     let mut w = std::io::BufWriter::new(std::fs::File::create(out)?);
     selvedge_scenes::mesh_io::write_obj(&mesh, &mut w)?;

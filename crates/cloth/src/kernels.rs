@@ -1,0 +1,112 @@
+//! The cloth's compute pipelines, one per entry point, compiled once per device. Each stage's
+//! source is `wgsl/shared.wgsl` followed by the stage's file; layouts come from the shader.
+
+use crate::Error;
+
+/// A stage's WGSL source (shared declarations first).
+pub fn source(stage: &str) -> Result<String, Error> {
+    let body = match stage {
+        "integrate" => include_str!("../wgsl/integrate.wgsl"),
+        "stretch" => include_str!("../wgsl/stretch.wgsl"),
+        "shapes" => include_str!("../wgsl/shapes.wgsl"),
+        "respond" => include_str!("../wgsl/respond.wgsl"),
+        "apply" => include_str!("../wgsl/apply.wgsl"),
+        other => return Err(Error::Scene(format!("no stage {other}"))),
+    };
+    Ok(format!("{}\n{body}", include_str!("../wgsl/shared.wgsl")))
+}
+
+/// (stage file, entry point) of every pipeline.
+pub const ENTRIES: [(&str, &str); 9] = [
+    ("integrate", "integrate"),
+    ("stretch", "stretch"),
+    ("shapes", "shapes"),
+    ("respond", "respond_vf"),
+    ("respond", "respond_ee"),
+    ("respond", "respond_ovf"),
+    ("respond", "respond_ofv"),
+    ("respond", "respond_oee"),
+    ("apply", "apply"),
+];
+
+pub struct Kernels {
+    pub integrate: wgpu::ComputePipeline,
+    pub stretch: wgpu::ComputePipeline,
+    pub shapes: wgpu::ComputePipeline,
+    pub respond_vf: wgpu::ComputePipeline,
+    pub respond_ee: wgpu::ComputePipeline,
+    pub respond_ovf: wgpu::ComputePipeline,
+    pub respond_ofv: wgpu::ComputePipeline,
+    pub respond_oee: wgpu::ComputePipeline,
+    pub apply: wgpu::ComputePipeline,
+}
+
+impl Kernels {
+    /// # Errors
+    /// A shader that does not compile (the message names the stage).
+    pub fn new(device: &wgpu::Device) -> Result<Self, Error> {
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let mut modules: Vec<(&str, wgpu::ShaderModule)> = Vec::new();
+        let mut compiled = Vec::new();
+        for (stage, entry) in ENTRIES {
+            if !modules.iter().any(|(s, _)| *s == stage) {
+                let m = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: Some(stage),
+                    source: wgpu::ShaderSource::Wgsl(source(stage)?.into()),
+                });
+                modules.push((stage, m));
+            }
+            let module = &modules.iter().find(|(s, _)| *s == stage).expect("module").1;
+            compiled.push(device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(entry),
+                layout: None,
+                module,
+                entry_point: Some(entry),
+                compilation_options: Default::default(),
+                cache: None,
+            }));
+        }
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(Error::Shader(e.to_string()));
+        }
+        let mut it = compiled.into_iter();
+        let mut next = || it.next().expect("one pipeline per entry");
+        Ok(Self {
+            integrate: next(),
+            stretch: next(),
+            shapes: next(),
+            respond_vf: next(),
+            respond_ee: next(),
+            respond_ovf: next(),
+            respond_ofv: next(),
+            respond_oee: next(),
+            apply: next(),
+        })
+    }
+}
+
+/// A bind group over `pipeline`'s layout: (binding, buffer) entries, whole buffers.
+pub fn bind(
+    device: &wgpu::Device,
+    pipeline: &wgpu::ComputePipeline,
+    label: &str,
+    entries: &[(u32, &wgpu::Buffer)],
+) -> wgpu::BindGroup {
+    let entries: Vec<wgpu::BindGroupEntry<'_>> = entries
+        .iter()
+        .map(|&(binding, buffer)| wgpu::BindGroupEntry {
+            binding,
+            resource: buffer.as_entire_binding(),
+        })
+        .collect();
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(label),
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &entries,
+    })
+}
+
+/// Workgroups of 64 for `n` threads (at least 1, at most 65,535: the shaders grid-stride).
+pub fn groups(n: u32) -> u32 {
+    n.div_ceil(64).clamp(1, 65_535)
+}

@@ -1,0 +1,175 @@
+//! Running a scene: steps (one encoder, one submission each; the counters read back after it),
+//! and frames of `steps_per_frame` steps with their statistics, penetrations included.
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+use std::time::Instant;
+
+use selvedge::{Counts, Pipelines, Profiler};
+
+use crate::model::{Cloth, Iterations};
+use crate::scene::Scene;
+use crate::Error;
+
+/// One frame's numbers (a CSV row).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FrameStats {
+    pub frame: u32,
+    /// Steps run so far.
+    pub step: u32,
+    /// Self contacts after the frame's last step's detection.
+    pub vertex_face: u32,
+    pub edge_edge: u32,
+    /// Intersecting cloth triangle pairs after the frame (exact f64 test).
+    pub penetrations: usize,
+    /// Intersecting cloth-obstacle triangle pairs after the frame.
+    pub obstacle_penetrations: usize,
+    /// Mean wall time of the frame's steps (record, submit, wait for the counters).
+    pub step_ms: f64,
+    /// A contact list overflowed in some step of the frame (it was grown for the next).
+    pub overflowed: bool,
+    /// Tree rebuilds requested so far.
+    pub rebuilds: usize,
+}
+
+impl FrameStats {
+    pub const CSV_HEADER: &'static str = "frame,step,vertex_face,edge_edge,contacts,penetrations,obstacle_penetrations,step_ms,overflowed,rebuilds";
+
+    pub fn csv_row(&self) -> String {
+        format!(
+            "{},{},{},{},{},{},{},{:.3},{},{}",
+            self.frame,
+            self.step,
+            self.vertex_face,
+            self.edge_edge,
+            self.vertex_face + self.edge_edge,
+            self.penetrations,
+            self.obstacle_penetrations,
+            self.step_ms,
+            u8::from(self.overflowed),
+            self.rebuilds
+        )
+    }
+}
+
+pub struct Run {
+    pub scene: Scene,
+    pub cloth: Cloth,
+    /// Steps recorded so far.
+    pub step: u32,
+    pub frame: u32,
+    /// GPU timestamps per stage, when asked for and the adapter has them.
+    pub profiler: Option<Profiler>,
+    /// Summed GPU time per pass label (ms) over the profiled steps.
+    pub stage_ms: BTreeMap<&'static str, f64>,
+    pub profiled_steps: u32,
+    pub last_counts: Counts,
+}
+
+impl Run {
+    /// # Errors
+    /// As [`Cloth::new`].
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        pipelines: Arc<Pipelines>,
+        scene: Scene,
+        iterations: Iterations,
+        profile: bool,
+    ) -> Result<Self, Error> {
+        let cloth = Cloth::new(device, queue, pipelines, &scene, iterations)?;
+        let profiler = if profile { Profiler::new(device, queue, 128) } else { None };
+        Ok(Self {
+            scene,
+            cloth,
+            step: 0,
+            frame: 0,
+            profiler,
+            stage_ms: BTreeMap::new(),
+            profiled_steps: 0,
+            last_counts: Counts::default(),
+        })
+    }
+
+    /// One step: recorded, submitted, its counters waited for. Grows the contact lists after an
+    /// overflow and lets the detector's rebuild policy see the traversal cost.
+    ///
+    /// # Errors
+    /// Non-finite positions, mapping errors.
+    pub async fn step(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Counts, Error> {
+        let params = self.scene.params_at(self.step);
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("cloth.step"),
+        });
+        let frame = self.cloth.record_step(queue, &mut encoder, &params, self.profiler.as_mut());
+        if let Some(p) = &self.profiler {
+            p.resolve(&mut encoder);
+        }
+        queue.submit([encoder.finish()]);
+        let det = &mut self.cloth.detector;
+        det.map_counts(frame);
+        let c = det.wait_counts(device, frame).await?;
+        if let Some(p) = &mut self.profiler {
+            for (label, d) in p.read(device).await? {
+                *self.stage_ms.entry(label).or_default() += d.as_secs_f64() * 1e3;
+            }
+            self.profiled_steps += 1;
+        }
+        if c.overflowed() {
+            det.grow(device, queue, &c)?;
+        } else {
+            det.check(&c)?;
+            det.observe_visits(c.visits());
+        }
+        self.step += 1;
+        self.last_counts = c;
+        Ok(c)
+    }
+
+    /// `steps_per_frame` steps, then the penetration count on the positions read back.
+    ///
+    /// # Errors
+    /// As [`Run::step`].
+    pub async fn frame(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<FrameStats, Error> {
+        let mut overflowed = false;
+        let t = Instant::now();
+        let n = self.scene.steps_per_frame;
+        for _ in 0..n {
+            overflowed |= self.step(device, queue).await?.overflowed();
+        }
+        let step_ms = t.elapsed().as_secs_f64() * 1e3 / f64::from(n);
+        let c = self.last_counts;
+        let (penetrations, obstacle_penetrations) = self.penetrations(device, queue).await?;
+        self.frame += 1;
+        Ok(FrameStats {
+            frame: self.frame,
+            step: self.step,
+            vertex_face: c.vertex_face,
+            edge_edge: c.edge_edge,
+            penetrations,
+            obstacle_penetrations,
+            step_ms,
+            overflowed,
+            rebuilds: self.cloth.detector.rebuilds_requested(),
+        })
+    }
+
+    /// Cloth positions (xyz) now.
+    ///
+    /// # Errors
+    /// Mapping errors.
+    pub async fn positions(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Vec<[f32; 3]>, Error> {
+        let p = self.cloth.read_positions(device, queue).await?;
+        Ok(p.iter().map(|p| [p[0], p[1], p[2]]).collect())
+    }
+
+    /// (self, cloth-obstacle) penetrating triangle pairs now.
+    ///
+    /// # Errors
+    /// Mapping errors.
+    pub async fn penetrations(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(usize, usize), Error> {
+        let p = self.positions(device, queue).await?;
+        let obstacle = self.scene.obstacle_mesh(self.step);
+        Ok(crate::penetration::count(&p, &self.scene.mesh.triangles, &obstacle))
+    }
+}
