@@ -73,6 +73,11 @@ pub fn stretch(coloured: &Coloured, iterations: u32, pos: &mut State) {
     }
 }
 
+fn rub(p: &StepParams, x: Vec3, q: Vec3, n: Vec3) -> Vec3 {
+    let step = x - q;
+    x - (step - n * step.dot(n)) * p.friction
+}
+
 /// shapes.wgsl.
 pub fn shapes(p: &StepParams, pos: &mut State, prev: &State) {
     for i in 0..p.num_verts as usize {
@@ -88,16 +93,14 @@ pub fn shapes(p: &StepParams, pos: &mut State, prev: &State) {
             let r = p.sphere[3] + h;
             let len = d.length();
             if len < r && len > 0.0 {
-                x = c + d * (r / len);
+                x = rub(p, c + d * (r / len), xyz(prev[i]), d / len);
             }
         }
         if p.shapes & SHAPE_WALLS != 0 {
             x.x = x.x.max(p.wall_lo + h).min(p.wall_hi - h);
         }
         if p.shapes & SHAPE_GROUND != 0 && x.y < p.ground_y + h {
-            let q = xyz(prev[i]);
-            let m = |a: f32, b: f32| a * (1.0 - p.friction) + b * p.friction;
-            x = Vec3::new(m(x.x, q.x), p.ground_y + h, m(x.z, q.z));
+            x = rub(p, Vec3::new(x.x, p.ground_y + h, x.z), xyz(prev[i]), Vec3::Y);
         }
         pos[i] = with_w(x, w);
     }

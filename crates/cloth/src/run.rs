@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 use std::time::Instant;
 
-use selvedge::{Counts, Pipelines, Profiler};
+use selvedge::{Counts, Pipelines, Profiler, RawContacts};
 
 use crate::model::{Cloth, Iterations};
 use crate::scene::Scene;
@@ -152,6 +152,21 @@ impl Run {
             overflowed,
             rebuilds: self.cloth.detector.rebuilds_requested(),
         })
+    }
+
+    /// The self contacts of the last step as its response read them (the detector's ordered
+    /// lists, up to their capacities).
+    ///
+    /// # Errors
+    /// Mapping errors.
+    pub async fn contacts(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<RawContacts, Error> {
+        let out = self.cloth.detector.outputs();
+        let c = self.last_counts;
+        let vf = c.vertex_face.min(out.capacities.vertex_face) as u64;
+        let ee = c.edge_edge.min(out.capacities.edge_edge) as u64;
+        let vf = selvedge::gpu::copy_and_read(device, queue, out.vertex_face, 24 * vf).await?;
+        let ee = selvedge::gpu::copy_and_read(device, queue, out.edge_edge, 32 * ee).await?;
+        Ok(RawContacts::from_gpu_bytes([&[], &vf, &ee]))
     }
 
     /// Cloth positions (xyz) now.

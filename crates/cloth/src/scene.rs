@@ -243,7 +243,7 @@ fn drape(triangles: usize, seed: u64) -> Scene {
         walls: None,
         twist: None,
         bend: 0.02,
-        friction: 0.1,
+        friction: 0.05,
         steps_per_frame: 8,
         eye: Vec3::new(1.0, 0.75, 1.35),
         target: Vec3::new(0.0, -0.1, 0.0),
