@@ -269,7 +269,10 @@ async fn main_job(adapter: Option<String>) -> Res<()> {
         report: true,
     };
     let rows = scene_run::run(&o).await?;
-    let pen: usize = rows.iter().map(|r| r.penetrations + r.obstacle_penetrations).sum();
+    let pen: usize = rows
+        .iter()
+        .map(|r| r.penetrations + r.obstacle_penetrations)
+        .sum();
     if pen > 0 {
         return Err(format!("{pen} penetrating triangle pairs over the run").into());
     }

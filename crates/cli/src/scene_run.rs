@@ -43,15 +43,26 @@ fn write_obj(path: &Path, positions: &[[f32; 3]], triangles: &[[u32; 3]]) -> Res
     Ok(())
 }
 
+/// One plotted column of the per-frame rows.
+type Column = Box<dyn Fn(&FrameStats) -> f64>;
+
 /// The plot: contacts, penetrations and step time over frames, one panel each.
 pub fn plot(path: &Path, title: &str, rows: &[FrameStats]) -> Res<()> {
     let root = SVGBackend::new(path, (720, 720)).into_drawing_area();
     root.fill(&WHITE)?;
     let panels = root.titled(title, ("sans-serif", 18))?.split_evenly((3, 1));
     let n = rows.len().max(2) as u32;
-    let series: [(&str, Box<dyn Fn(&FrameStats) -> f64>, RGBColor); 3] = [
-        ("contacts (VF + EE)", Box::new(|r| f64::from(r.vertex_face + r.edge_edge)), BLUE),
-        ("penetrations", Box::new(|r| (r.penetrations + r.obstacle_penetrations) as f64), RED),
+    let series: [(&str, Column, RGBColor); 3] = [
+        (
+            "contacts (VF + EE)",
+            Box::new(|r| f64::from(r.vertex_face + r.edge_edge)),
+            BLUE,
+        ),
+        (
+            "penetrations",
+            Box::new(|r| (r.penetrations + r.obstacle_penetrations) as f64),
+            RED,
+        ),
         ("step ms (wall)", Box::new(|r| r.step_ms), BLACK),
     ];
     for (area, (label, f, colour)) in panels.iter().zip(series) {
@@ -63,7 +74,10 @@ pub fn plot(path: &Path, title: &str, rows: &[FrameStats]) -> Res<()> {
             .caption(label, ("sans-serif", 14))
             .build_cartesian_2d(1u32..n, 0f64..top)?;
         chart.configure_mesh().x_desc("frame").draw()?;
-        chart.draw_series(LineSeries::new(rows.iter().map(|r| (r.frame, f(r))), colour.stroke_width(2)))?;
+        chart.draw_series(LineSeries::new(
+            rows.iter().map(|r| (r.frame, f(r))),
+            colour.stroke_width(2),
+        ))?;
     }
     root.present()?;
     Ok(())
@@ -73,7 +87,8 @@ pub fn plot(path: &Path, title: &str, rows: &[FrameStats]) -> Res<()> {
 pub async fn run(o: &Options) -> Res<Vec<FrameStats>> {
     let scene = Scene::new(&o.name, o.triangles, o.seed)?;
     std::fs::create_dir_all(&o.out)?;
-    let (adapter, device, queue, pipelines) = selvedge_bench::device::open(o.adapter.as_deref()).await?;
+    let (adapter, device, queue, pipelines) =
+        selvedge_bench::device::open(o.adapter.as_deref()).await?;
     println!("adapter: {}", gpu::describe(&adapter.get_info()));
     println!(
         "scene {}: {} triangles, {} vertices, h = {:.5} (0.4 cells), {} frames of {} steps",
@@ -85,10 +100,22 @@ pub async fn run(o: &Options) -> Res<Vec<FrameStats>> {
         scene.steps_per_frame
     );
     let (eye, target) = (scene.eye, scene.target);
-    let mut run = Run::new(&device, &queue, pipelines, scene, Iterations::default(), o.report)?;
+    let mut run = Run::new(
+        &device,
+        &queue,
+        pipelines,
+        scene,
+        Iterations::default(),
+        o.report,
+    )?;
     let mut renderer = Renderer::new(&device, o.width, o.width * 3 / 4);
     let bar = ProgressBar::new(u64::from(o.frames));
-    bar.set_style(ProgressStyle::with_template("{msg:>10} [{bar:40}] {pos}/{len} frames, {elapsed} (eta {eta})")?.progress_chars("=> "));
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{msg:>10} [{bar:40}] {pos}/{len} frames, {elapsed} (eta {eta})",
+        )?
+        .progress_chars("=> "),
+    );
     bar.set_message(o.name.clone());
     let mut rows = Vec::new();
     let mut strip: Vec<Image> = Vec::new();
@@ -100,11 +127,24 @@ pub async fn run(o: &Options) -> Res<Vec<FrameStats>> {
         writeln!(csv, "{}", stats.csv_row())?;
         if pictured(f, o.frames, o.pictures) {
             let positions = run.positions(&device, &queue).await?;
-            write_obj(&o.out.join(format!("frame_{f:04}.obj")), &positions, &run.scene.mesh.triangles)?;
+            write_obj(
+                &o.out.join(format!("frame_{f:04}.obj")),
+                &positions,
+                &run.scene.mesh.triangles,
+            )?;
             renderer.set_obstacle(&device, &run.scene.obstacle_mesh(run.step));
             let c = &run.cloth;
             let image = renderer
-                .render(&device, &queue, &c.positions, &c.touched, &c.triangles, c.num_tris, eye, target)
+                .render(
+                    &device,
+                    &queue,
+                    &c.positions,
+                    &c.touched,
+                    &c.triangles,
+                    c.num_tris,
+                    eye,
+                    target,
+                )
                 .await?;
             selvedge_cloth::png::write(&o.out.join(format!("frame_{f:04}.png")), &image)?;
             strip.push(image.half());
@@ -116,12 +156,19 @@ pub async fn run(o: &Options) -> Res<Vec<FrameStats>> {
     csv.flush()?;
     let wall = t0.elapsed();
     selvedge_cloth::png::write(&o.out.join("strip.png"), &Image::strip(&strip))?;
-    plot(&o.out.join("plot.svg"), &format!("{} ({} triangles)", o.name, run.scene.mesh.num_triangles()), &rows)?;
+    plot(
+        &o.out.join("plot.svg"),
+        &format!("{} ({} triangles)", o.name, run.scene.mesh.num_triangles()),
+        &rows,
+    )?;
     summarize(&run, &rows, wall.as_secs_f64());
     if o.report {
         report(&mut run, &device, &queue).await?;
     }
-    println!("pictures, OBJ frames, frames.csv, plot.svg and strip.png in {}", o.out.display());
+    println!(
+        "pictures, OBJ frames, frames.csv, plot.svg and strip.png in {}",
+        o.out.display()
+    );
     Ok(rows)
 }
 
@@ -148,12 +195,22 @@ fn summarize(run: &Run, rows: &[FrameStats], wall_s: f64) {
 /// Per-stage GPU times, and the last state's contacts: GPU (`detect`) vs the CPU path.
 async fn report(run: &mut Run, device: &wgpu::Device, queue: &wgpu::Queue) -> Res<()> {
     if run.profiled_steps > 0 {
-        println!("GPU time per step by stage (timestamps, mean of {} steps):", run.profiled_steps);
+        println!(
+            "GPU time per step by stage (timestamps, mean of {} steps):",
+            run.profiled_steps
+        );
         let total: f64 = run.stage_ms.values().sum();
         for (label, ms) in &run.stage_ms {
-            println!("  {label:<28}{:>10.3} ms", ms / f64::from(run.profiled_steps));
+            println!(
+                "  {label:<28}{:>10.3} ms",
+                ms / f64::from(run.profiled_steps)
+            );
         }
-        println!("  {:<28}{:>10.3} ms", "total", total / f64::from(run.profiled_steps));
+        println!(
+            "  {:<28}{:>10.3} ms",
+            "total",
+            total / f64::from(run.profiled_steps)
+        );
     } else {
         println!("no GPU timestamps on this adapter: per-stage times unavailable");
     }
@@ -163,14 +220,19 @@ async fn report(run: &mut Run, device: &wgpu::Device, queue: &wgpu::Queue) -> Re
     let mut cpu = selvedge::cpu::CpuPipeline::new(&topo, &positions, true);
     let (raw, _) = cpu.frame(&topo, &positions, run.scene.h);
     let cpu_contacts = raw.into_contacts();
-    let same = gpu_contacts.vf_keys() == cpu_contacts.vf_keys() && gpu_contacts.ee_keys() == cpu_contacts.ee_keys();
+    let same = gpu_contacts.vf_keys() == cpu_contacts.vf_keys()
+        && gpu_contacts.ee_keys() == cpu_contacts.ee_keys();
     println!(
         "final state: GPU {} vertex-face, {} edge-edge; CPU path {} / {}; {}",
         gpu_contacts.vertex_face.len(),
         gpu_contacts.edge_edge.len(),
         cpu_contacts.vertex_face.len(),
         cpu_contacts.edge_edge.len(),
-        if same { "identical sets" } else { "DIFFERENT sets" }
+        if same {
+            "identical sets"
+        } else {
+            "DIFFERENT sets"
+        }
     );
     if !same {
         return Err("GPU and CPU contact sets differ".into());

@@ -87,3 +87,44 @@ fn contacts_json_gpu_equals_cpu_equals_brute_force() {
         .iter()
         .all(|e| e[0] < e[1] && e[2] < e[3] && (e[0], e[1]) < (e[2], e[3])));
 }
+
+#[test]
+fn scene_writes_pictures_csv_and_plot() {
+    let dir = std::env::temp_dir().join(format!("selvedge-cli-scene-{}", std::process::id()));
+    let out = dir.to_str().unwrap();
+    let text = selvedge(&[
+        "--adapter",
+        "llvmpipe",
+        "scene",
+        "twist",
+        "--triangles",
+        "200",
+        "--frames",
+        "3",
+        "--pictures",
+        "2",
+        "--width",
+        "128",
+        "--out",
+        out,
+    ]);
+    assert!(text.contains("penetrations"), "{text}");
+    for f in [
+        "frames.csv",
+        "plot.svg",
+        "strip.png",
+        "frame_0003.png",
+        "frame_0003.obj",
+        "frame_0002.png",
+    ] {
+        assert!(dir.join(f).is_file(), "{f} missing:\n{text}");
+    }
+    let csv = std::fs::read_to_string(dir.join("frames.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    for col in ["frame", "contacts", "penetrations", "step_ms"] {
+        assert!(header.contains(&col), "{col} not in {header:?}");
+    }
+    assert_eq!(lines.count(), 3);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -100,7 +100,10 @@ mod tests {
         for &(first, count) in &c.colours {
             let mut seen = std::collections::HashSet::new();
             for k in &c.constraints[first as usize..(first + count) as usize] {
-                assert!(seen.insert(k.i) && seen.insert(k.j), "colour shares a vertex");
+                assert!(
+                    seen.insert(k.i) && seen.insert(k.j),
+                    "colour shares a vertex"
+                );
             }
         }
     }

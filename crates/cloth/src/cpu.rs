@@ -50,7 +50,11 @@ fn pin_target(p: &StepParams, r: Vec3, group: u32) -> Vec3 {
     let a = p.twist[0];
     let (y, z) = (r.y - p.twist[2], r.z - p.twist[3]);
     let (c, s) = (a.cos(), a.sin());
-    Vec3::new(r.x + p.twist[1], p.twist[2] + c * y - s * z, p.twist[3] + s * y + c * z)
+    Vec3::new(
+        r.x + p.twist[1],
+        p.twist[2] + c * y - s * z,
+        p.twist[3] + s * y + c * z,
+    )
 }
 
 /// stretch.wgsl, every colour in order, `iterations` times.
@@ -100,7 +104,12 @@ pub fn shapes(p: &StepParams, pos: &mut State, prev: &State) {
             x.x = x.x.max(p.wall_lo + h).min(p.wall_hi - h);
         }
         if p.shapes & SHAPE_GROUND != 0 && x.y < p.ground_y + h {
-            x = rub(p, Vec3::new(x.x, p.ground_y + h, x.z), xyz(prev[i]), Vec3::Y);
+            x = rub(
+                p,
+                Vec3::new(x.x, p.ground_y + h, x.z),
+                xyz(prev[i]),
+                Vec3::Y,
+            );
         }
         pos[i] = with_w(x, w);
     }
@@ -110,7 +119,9 @@ fn add_correction(p: &StepParams, accum: &mut [i32], v: u32, w: f32, d: Vec3) {
     if w <= 0.0 {
         return;
     }
-    let q = (d * p.fixed_scale).to_array().map(|c| c.round_ties_even() as i32);
+    let q = (d * p.fixed_scale)
+        .to_array()
+        .map(|c| c.round_ties_even() as i32);
     let at = 4 * v as usize;
     for k in 0..3 {
         accum[at + k] = accum[at + k].wrapping_add(q[k]);
@@ -194,7 +205,10 @@ pub fn respond(
         let dp = mix(before(a0i), before(a1i), s) - mix(before(b0i), before(b1i), t);
         let n = ee_direction(p, d, dp);
         let cv = p.h - d.dot(n);
-        let wsum = (1.0 - s) * (1.0 - s) * a0[3] + s * s * a1[3] + (1.0 - t) * (1.0 - t) * b0[3] + t * t * b1[3];
+        let wsum = (1.0 - s) * (1.0 - s) * a0[3]
+            + s * s * a1[3]
+            + (1.0 - t) * (1.0 - t) * b0[3]
+            + t * t * b1[3];
         if cv <= 0.0 || wsum <= 0.0 || n.dot(n) == 0.0 {
             continue;
         }
@@ -214,7 +228,11 @@ pub fn apply(p: &StepParams, pos: &mut State, prev: &State, accum: &[i32], touch
         if cnt == 0 || x[3] <= 0.0 {
             continue;
         }
-        let sum = Vec3::new(accum[4 * i] as f32, accum[4 * i + 1] as f32, accum[4 * i + 2] as f32);
+        let sum = Vec3::new(
+            accum[4 * i] as f32,
+            accum[4 * i + 1] as f32,
+            accum[4 * i + 2] as f32,
+        );
         let d = sum * (p.relax / (p.fixed_scale * cnt as f32));
         let mut y = xyz(x) + d;
         let len = d.length();
@@ -229,14 +247,28 @@ pub fn apply(p: &StepParams, pos: &mut State, prev: &State, accum: &[i32], touch
 }
 
 /// The step before detection: integrate, stretch, shapes.
-pub fn predict(p: &StepParams, coloured: &Coloured, stretch_iters: u32, pos: &mut State, prev: &mut State, anchor: &[[f32; 4]]) {
+pub fn predict(
+    p: &StepParams,
+    coloured: &Coloured,
+    stretch_iters: u32,
+    pos: &mut State,
+    prev: &mut State,
+    anchor: &[[f32; 4]],
+) {
     integrate(p, pos, prev, anchor);
     stretch(coloured, stretch_iters, pos);
     shapes(p, pos, prev);
 }
 
 /// The step after detection: `iterations` rounds of respond + apply.
-pub fn resolve(p: &StepParams, iterations: u32, pos: &mut State, prev: &State, tris: &[[u32; 3]], contacts: &RawContacts) -> Vec<u32> {
+pub fn resolve(
+    p: &StepParams,
+    iterations: u32,
+    pos: &mut State,
+    prev: &State,
+    tris: &[[u32; 3]],
+    contacts: &RawContacts,
+) -> Vec<u32> {
     let mut touched = vec![0; pos.len()];
     for _ in 0..iterations {
         let mut accum = vec![0i32; 4 * pos.len()];

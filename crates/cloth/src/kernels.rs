@@ -57,14 +57,16 @@ impl Kernels {
                 modules.push((stage, m));
             }
             let module = &modules.iter().find(|(s, _)| *s == stage).expect("module").1;
-            compiled.push(device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some(entry),
-                layout: None,
-                module,
-                entry_point: Some(entry),
-                compilation_options: Default::default(),
-                cache: None,
-            }));
+            compiled.push(
+                device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some(entry),
+                    layout: None,
+                    module,
+                    entry_point: Some(entry),
+                    compilation_options: Default::default(),
+                    cache: None,
+                }),
+            );
         }
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(Error::Shader(e.to_string()));

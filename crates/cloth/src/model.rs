@@ -64,7 +64,12 @@ pub struct Cloth {
     device: wgpu::Device,
 }
 
-fn storage(device: &wgpu::Device, label: &str, contents: &[u8], extra: wgpu::BufferUsages) -> wgpu::Buffer {
+fn storage(
+    device: &wgpu::Device,
+    label: &str,
+    contents: &[u8],
+    extra: wgpu::BufferUsages,
+) -> wgpu::Buffer {
     device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
         label: Some(label),
         contents,
@@ -117,7 +122,12 @@ impl Cloth {
         let positions = storage(device, "cloth.positions", bytemuck::cast_slice(&state), v);
         let prev = storage(device, "cloth.prev", bytemuck::cast_slice(&state), v);
         let anchor_data = anchor_state(scene);
-        let anchor = storage(device, "cloth.anchor", bytemuck::cast_slice(&anchor_data), v);
+        let anchor = storage(
+            device,
+            "cloth.anchor",
+            bytemuck::cast_slice(&anchor_data),
+            v,
+        );
         let triangles = storage(
             device,
             "cloth.triangles",
@@ -125,7 +135,12 @@ impl Cloth {
             wgpu::BufferUsages::INDEX,
         );
         let n = mesh.num_vertices() as u32;
-        let touched = storage(device, "cloth.touched", &vec![0u8; 4 * n.max(1) as usize], v);
+        let touched = storage(
+            device,
+            "cloth.touched",
+            &vec![0u8; 4 * n.max(1) as usize],
+            v,
+        );
         let accum = storage(device, "cloth.accum", &vec![0u8; 16 * n.max(1) as usize], v);
         let coloured = constraints::build(&scene.rest, &mesh.triangles, 1.0, scene.bend);
         let cons = storage(
@@ -210,9 +225,17 @@ impl Cloth {
             device,
             &k.apply,
             "cloth.apply",
-            &[(0, &params), (1, &positions), (2, &prev), (3, &accum), (4, &touched)],
+            &[
+                (0, &params),
+                (1, &positions),
+                (2, &prev),
+                (3, &accum),
+                (4, &touched),
+            ],
         );
-        let contacts = Self::contact_groups(device, &kernels, &detector, &params, &positions, &prev, &accum, &triangles);
+        let contacts = Self::contact_groups(
+            device, &kernels, &detector, &params, &positions, &prev, &accum, &triangles,
+        );
         Ok(Self {
             detector,
             num_verts: n,
@@ -248,7 +271,13 @@ impl Cloth {
         triangles: &'a wgpu::Buffer,
     ) -> ContactGroups {
         let out = det.outputs();
-        let common = [(0, params), (1, positions), (2, prev), (3, out.counters), (4, accum)];
+        let common = [
+            (0, params),
+            (1, positions),
+            (2, prev),
+            (3, out.counters),
+            (4, accum),
+        ];
         let with = |a: (u32, &'a wgpu::Buffer), b: Option<(u32, &'a wgpu::Buffer)>| {
             let mut e: Vec<(u32, &wgpu::Buffer)> = common.to_vec();
             e.push(a);
@@ -257,8 +286,18 @@ impl Cloth {
         };
         ContactGroups {
             generation: out.generation,
-            vf: bind(device, &k.respond_vf, "cloth.respond_vf", &with((5, out.vertex_face), Some((7, triangles)))),
-            ee: bind(device, &k.respond_ee, "cloth.respond_ee", &with((6, out.edge_edge), None)),
+            vf: bind(
+                device,
+                &k.respond_vf,
+                "cloth.respond_vf",
+                &with((5, out.vertex_face), Some((7, triangles))),
+            ),
+            ee: bind(
+                device,
+                &k.respond_ee,
+                "cloth.respond_ee",
+                &with((6, out.edge_edge), None),
+            ),
             cap_vf: out.capacities.vertex_face,
             cap_ee: out.capacities.edge_edge,
         }
@@ -352,7 +391,11 @@ impl Cloth {
     ///
     /// # Errors
     /// Mapping errors.
-    pub async fn read_positions(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Vec<[f32; 4]>, Error> {
+    pub async fn read_positions(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+    ) -> Result<Vec<[f32; 4]>, Error> {
         read_vec4(device, queue, &self.positions, self.num_verts).await
     }
 
@@ -360,7 +403,11 @@ impl Cloth {
     ///
     /// # Errors
     /// Mapping errors.
-    pub async fn read_prev(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Vec<[f32; 4]>, Error> {
+    pub async fn read_prev(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+    ) -> Result<Vec<[f32; 4]>, Error> {
         read_vec4(device, queue, &self.prev, self.num_verts).await
     }
 
@@ -368,13 +415,24 @@ impl Cloth {
     ///
     /// # Errors
     /// Mapping errors.
-    pub async fn read_touched(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Vec<u32>, Error> {
-        let bytes = selvedge::gpu::copy_and_read(device, queue, &self.touched, 4 * self.num_verts as u64).await?;
+    pub async fn read_touched(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+    ) -> Result<Vec<u32>, Error> {
+        let bytes =
+            selvedge::gpu::copy_and_read(device, queue, &self.touched, 4 * self.num_verts as u64)
+                .await?;
         Ok(bytemuck::cast_slice(&bytes).to_vec())
     }
 }
 
-async fn read_vec4(device: &wgpu::Device, queue: &wgpu::Queue, b: &wgpu::Buffer, n: u32) -> Result<Vec<[f32; 4]>, Error> {
+async fn read_vec4(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    b: &wgpu::Buffer,
+    n: u32,
+) -> Result<Vec<[f32; 4]>, Error> {
     let bytes = selvedge::gpu::copy_and_read(device, queue, b, 16 * n as u64).await?;
     Ok(bytemuck::cast_slice(&bytes).to_vec())
 }

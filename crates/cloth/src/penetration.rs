@@ -39,8 +39,12 @@ pub fn triangles_penetrate(p: &[DVec3], ta: [u32; 3], tb: [u32; 3]) -> bool {
     let edges = |x: [DVec3; 3]| [(x[0], x[1]), (x[1], x[2]), (x[2], x[0])];
     match shared.len() {
         0 => {
-            edges(a).iter().any(|&(u, v)| segment_crosses(u, v, b[0], b[1], b[2]))
-                || edges(b).iter().any(|&(u, v)| segment_crosses(u, v, a[0], a[1], a[2]))
+            edges(a)
+                .iter()
+                .any(|&(u, v)| segment_crosses(u, v, b[0], b[1], b[2]))
+                || edges(b)
+                    .iter()
+                    .any(|&(u, v)| segment_crosses(u, v, a[0], a[1], a[2]))
         }
         1 => {
             let opposite = |t: [u32; 3], x: [DVec3; 3]| {
@@ -64,7 +68,10 @@ pub fn penetrating_pairs(positions: &[[f32; 3]], triangles: &[[u32; 3]]) -> Vec<
     let cpu = CpuPipeline::new(&topo, positions, false);
     let (nodes, _) = selvedge::cpu::refit(positions, triangles, &cpu.tree, &cpu.plan, 0.0);
     let (pairs, _) = selvedge::cpu::traverse::traverse(&nodes, triangles);
-    let p: Vec<DVec3> = positions.iter().map(|&x| glam::Vec3::from(x).as_dvec3()).collect();
+    let p: Vec<DVec3> = positions
+        .iter()
+        .map(|&x| glam::Vec3::from(x).as_dvec3())
+        .collect();
     let mut hits: Vec<[u32; 2]> = pairs
         .par_iter()
         .map(|&[a, b]| [a, b & !ADJACENT_BIT])

@@ -46,7 +46,11 @@ impl Image {
             }
             x0 += im.width;
         }
-        Image { width, height, rgba }
+        Image {
+            width,
+            height,
+            rgba,
+        }
     }
 
     /// Halves both sides, averaging 2x2 blocks.
@@ -64,7 +68,11 @@ impl Image {
                 }
             }
         }
-        Image { width: w, height: h, rgba }
+        Image {
+            width: w,
+            height: h,
+            rgba,
+        }
     }
 }
 
@@ -90,7 +98,10 @@ pub struct Renderer {
 impl Renderer {
     /// A renderer for `width` x `height` pictures (width a multiple of 32).
     pub fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
-        assert!(width % 32 == 0, "width must be a multiple of 32 (row alignment)");
+        assert!(
+            width.is_multiple_of(32),
+            "width must be a multiple of 32 (row alignment)"
+        );
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("render"),
             source: wgpu::ShaderSource::Wgsl(include_str!("../wgsl/render.wgsl").into()),
@@ -210,7 +221,11 @@ impl Renderer {
             self.obstacle = None;
             return;
         }
-        let p: Vec<[f32; 4]> = mesh.positions.iter().map(|p| [p[0], p[1], p[2], 0.0]).collect();
+        let p: Vec<[f32; 4]> = mesh
+            .positions
+            .iter()
+            .map(|p| [p[0], p[1], p[2], 0.0])
+            .collect();
         let init = |label, contents: &[u8], usage| {
             device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(label),
@@ -219,7 +234,11 @@ impl Renderer {
             })
         };
         self.obstacle = Some((
-            init("render.obstacle_positions", bytemuck::cast_slice(&p), wgpu::BufferUsages::VERTEX),
+            init(
+                "render.obstacle_positions",
+                bytemuck::cast_slice(&p),
+                wgpu::BufferUsages::VERTEX,
+            ),
             init(
                 "render.obstacle_flags",
                 &vec![0u8; 4 * p.len()],
@@ -256,8 +275,16 @@ impl Renderer {
             front: [front[0], front[1], front[2], 1.0],
             back: [back[0], back[1], back[2], 1.0],
         };
-        queue.write_buffer(&self.cloth_draw, 0, bytemuck::bytes_of(&draw([0.95, 0.75, 0.3], [0.25, 0.45, 0.85])));
-        queue.write_buffer(&self.obstacle_draw, 0, bytemuck::bytes_of(&draw([0.82, 0.82, 0.8], [0.6, 0.6, 0.6])));
+        queue.write_buffer(
+            &self.cloth_draw,
+            0,
+            bytemuck::bytes_of(&draw([0.95, 0.75, 0.3], [0.25, 0.45, 0.85])),
+        );
+        queue.write_buffer(
+            &self.obstacle_draw,
+            0,
+            bytemuck::bytes_of(&draw([0.82, 0.82, 0.8], [0.6, 0.6, 0.6])),
+        );
         let (w, h) = (self.width * SS, self.height * SS);
         let mut encoder = device.create_command_encoder(&Default::default());
         {
@@ -327,7 +354,9 @@ impl Renderer {
             },
         );
         queue.submit([encoder.finish()]);
-        let rgba = selvedge::gpu::read_buffer(device, &self.readback, 4 * u64::from(w) * u64::from(h)).await?;
+        let rgba =
+            selvedge::gpu::read_buffer(device, &self.readback, 4 * u64::from(w) * u64::from(h))
+                .await?;
         Ok(Image {
             width: w,
             height: h,

@@ -78,7 +78,11 @@ impl Run {
         profile: bool,
     ) -> Result<Self, Error> {
         let cloth = Cloth::new(device, queue, pipelines, &scene, iterations)?;
-        let profiler = if profile { Profiler::new(device, queue, 128) } else { None };
+        let profiler = if profile {
+            Profiler::new(device, queue, 128)
+        } else {
+            None
+        };
         Ok(Self {
             scene,
             cloth,
@@ -96,12 +100,18 @@ impl Run {
     ///
     /// # Errors
     /// Non-finite positions, mapping errors.
-    pub async fn step(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Counts, Error> {
+    pub async fn step(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+    ) -> Result<Counts, Error> {
         let params = self.scene.params_at(self.step);
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("cloth.step"),
         });
-        let frame = self.cloth.record_step(queue, &mut encoder, &params, self.profiler.as_mut());
+        let frame = self
+            .cloth
+            .record_step(queue, &mut encoder, &params, self.profiler.as_mut());
         if let Some(p) = &self.profiler {
             p.resolve(&mut encoder);
         }
@@ -130,7 +140,11 @@ impl Run {
     ///
     /// # Errors
     /// As [`Run::step`].
-    pub async fn frame(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<FrameStats, Error> {
+    pub async fn frame(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+    ) -> Result<FrameStats, Error> {
         let mut overflowed = false;
         let t = Instant::now();
         let n = self.scene.steps_per_frame;
@@ -159,7 +173,11 @@ impl Run {
     ///
     /// # Errors
     /// Mapping errors.
-    pub async fn contacts(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<RawContacts, Error> {
+    pub async fn contacts(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+    ) -> Result<RawContacts, Error> {
         let out = self.cloth.detector.outputs();
         let c = self.last_counts;
         let vf = c.vertex_face.min(out.capacities.vertex_face) as u64;
@@ -173,7 +191,11 @@ impl Run {
     ///
     /// # Errors
     /// Mapping errors.
-    pub async fn positions(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Vec<[f32; 3]>, Error> {
+    pub async fn positions(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+    ) -> Result<Vec<[f32; 3]>, Error> {
         let p = self.cloth.read_positions(device, queue).await?;
         Ok(p.iter().map(|p| [p[0], p[1], p[2]]).collect())
     }
@@ -182,9 +204,17 @@ impl Run {
     ///
     /// # Errors
     /// Mapping errors.
-    pub async fn penetrations(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(usize, usize), Error> {
+    pub async fn penetrations(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+    ) -> Result<(usize, usize), Error> {
         let p = self.positions(device, queue).await?;
         let obstacle = self.scene.obstacle_mesh(self.step);
-        Ok(crate::penetration::count(&p, &self.scene.mesh.triangles, &obstacle))
+        Ok(crate::penetration::count(
+            &p,
+            &self.scene.mesh.triangles,
+            &obstacle,
+        ))
     }
 }

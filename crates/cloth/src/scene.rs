@@ -159,8 +159,14 @@ impl Scene {
         }
         if let Some((lo, hi)) = self.walls_at(step) {
             let (y0, y1, e) = (self.ground.unwrap_or(0.0), 0.12, 0.7);
-            append(&mut m, &quad([lo, y0, -e], [lo, y0, e], [lo, y1, e], [lo, y1, -e]));
-            append(&mut m, &quad([hi, y0, -e], [hi, y1, -e], [hi, y1, e], [hi, y0, e]));
+            append(
+                &mut m,
+                &quad([lo, y0, -e], [lo, y0, e], [lo, y1, e], [lo, y1, -e]),
+            );
+            append(
+                &mut m,
+                &quad([hi, y0, -e], [hi, y1, -e], [hi, y1, e], [hi, y0, e]),
+            );
         }
         m
     }
@@ -299,7 +305,11 @@ fn crumple(triangles: usize, seed: u64) -> Scene {
         .enumerate()
         .map(|(i, (u, v))| {
             let bump = 0.03 * (std::f32::consts::PI * u).sin() * (1.0 + 0.3 * (9.0 * v).sin());
-            [u - 0.5, 1.5 * h + bump + 0.05 * h * jitter(seed, i), v - 0.5 * ly]
+            [
+                u - 0.5,
+                1.5 * h + bump + 0.05 * h * jitter(seed, i),
+                v - 0.5 * ly,
+            ]
         })
         .collect();
     let n = flat.positions.len();

@@ -12,7 +12,15 @@ use selvedge_cloth::{cpu, Iterations, Run, Scene};
 fn run_of(name: &str, triangles: usize) -> Run {
     let g = common::gpu();
     let scene = Scene::new(name, triangles, 1).unwrap();
-    Run::new(&g.device, &g.queue, g.pipelines.clone(), scene, Iterations::default(), false).unwrap()
+    Run::new(
+        &g.device,
+        &g.queue,
+        g.pipelines.clone(),
+        scene,
+        Iterations::default(),
+        false,
+    )
+    .unwrap()
 }
 
 fn steps(run: &mut Run, n: u32) {
@@ -39,13 +47,27 @@ fn one_step_gpu_equals_the_cpu_mirror() {
     let (mut pos, mut prev) = (pos0, prev0);
     let it = run.cloth.iterations;
     let anchor = anchor_state(&run.scene);
-    cpu::predict(&params, &run.cloth.coloured, it.stretch, &mut pos, &mut prev, &anchor);
+    cpu::predict(
+        &params,
+        &run.cloth.coloured,
+        it.stretch,
+        &mut pos,
+        &mut prev,
+        &anchor,
+    );
     let p = selvedge_cloth::params::StepParams {
         cap_vf: u32::MAX,
         cap_ee: u32::MAX,
         ..params
     };
-    let cpu_touched = cpu::resolve(&p, it.respond, &mut pos, &prev, &run.scene.mesh.triangles, &contacts);
+    let cpu_touched = cpu::resolve(
+        &p,
+        it.respond,
+        &mut pos,
+        &prev,
+        &run.scene.mesh.triangles,
+        &contacts,
+    );
     let moved = touched.iter().filter(|&&t| t != 0).count();
     eprintln!(
         "step {}: {} VF, {} EE records; {moved} vertices moved by contacts",
@@ -53,14 +75,20 @@ fn one_step_gpu_equals_the_cpu_mirror() {
         contacts.vertex_face.len(),
         contacts.edge_edge.len()
     );
-    assert!(moved > 50, "the step must exercise the response ({moved} vertices)");
+    assert!(
+        moved > 50,
+        "the step must exercise the response ({moved} vertices)"
+    );
     assert_eq!(touched, cpu_touched, "same vertices moved by contacts");
     let worst = gpu
         .iter()
         .zip(&pos)
         .flat_map(|(a, b)| (0..3).map(move |k| (a[k] - b[k]).abs()))
         .fold(0.0f32, f32::max);
-    eprintln!("largest GPU - CPU coordinate difference after one step: {worst:e} (h = {})", run.scene.h);
+    eprintln!(
+        "largest GPU - CPU coordinate difference after one step: {worst:e} (h = {})",
+        run.scene.h
+    );
     // f32 rounding (fused multiply-adds, sqrt) only: far below the contact distance.
     assert!(worst <= 1e-5, "GPU and CPU mirror differ by {worst}");
 }
@@ -75,7 +103,10 @@ fn runs_repeat_bit_for_bit() {
     };
     let (a, b) = (state(), state());
     assert_ne!(a, initial_state(&Scene::new("fold", 800, 1).unwrap()));
-    assert!(a.iter().zip(&b).all(|(x, y)| x.map(f32::to_bits) == y.map(f32::to_bits)));
+    assert!(a
+        .iter()
+        .zip(&b)
+        .all(|(x, y)| x.map(f32::to_bits) == y.map(f32::to_bits)));
 }
 
 #[test]
@@ -85,7 +116,12 @@ fn a_short_drape_stays_penetration_free_and_its_contacts_equal_the_cpu_paths() {
     let mut contacts = 0;
     for _ in 0..60 {
         let s = pollster::block_on(run.frame(&g.device, &g.queue)).unwrap();
-        assert_eq!((s.penetrations, s.obstacle_penetrations), (0, 0), "frame {}", s.frame);
+        assert_eq!(
+            (s.penetrations, s.obstacle_penetrations),
+            (0, 0),
+            "frame {}",
+            s.frame
+        );
         contacts = s.vertex_face + s.edge_edge;
     }
     // Frame N's contact set: the GPU's (`detect` on the GPU positions) vs the CPU path's.
@@ -93,13 +129,19 @@ fn a_short_drape_stays_penetration_free_and_its_contacts_equal_the_cpu_paths() {
     let found = pollster::block_on(run.cloth.detector.detect(&g.device, &g.queue)).unwrap();
     let topo = Topology::new(positions.len(), &run.scene.mesh.triangles).unwrap();
     let mut cpu_path = selvedge::cpu::CpuPipeline::new(&topo, &positions, true);
-    let expected = cpu_path.frame(&topo, &positions, run.scene.h).0.into_contacts();
+    let expected = cpu_path
+        .frame(&topo, &positions, run.scene.h)
+        .0
+        .into_contacts();
     eprintln!(
         "drape 2244, frame 60: {contacts} contacts at the last step; {} VF, {} EE now",
         found.vertex_face.len(),
         found.edge_edge.len()
     );
-    assert!(!found.vertex_face.is_empty() && !found.edge_edge.is_empty(), "the cloth must be in self-contact");
+    assert!(
+        !found.vertex_face.is_empty() && !found.edge_edge.is_empty(),
+        "the cloth must be in self-contact"
+    );
     assert_eq!(found.vf_keys(), expected.vf_keys());
     assert_eq!(found.ee_keys(), expected.ee_keys());
 }
@@ -113,7 +155,10 @@ fn per_frame_counts_of_a_small_fold() {
         let s = pollster::block_on(run.frame(&g.device, &g.queue)).unwrap();
         rows.push(format!(
             "frame {:>2}: {:>4} VF {:>4} EE, penetrations {}",
-            s.frame, s.vertex_face, s.edge_edge, s.penetrations + s.obstacle_penetrations
+            s.frame,
+            s.vertex_face,
+            s.edge_edge,
+            s.penetrations + s.obstacle_penetrations
         ));
     }
     insta::assert_snapshot!(rows.join("\n"));
@@ -127,8 +172,21 @@ fn the_picture_shows_the_cloth_where_it_projects() {
     r.set_obstacle(&g.device, &run.scene.obstacle_mesh(0));
     let c = &run.cloth;
     let (eye, target) = (run.scene.eye, run.scene.target);
-    let im = pollster::block_on(r.render(&g.device, &g.queue, &c.positions, &c.touched, &c.triangles, c.num_tris, eye, target)).unwrap();
-    assert_eq!((im.width, im.height, im.rgba.len()), (128, 96, 128 * 96 * 4));
+    let im = pollster::block_on(r.render(
+        &g.device,
+        &g.queue,
+        &c.positions,
+        &c.touched,
+        &c.triangles,
+        c.num_tris,
+        eye,
+        target,
+    ))
+    .unwrap();
+    assert_eq!(
+        (im.width, im.height, im.rgba.len()),
+        (128, 96, 128 * 96 * 4)
+    );
     let background = im.pixel(0, 0);
     // The cloth's top side is blue: b well above r. Check interior cloth vertices.
     let vp = view_proj(eye, target, 128.0 / 96.0);
@@ -138,22 +196,34 @@ fn the_picture_shows_the_cloth_where_it_projects() {
     let nearest = |x: f32, z: f32| {
         (0..m.positions.len())
             .min_by(|&a, &b| {
-                let d = |i: usize| (m.positions[i][0] - x).powi(2) + (m.positions[i][2] - z).powi(2);
+                let d =
+                    |i: usize| (m.positions[i][0] - x).powi(2) + (m.positions[i][2] - z).powi(2);
                 d(a).total_cmp(&d(b))
             })
             .unwrap()
     };
-    let samples = [nearest(0.0, 0.0), nearest(0.25, 0.2), nearest(-0.25, -0.2), nearest(0.2, -0.25)];
+    let samples = [
+        nearest(0.0, 0.0),
+        nearest(0.25, 0.2),
+        nearest(-0.25, -0.2),
+        nearest(0.2, -0.25),
+    ];
     for &i in &samples {
         let p = vp * glam::Vec3::from(m.positions[i]).extend(1.0);
-        let (x, y) = ((p.x / p.w * 0.5 + 0.5) * 128.0, (0.5 - p.y / p.w * 0.5) * 96.0);
+        let (x, y) = (
+            (p.x / p.w * 0.5 + 0.5) * 128.0,
+            (0.5 - p.y / p.w * 0.5) * 96.0,
+        );
         let px = im.pixel(x as u32, y as u32);
         eprintln!("vertex {i} -> pixel ({x:.0}, {y:.0}) = {px:?}");
         hits += usize::from(px != background && i32::from(px[2]) > i32::from(px[0]) + 40);
     }
     assert_eq!(hits, samples.len(), "cloth pixels where the cloth projects");
     let non_background = im.rgba.chunks(4).filter(|p| *p != background).count();
-    assert!(non_background > 128 * 96 / 10, "the picture is not empty ({non_background} pixels)");
+    assert!(
+        non_background > 128 * 96 / 10,
+        "the picture is not empty ({non_background} pixels)"
+    );
     let png = selvedge_cloth::png::encode(&im);
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
 }

@@ -17,7 +17,10 @@ pub fn gpu() -> &'static Gpu {
         let filter = std::env::var("SELVEDGE_TEST_ADAPTER").unwrap_or_else(|_| "llvmpipe".into());
         let adapter = pollster::block_on(selvedge::gpu::select_adapter(Some(&filter)))
             .unwrap_or_else(|e| panic!("{e}"));
-        eprintln!("selvedge-cloth tests on {}", selvedge::gpu::describe(&adapter.get_info()));
+        eprintln!(
+            "selvedge-cloth tests on {}",
+            selvedge::gpu::describe(&adapter.get_info())
+        );
         let (device, queue) = pollster::block_on(selvedge::gpu::request_device(
             &adapter,
             selvedge::gpu::LimitsChoice::Default,
