@@ -11,7 +11,7 @@ use crate::params::{StepParams, SHAPE_GROUND, SHAPE_SPHERE, SHAPE_WALLS};
 
 type State = Vec<[f32; 4]>;
 
-fn xyz(p: [f32; 4]) -> Vec3 {
+pub(crate) fn xyz(p: [f32; 4]) -> Vec3 {
     Vec3::new(p[0], p[1], p[2])
 }
 
@@ -19,7 +19,7 @@ fn with_w(v: Vec3, w: f32) -> [f32; 4] {
     [v.x, v.y, v.z, w]
 }
 
-fn mix(a: Vec3, b: Vec3, t: f32) -> Vec3 {
+pub(crate) fn mix(a: Vec3, b: Vec3, t: f32) -> Vec3 {
     a * (1.0 - t) + b * t
 }
 
@@ -115,7 +115,7 @@ pub fn shapes(p: &StepParams, pos: &mut State, prev: &State) {
     }
 }
 
-fn add_correction(p: &StepParams, accum: &mut [i32], v: u32, w: f32, d: Vec3) {
+pub(crate) fn add_correction(p: &StepParams, accum: &mut [i32], v: u32, w: f32, d: Vec3) {
     if w <= 0.0 {
         return;
     }
@@ -129,7 +129,7 @@ fn add_correction(p: &StepParams, accum: &mut [i32], v: u32, w: f32, d: Vec3) {
     accum[at + 3] += 1;
 }
 
-fn face_normal(a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
+pub(crate) fn face_normal(a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
     let n = (b - a).cross(c - a);
     let len = n.length();
     if len <= 0.0 {
@@ -139,7 +139,7 @@ fn face_normal(a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
     }
 }
 
-fn vf_direction(p: &StepParams, x: Vec3, q: Vec3, px: Vec3, pq: Vec3, nf: Vec3) -> Vec3 {
+pub(crate) fn vf_direction(p: &StepParams, x: Vec3, q: Vec3, px: Vec3, pq: Vec3, nf: Vec3) -> Vec3 {
     let mut side = (px - pq).dot(nf);
     let d = x - q;
     if side == 0.0 {
@@ -153,7 +153,7 @@ fn vf_direction(p: &StepParams, x: Vec3, q: Vec3, px: Vec3, pq: Vec3, nf: Vec3) 
     sn
 }
 
-fn ee_direction(p: &StepParams, d: Vec3, dp: Vec3) -> Vec3 {
+pub(crate) fn ee_direction(p: &StepParams, d: Vec3, dp: Vec3) -> Vec3 {
     let len = d.length();
     if len > 1e-4 * p.h && d.dot(dp) >= 0.0 {
         return d / len;

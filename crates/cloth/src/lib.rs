@@ -13,6 +13,7 @@ pub mod constraints;
 pub mod cpu;
 pub mod kernels;
 pub mod model;
+pub mod objects;
 pub mod params;
 pub mod penetration;
 pub mod png;

@@ -10,6 +10,7 @@ use wgpu::util::DeviceExt;
 
 use crate::constraints::{self, Coloured};
 use crate::kernels::{bind, groups, Kernels};
+use crate::objects::ObjectLists;
 use crate::params::{Colour, StepParams, COLOUR_SLOT};
 use crate::scene::Scene;
 use crate::Error;
@@ -61,7 +62,18 @@ pub struct Cloth {
     shapes: wgpu::BindGroup,
     apply: wgpu::BindGroup,
     contacts: ContactGroups,
+    objects: Option<ObjectGroups>,
     device: wgpu::Device,
+}
+
+/// Bind groups of the cloth-object passes, and what their parameters need.
+struct ObjectGroups {
+    vf: wgpu::BindGroup,
+    fv: wgpu::BindGroup,
+    ee: wgpu::BindGroup,
+    capacities: [u32; 3],
+    offset_words: u32,
+    stride_words: u32,
 }
 
 fn storage(
@@ -255,8 +267,62 @@ impl Cloth {
             shapes,
             apply,
             contacts,
+            objects: None,
             device: device.clone(),
         })
+    }
+
+    /// Makes the response read cloth-object contacts from `lists` (see [`ObjectLists`]); call
+    /// again whenever those buffers are replaced.
+    pub fn set_object_lists(&mut self, lists: ObjectLists<'_>) {
+        let (d, k) = (&self.device, &self.kernels);
+        let common = [
+            (0, &self.params),
+            (1, &self.positions),
+            (2, &self.prev),
+            (3, lists.counters),
+            (4, &self.accum),
+            (11, lists.positions),
+        ];
+        let with = |extra| entries(&common, extra);
+        self.objects = Some(ObjectGroups {
+            vf: bind(
+                d,
+                &k.respond_ovf,
+                "cloth.respond_ovf",
+                &with(&[(8, lists.vertex_face), (12, lists.triangles)]),
+            ),
+            fv: bind(
+                d,
+                &k.respond_ofv,
+                "cloth.respond_ofv",
+                &with(&[(9, lists.face_vertex), (7, &self.triangles)]),
+            ),
+            ee: bind(
+                d,
+                &k.respond_oee,
+                "cloth.respond_oee",
+                &with(&[(10, lists.edge_edge)]),
+            ),
+            capacities: lists.capacities,
+            offset_words: lists.offset_words,
+            stride_words: lists.stride_words,
+        });
+    }
+
+    /// Writes the step parameters with this cloth's list capacities and obstacle layout.
+    pub fn write_params(&self, queue: &wgpu::Queue, params: &StepParams) {
+        let mut p = StepParams {
+            cap_vf: self.contacts.cap_vf,
+            cap_ee: self.contacts.cap_ee,
+            ..*params
+        };
+        if let Some(o) = &self.objects {
+            [p.cap_ovf, p.cap_ofv, p.cap_oee] = o.capacities;
+            p.obj_offset = o.offset_words;
+            p.obj_stride = o.stride_words;
+        }
+        queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&p));
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -278,25 +344,20 @@ impl Cloth {
             (3, out.counters),
             (4, accum),
         ];
-        let with = |a: (u32, &'a wgpu::Buffer), b: Option<(u32, &'a wgpu::Buffer)>| {
-            let mut e: Vec<(u32, &wgpu::Buffer)> = common.to_vec();
-            e.push(a);
-            e.extend(b);
-            e
-        };
+        let with = |extra| entries(&common, extra);
         ContactGroups {
             generation: out.generation,
             vf: bind(
                 device,
                 &k.respond_vf,
                 "cloth.respond_vf",
-                &with((5, out.vertex_face), Some((7, triangles))),
+                &with(&[(5, out.vertex_face), (7, triangles)]),
             ),
             ee: bind(
                 device,
                 &k.respond_ee,
                 "cloth.respond_ee",
-                &with((6, out.edge_edge), None),
+                &with(&[(6, out.edge_edge)]),
             ),
             cap_vf: out.capacities.vertex_face,
             cap_ee: out.capacities.edge_edge,
@@ -331,12 +392,7 @@ impl Cloth {
                 &self.triangles,
             );
         }
-        let p = StepParams {
-            cap_vf: self.contacts.cap_vf,
-            cap_ee: self.contacts.cap_ee,
-            ..*params
-        };
-        queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&p));
+        self.write_params(queue, params);
         let k = &self.kernels;
         let vg = groups(self.num_verts);
         encoder.clear_buffer(&self.touched, 0, None);
@@ -367,7 +423,19 @@ impl Cloth {
                 .record_build(encoder, PassMode::Fused, profiler.as_deref_mut());
         }
         let frame = self.detector.record_frame(encoder, profiler.as_deref_mut());
-        let c = &self.contacts;
+        self.record_respond(encoder, profiler);
+        frame
+    }
+
+    /// Records the response alone: `iterations.respond` rounds of respond (self lists, then
+    /// the cloth-object lists when set) + apply, with the parameters last written.
+    pub fn record_respond(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        mut profiler: Option<&mut Profiler>,
+    ) {
+        let (k, c) = (&self.kernels, &self.contacts);
+        let vg = groups(self.num_verts);
         for _ in 0..self.iterations.respond {
             encoder.clear_buffer(&self.accum, 0, None);
             {
@@ -378,13 +446,24 @@ impl Cloth {
                 pass.set_pipeline(&k.respond_ee);
                 pass.set_bind_group(0, &c.ee, &[]);
                 pass.dispatch_workgroups(groups(c.cap_ee), 1, 1);
+                if let Some(o) = &self.objects {
+                    let passes = [
+                        (&k.respond_ovf, &o.vf),
+                        (&k.respond_ofv, &o.fv),
+                        (&k.respond_oee, &o.ee),
+                    ];
+                    for ((pipeline, group), cap) in passes.into_iter().zip(o.capacities) {
+                        pass.set_pipeline(pipeline);
+                        pass.set_bind_group(0, group, &[]);
+                        pass.dispatch_workgroups(groups(cap), 1, 1);
+                    }
+                }
             }
             let mut pass = begin(encoder, "cloth.apply", &mut profiler);
             pass.set_pipeline(&k.apply);
             pass.set_bind_group(0, &self.apply, &[]);
             pass.dispatch_workgroups(vg, 1, 1);
         }
-        frame
     }
 
     /// Positions (xyz + inverse mass), read back (a copy and a wait: for pictures and checks).
@@ -425,6 +504,14 @@ impl Cloth {
                 .await?;
         Ok(bytemuck::cast_slice(&bytes).to_vec())
     }
+}
+
+/// `common` then `extra` bind group entries.
+fn entries<'a>(
+    common: &[(u32, &'a wgpu::Buffer)],
+    extra: &[(u32, &'a wgpu::Buffer)],
+) -> Vec<(u32, &'a wgpu::Buffer)> {
+    common.iter().chain(extra).copied().collect()
 }
 
 async fn read_vec4(
