@@ -87,8 +87,7 @@ pub fn respond_objects(
     prev: &[[f32; 4]],
     tris: &[[u32; 3]],
     lists: &ObjectContacts,
-    obstacle: &[[f32; 3]],
-    obstacle_tris: &[[u32; 3]],
+    (obstacle, obstacle_tris): (&[[f32; 3]], &[[u32; 3]]),
     accum: &mut [i32],
 ) {
     let o = |i: u32| Vec3::from(obstacle[i as usize]);
