@@ -47,8 +47,14 @@ mod types;
 pub mod validate;
 
 pub use config::{Config, OverflowPolicy, PassMode};
-pub use contacts::{Contacts, EdgeEdge, RawContacts, TrianglePair, VertexFace};
-pub use detector::{Counts, Detector, FrameId, OutputBuffers, VertexBuffer};
+pub use contacts::{
+    ClothObjectContacts, Contacts, EdgeEdge, ObstacleEdgeEdge, ObstacleFaceVertex,
+    ObstacleVertexFace, RawContacts, TrianglePair, VertexFace,
+};
+pub use detector::{
+    ClothObjectBuffers, Counts, Detector, FrameId, ObstacleBuffers, ObstacleId, OutputBuffers,
+    VertexBuffer,
+};
 pub use error::{Error, Result};
 pub use mesh::Mesh;
 pub use pipelines::Pipelines;
@@ -60,6 +66,7 @@ pub use topology::{check_positions, check_thickness, Topology};
 /// of the WGSL structs, the stage binding lists and their sources. Not part of the stable API.
 pub mod low_level {
     pub use crate::buffers::{Buffers, PositionBuffer};
+    pub use crate::detector::ObjectBuffers;
     pub mod shaders {
         pub use crate::shaders::*;
     }

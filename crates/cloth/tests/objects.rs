@@ -126,8 +126,7 @@ fn object_contacts_push_the_cloth_to_h_on_gpu_and_cpu_alike() {
             &prev,
             &m.triangles,
             &lists,
-            &obstacle,
-            &obstacle_tris,
+            (&obstacle, &obstacle_tris),
             &mut accum,
         );
         cpu::apply(&params, &mut pos, &prev, &accum, &mut touched);
