@@ -52,21 +52,24 @@ pub fn plot(path: &Path, title: &str, rows: &[FrameStats]) -> Res<()> {
     root.fill(&WHITE)?;
     let panels = root.titled(title, ("sans-serif", 18))?.split_evenly((3, 1));
     let n = rows.len().max(2) as u32;
-    let series: [(&str, Column, RGBColor); 3] = [
+    let self_contacts: Column = Box::new(|r| f64::from(r.vertex_face + r.edge_edge));
+    let object_contacts: Column = Box::new(|r| f64::from(r.object_vf + r.object_fv + r.object_ee));
+    let penetrations: Column = Box::new(|r| (r.penetrations + r.obstacle_penetrations) as f64);
+    let step_ms: Column = Box::new(|r| r.step_ms);
+    let panels_of: [(&str, Vec<(Column, RGBColor)>); 3] = [
         (
-            "contacts (VF + EE)",
-            Box::new(|r| f64::from(r.vertex_face + r.edge_edge)),
-            BLUE,
+            "contacts: self (blue), cloth-object (green)",
+            vec![(self_contacts, BLUE), (object_contacts, GREEN)],
         ),
-        (
-            "penetrations",
-            Box::new(|r| (r.penetrations + r.obstacle_penetrations) as f64),
-            RED,
-        ),
-        ("step ms (wall)", Box::new(|r| r.step_ms), BLACK),
+        ("penetrations", vec![(penetrations, RED)]),
+        ("step ms (wall)", vec![(step_ms, BLACK)]),
     ];
-    for (area, (label, f, colour)) in panels.iter().zip(series) {
-        let top = rows.iter().map(&f).fold(1.0, f64::max) * 1.1;
+    for (area, (label, lines)) in panels.iter().zip(panels_of) {
+        let top = lines
+            .iter()
+            .flat_map(|(f, _)| rows.iter().map(f))
+            .fold(1.0, f64::max)
+            * 1.1;
         let mut chart = ChartBuilder::on(area)
             .margin(8)
             .x_label_area_size(28)
@@ -74,10 +77,12 @@ pub fn plot(path: &Path, title: &str, rows: &[FrameStats]) -> Res<()> {
             .caption(label, ("sans-serif", 14))
             .build_cartesian_2d(1u32..n, 0f64..top)?;
         chart.configure_mesh().x_desc("frame").draw()?;
-        chart.draw_series(LineSeries::new(
-            rows.iter().map(|r| (r.frame, f(r))),
-            colour.stroke_width(2),
-        ))?;
+        for (f, colour) in lines {
+            chart.draw_series(LineSeries::new(
+                rows.iter().map(|r| (r.frame, f(r))),
+                colour.stroke_width(2),
+            ))?;
+        }
     }
     root.present()?;
     Ok(())
@@ -187,8 +192,8 @@ fn summarize(run: &Run, rows: &[FrameStats], wall_s: f64) {
         ms.last().copied().unwrap_or(0.0)
     );
     println!(
-        "last frame: {} vertex-face + {} edge-edge self contacts; penetrations over all frames: {pen} self, {open} cloth-obstacle; tree rebuilds {}",
-        last.vertex_face, last.edge_edge, last.rebuilds
+        "last frame: {} vertex-face + {} edge-edge self contacts, {} + {} + {} cloth-object (VF, FV, EE); penetrations over all frames: {pen} self, {open} cloth-obstacle; tree rebuilds {}",
+        last.vertex_face, last.edge_edge, last.object_vf, last.object_fv, last.object_ee, last.rebuilds
     );
 }
 

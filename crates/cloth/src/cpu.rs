@@ -89,7 +89,12 @@ pub fn shapes(p: &StepParams, pos: &mut State, prev: &State) {
         if w <= 0.0 {
             continue;
         }
+        let p0 = xyz(prev[i]);
         let mut x = xyz(pos[i]);
+        let len0 = (x - p0).length();
+        if len0 > p.max_step {
+            x = p0 + (x - p0) * (p.max_step / len0);
+        }
         let h = p.h;
         if p.shapes & SHAPE_SPHERE != 0 {
             let c = Vec3::from_slice(&p.sphere[..3]);
@@ -115,7 +120,17 @@ pub fn shapes(p: &StepParams, pos: &mut State, prev: &State) {
     }
 }
 
-pub(crate) fn add_correction(p: &StepParams, accum: &mut [i32], v: u32, w: f32, d: Vec3) {
+/// What a cloth-object correction adds to a vertex's count (respond.wgsl's OBJECT_UNIT).
+pub const OBJECT_UNIT: i32 = 65536;
+
+pub(crate) fn add_correction(
+    p: &StepParams,
+    accum: &mut [i32],
+    v: u32,
+    w: f32,
+    d: Vec3,
+    unit: i32,
+) {
     if w <= 0.0 {
         return;
     }
@@ -126,7 +141,7 @@ pub(crate) fn add_correction(p: &StepParams, accum: &mut [i32], v: u32, w: f32, 
     for k in 0..3 {
         accum[at + k] = accum[at + k].wrapping_add(q[k]);
     }
-    accum[at + 3] += 1;
+    accum[at + 3] += unit;
 }
 
 pub(crate) fn face_normal(a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
@@ -191,10 +206,10 @@ pub fn respond(
             continue;
         }
         let lam = cv / wsum;
-        add_correction(p, accum, r.v, x[3], n * (lam * x[3]));
-        add_correction(p, accum, t[0], a[3], n * (-lam * b0 * a[3]));
-        add_correction(p, accum, t[1], b[3], n * (-lam * b1 * b[3]));
-        add_correction(p, accum, t[2], c[3], n * (-lam * b2 * c[3]));
+        add_correction(p, accum, r.v, x[3], n * (lam * x[3]), 1);
+        add_correction(p, accum, t[0], a[3], n * (-lam * b0 * a[3]), 1);
+        add_correction(p, accum, t[1], b[3], n * (-lam * b1 * b[3]), 1);
+        add_correction(p, accum, t[2], c[3], n * (-lam * b2 * c[3]), 1);
     }
     for r in contacts.edge_edge.iter().take(p.cap_ee as usize) {
         let [a0i, a1i] = r.a;
@@ -213,17 +228,18 @@ pub fn respond(
             continue;
         }
         let lam = cv / wsum;
-        add_correction(p, accum, a0i, a0[3], n * (lam * (1.0 - s) * a0[3]));
-        add_correction(p, accum, a1i, a1[3], n * (lam * s * a1[3]));
-        add_correction(p, accum, b0i, b0[3], n * (-lam * (1.0 - t) * b0[3]));
-        add_correction(p, accum, b1i, b1[3], n * (-lam * t * b1[3]));
+        add_correction(p, accum, a0i, a0[3], n * (lam * (1.0 - s) * a0[3]), 1);
+        add_correction(p, accum, a1i, a1[3], n * (lam * s * a1[3]), 1);
+        add_correction(p, accum, b0i, b0[3], n * (-lam * (1.0 - t) * b0[3]), 1);
+        add_correction(p, accum, b1i, b1[3], n * (-lam * t * b1[3]), 1);
     }
 }
 
 /// apply.wgsl.
 pub fn apply(p: &StepParams, pos: &mut State, prev: &State, accum: &[i32], touched: &mut [u32]) {
     for i in 0..p.num_verts as usize {
-        let cnt = accum[4 * i + 3];
+        let raw = accum[4 * i + 3];
+        let cnt = (raw & 0xffff) + (raw >> 16);
         let x = pos[i];
         if cnt == 0 || x[3] <= 0.0 {
             continue;
@@ -242,7 +258,7 @@ pub fn apply(p: &StepParams, pos: &mut State, prev: &State, accum: &[i32], touch
             y -= (step - n * step.dot(n)) * p.friction;
         }
         pos[i] = with_w(y, x[3]);
-        touched[i] = 1;
+        touched[i] |= if raw & 0xffff > 0 { 1 } else { 2 };
     }
 }
 

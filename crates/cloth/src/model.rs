@@ -5,7 +5,9 @@
 
 use std::sync::Arc;
 
-use selvedge::{Config, Detector, FrameId, PassMode, Pipelines, Profiler, VertexBuffer};
+use selvedge::{
+    Config, Detector, FrameId, ObstacleId, PassMode, Pipelines, Profiler, VertexBuffer,
+};
 use wgpu::util::DeviceExt;
 
 use crate::constraints::{self, Coloured};
@@ -63,6 +65,8 @@ pub struct Cloth {
     apply: wgpu::BindGroup,
     contacts: ContactGroups,
     objects: Option<ObjectGroups>,
+    /// The scene's obstacles as one mesh in the detector (cloth-object contacts), if any.
+    pub obstacle: Option<ObstacleId>,
     device: wgpu::Device,
 }
 
@@ -181,7 +185,7 @@ impl Cloth {
             contents: bytemuck::bytes_of(&scene.params_at(0)),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
-        let detector = Detector::with_vertex_buffer(
+        let mut detector = Detector::with_vertex_buffer(
             device,
             queue,
             pipelines,
@@ -194,6 +198,14 @@ impl Cloth {
             &mesh.triangles,
             Config::new(scene.h),
         )?;
+        let obstacle_mesh = scene.obstacle_mesh(0);
+        let obstacle = if scene.analytic || obstacle_mesh.triangles.is_empty() {
+            None
+        } else {
+            let id = detector.add_obstacle(queue, &obstacle_mesh)?;
+            detector.set_obstacle_moving(id, scene.walls.is_some());
+            Some(id)
+        };
         let k = &kernels;
         let integrate = bind(
             device,
@@ -248,6 +260,10 @@ impl Cloth {
         let contacts = Self::contact_groups(
             device, &kernels, &detector, &params, &positions, &prev, &accum, &triangles,
         );
+        let objects = Self::detector_lists(&detector, obstacle).map(|lists| {
+            let own = [&params, &positions, &prev, &accum, &triangles];
+            object_groups(device, &kernels, own, lists)
+        });
         Ok(Self {
             detector,
             num_verts: n,
@@ -267,47 +283,65 @@ impl Cloth {
             shapes,
             apply,
             contacts,
-            objects: None,
+            objects,
+            obstacle,
             device: device.clone(),
         })
     }
 
-    /// Makes the response read cloth-object contacts from `lists` (see [`ObjectLists`]); call
-    /// again whenever those buffers are replaced.
+    /// Makes the response read cloth-object contacts from `lists` (see [`ObjectLists`]) instead
+    /// of the detector's; call again whenever those buffers are replaced.
     pub fn set_object_lists(&mut self, lists: ObjectLists<'_>) {
-        let (d, k) = (&self.device, &self.kernels);
-        let common = [
-            (0, &self.params),
-            (1, &self.positions),
-            (2, &self.prev),
-            (3, lists.counters),
-            (4, &self.accum),
-            (11, lists.positions),
+        let own = [
+            &self.params,
+            &self.positions,
+            &self.prev,
+            &self.accum,
+            &self.triangles,
         ];
-        let with = |extra| entries(&common, extra);
-        self.objects = Some(ObjectGroups {
-            vf: bind(
-                d,
-                &k.respond_ovf,
-                "cloth.respond_ovf",
-                &with(&[(8, lists.vertex_face), (12, lists.triangles)]),
-            ),
-            fv: bind(
-                d,
-                &k.respond_ofv,
-                "cloth.respond_ofv",
-                &with(&[(9, lists.face_vertex), (7, &self.triangles)]),
-            ),
-            ee: bind(
-                d,
-                &k.respond_oee,
-                "cloth.respond_oee",
-                &with(&[(10, lists.edge_edge)]),
-            ),
-            capacities: lists.capacities,
-            offset_words: lists.offset_words,
-            stride_words: lists.stride_words,
-        });
+        self.objects = Some(object_groups(&self.device, &self.kernels, own, lists));
+    }
+
+    /// The detector's cloth-object lists and obstacle buffers, when it has an obstacle.
+    fn detector_lists(det: &Detector, id: Option<ObstacleId>) -> Option<ObjectLists<'_>> {
+        let id = id?;
+        let (out, ob) = (det.outputs(), det.obstacle_buffers(id));
+        let c = out.capacities;
+        Some(ObjectLists {
+            counters: out.counters,
+            vertex_face: out.cloth_object.vertex_face,
+            face_vertex: out.cloth_object.face_vertex,
+            edge_edge: out.cloth_object.edge_edge,
+            capacities: [c.cloth_object_vf, c.cloth_object_fv, c.cloth_object_ee],
+            positions: ob.positions,
+            offset_words: ob.offset_words,
+            stride_words: ob.stride_words,
+            triangles: ob.triangles,
+        })
+    }
+
+    /// Remakes the bind groups over the detector's outputs (after they were replaced).
+    fn rebind(&mut self) {
+        self.contacts = Self::contact_groups(
+            &self.device,
+            &self.kernels,
+            &self.detector,
+            &self.params,
+            &self.positions,
+            &self.prev,
+            &self.accum,
+            &self.triangles,
+        );
+        if let Some(lists) = Self::detector_lists(&self.detector, self.obstacle) {
+            let own = [
+                &self.params,
+                &self.positions,
+                &self.prev,
+                &self.accum,
+                &self.triangles,
+            ];
+            self.objects = Some(object_groups(&self.device, &self.kernels, own, lists));
+        }
     }
 
     /// Writes the step parameters with this cloth's list capacities and obstacle layout.
@@ -381,16 +415,7 @@ impl Cloth {
         mut profiler: Option<&mut Profiler>,
     ) -> FrameId {
         if self.detector.generation() != self.contacts.generation {
-            self.contacts = Self::contact_groups(
-                &self.device,
-                &self.kernels,
-                &self.detector,
-                &self.params,
-                &self.positions,
-                &self.prev,
-                &self.accum,
-                &self.triangles,
-            );
+            self.rebind();
         }
         self.write_params(queue, params);
         let k = &self.kernels;
@@ -434,35 +459,45 @@ impl Cloth {
         encoder: &mut wgpu::CommandEncoder,
         mut profiler: Option<&mut Profiler>,
     ) {
-        let (k, c) = (&self.kernels, &self.contacts);
-        let vg = groups(self.num_verts);
-        for _ in 0..self.iterations.respond {
+        // Rounds of every contact, then one of the obstacles' alone: obstacles do not give way,
+        // so a cloth vertex that self contacts pushed towards one is put back h outside it.
+        let rounds = self.iterations.respond + u32::from(self.objects.is_some());
+        for round in 0..rounds {
+            let with_self = round < self.iterations.respond;
             encoder.clear_buffer(&self.accum, 0, None);
             {
                 let mut pass = begin(encoder, "cloth.respond", &mut profiler);
-                pass.set_pipeline(&k.respond_vf);
-                pass.set_bind_group(0, &c.vf, &[]);
-                pass.dispatch_workgroups(groups(c.cap_vf), 1, 1);
-                pass.set_pipeline(&k.respond_ee);
-                pass.set_bind_group(0, &c.ee, &[]);
-                pass.dispatch_workgroups(groups(c.cap_ee), 1, 1);
-                if let Some(o) = &self.objects {
-                    let passes = [
-                        (&k.respond_ovf, &o.vf),
-                        (&k.respond_ofv, &o.fv),
-                        (&k.respond_oee, &o.ee),
-                    ];
-                    for ((pipeline, group), cap) in passes.into_iter().zip(o.capacities) {
-                        pass.set_pipeline(pipeline);
-                        pass.set_bind_group(0, group, &[]);
-                        pass.dispatch_workgroups(groups(cap), 1, 1);
-                    }
-                }
+                self.dispatch_respond(&mut pass, with_self);
             }
             let mut pass = begin(encoder, "cloth.apply", &mut profiler);
-            pass.set_pipeline(&k.apply);
+            pass.set_pipeline(&self.kernels.apply);
             pass.set_bind_group(0, &self.apply, &[]);
-            pass.dispatch_workgroups(vg, 1, 1);
+            pass.dispatch_workgroups(groups(self.num_verts), 1, 1);
+        }
+    }
+
+    /// The respond passes of one round: self lists (when `with_self`), then cloth-object lists.
+    fn dispatch_respond(&self, pass: &mut wgpu::ComputePass<'_>, with_self: bool) {
+        let (k, c) = (&self.kernels, &self.contacts);
+        if with_self {
+            pass.set_pipeline(&k.respond_vf);
+            pass.set_bind_group(0, &c.vf, &[]);
+            pass.dispatch_workgroups(groups(c.cap_vf), 1, 1);
+            pass.set_pipeline(&k.respond_ee);
+            pass.set_bind_group(0, &c.ee, &[]);
+            pass.dispatch_workgroups(groups(c.cap_ee), 1, 1);
+        }
+        if let Some(o) = &self.objects {
+            let passes = [
+                (&k.respond_ovf, &o.vf),
+                (&k.respond_ofv, &o.fv),
+                (&k.respond_oee, &o.ee),
+            ];
+            for ((pipeline, group), cap) in passes.into_iter().zip(o.capacities) {
+                pass.set_pipeline(pipeline);
+                pass.set_bind_group(0, group, &[]);
+                pass.dispatch_workgroups(groups(cap), 1, 1);
+            }
         }
     }
 
@@ -503,6 +538,48 @@ impl Cloth {
             selvedge::gpu::copy_and_read(device, queue, &self.touched, 4 * self.num_verts as u64)
                 .await?;
         Ok(bytemuck::cast_slice(&bytes).to_vec())
+    }
+}
+
+/// The cloth-object passes' bind groups; `own`: params, positions, prev, accum, triangles.
+fn object_groups(
+    device: &wgpu::Device,
+    k: &Kernels,
+    own: [&wgpu::Buffer; 5],
+    lists: ObjectLists<'_>,
+) -> ObjectGroups {
+    let [params, positions, prev, accum, triangles] = own;
+    let common = [
+        (0, params),
+        (1, positions),
+        (2, prev),
+        (3, lists.counters),
+        (4, accum),
+        (11, lists.positions),
+    ];
+    let with = |extra| entries(&common, extra);
+    ObjectGroups {
+        vf: bind(
+            device,
+            &k.respond_ovf,
+            "cloth.respond_ovf",
+            &with(&[(8, lists.vertex_face), (12, lists.triangles)]),
+        ),
+        fv: bind(
+            device,
+            &k.respond_ofv,
+            "cloth.respond_ofv",
+            &with(&[(9, lists.face_vertex), (7, triangles)]),
+        ),
+        ee: bind(
+            device,
+            &k.respond_oee,
+            "cloth.respond_oee",
+            &with(&[(10, lists.edge_edge)]),
+        ),
+        capacities: lists.capacities,
+        offset_words: lists.offset_words,
+        stride_words: lists.stride_words,
     }
 }
 

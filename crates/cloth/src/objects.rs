@@ -6,7 +6,7 @@
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 
-use crate::cpu::{add_correction, ee_direction, face_normal, mix, vf_direction, xyz};
+use crate::cpu::{add_correction, ee_direction, face_normal, mix, vf_direction, xyz, OBJECT_UNIT};
 use crate::params::StepParams;
 
 /// Cloth vertex `v` within h of face `f` of obstacle `obstacle`; `b` weights of that face.
@@ -108,7 +108,7 @@ pub fn respond_objects(
         if cv <= 0.0 || n.dot(n) == 0.0 {
             continue;
         }
-        add_correction(p, accum, r.v, x[3], n * cv);
+        add_correction(p, accum, r.v, x[3], n * cv, OBJECT_UNIT);
     }
     for r in &lists.face_vertex {
         let t = tris[r.f as usize];
@@ -125,9 +125,9 @@ pub fn respond_objects(
             continue;
         }
         let lam = cv / wsum;
-        add_correction(p, accum, t[0], a[3], n * (-lam * b0 * a[3]));
-        add_correction(p, accum, t[1], b[3], n * (-lam * b1 * b[3]));
-        add_correction(p, accum, t[2], c[3], n * (-lam * b2 * c[3]));
+        add_correction(p, accum, t[0], a[3], n * (-lam * b0 * a[3]), OBJECT_UNIT);
+        add_correction(p, accum, t[1], b[3], n * (-lam * b1 * b[3]), OBJECT_UNIT);
+        add_correction(p, accum, t[2], c[3], n * (-lam * b2 * c[3]), OBJECT_UNIT);
     }
     for r in &lists.edge_edge {
         let (a0, a1) = (pos[r.a0 as usize], pos[r.a1 as usize]);
@@ -142,7 +142,14 @@ pub fn respond_objects(
             continue;
         }
         let lam = cv / wsum;
-        add_correction(p, accum, r.a0, a0[3], n * (lam * (1.0 - s) * a0[3]));
-        add_correction(p, accum, r.a1, a1[3], n * (lam * s * a1[3]));
+        add_correction(
+            p,
+            accum,
+            r.a0,
+            a0[3],
+            n * (lam * (1.0 - s) * a0[3]),
+            OBJECT_UNIT,
+        );
+        add_correction(p, accum, r.a1, a1[3], n * (lam * s * a1[3]), OBJECT_UNIT);
     }
 }

@@ -20,6 +20,10 @@ pub struct FrameStats {
     /// Self contacts after the frame's last step's detection.
     pub vertex_face: u32,
     pub edge_edge: u32,
+    /// Cloth-object contacts: cloth vertex-obstacle face, cloth face-obstacle vertex, edge-edge.
+    pub object_vf: u32,
+    pub object_fv: u32,
+    pub object_ee: u32,
     /// Intersecting cloth triangle pairs after the frame (exact f64 test).
     pub penetrations: usize,
     /// Intersecting cloth-obstacle triangle pairs after the frame.
@@ -33,16 +37,24 @@ pub struct FrameStats {
 }
 
 impl FrameStats {
-    pub const CSV_HEADER: &'static str = "frame,step,vertex_face,edge_edge,contacts,penetrations,obstacle_penetrations,step_ms,overflowed,rebuilds";
+    /// Self and cloth-object contacts together.
+    pub fn contacts(&self) -> u32 {
+        self.vertex_face + self.edge_edge + self.object_vf + self.object_fv + self.object_ee
+    }
+
+    pub const CSV_HEADER: &'static str = "frame,step,vertex_face,edge_edge,object_vf,object_fv,object_ee,contacts,penetrations,obstacle_penetrations,step_ms,overflowed,rebuilds";
 
     pub fn csv_row(&self) -> String {
         format!(
-            "{},{},{},{},{},{},{},{:.3},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{:.3},{},{}",
             self.frame,
             self.step,
             self.vertex_face,
             self.edge_edge,
-            self.vertex_face + self.edge_edge,
+            self.object_vf,
+            self.object_fv,
+            self.object_ee,
+            self.contacts(),
             self.penetrations,
             self.obstacle_penetrations,
             self.step_ms,
@@ -106,6 +118,12 @@ impl Run {
         queue: &wgpu::Queue,
     ) -> Result<Counts, Error> {
         let params = self.scene.params_at(self.step);
+        if let (Some(id), Some(_)) = (self.cloth.obstacle, self.scene.walls) {
+            let moved = self.scene.obstacle_mesh(self.step);
+            self.cloth
+                .detector
+                .write_obstacle_positions(queue, id, &moved.positions);
+        }
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("cloth.step"),
         });
@@ -160,6 +178,9 @@ impl Run {
             step: self.step,
             vertex_face: c.vertex_face,
             edge_edge: c.edge_edge,
+            object_vf: c.cloth_object_vf,
+            object_fv: c.cloth_object_fv,
+            object_ee: c.cloth_object_ee,
             penetrations,
             obstacle_penetrations,
             step_ms,

@@ -54,6 +54,9 @@ pub struct Scene {
     pub twist: Option<Twist>,
     pub bend: f32,
     pub friction: f32,
+    /// Obstacles act through the analytic `shapes` stage instead of the detector's
+    /// cloth-object contacts (the default: false, contacts).
+    pub analytic: bool,
     pub steps_per_frame: u32,
     pub eye: Vec3,
     pub target: Vec3,
@@ -98,6 +101,7 @@ impl Scene {
     pub fn params_at(&self, step: u32) -> StepParams {
         let s = step as f32;
         let mut shapes = 0;
+        // With contacts (not analytic), the obstacles' mesh in the detector does the work.
         let mut p = StepParams {
             num_verts: self.mesh.num_vertices() as u32,
             dt: 1.0 / 240.0,
@@ -131,7 +135,7 @@ impl Scene {
                 t.axis[1],
             ];
         }
-        p.shapes = shapes;
+        p.shapes = if self.analytic { shapes } else { 0 };
         p
     }
 
@@ -250,6 +254,7 @@ fn drape(triangles: usize, seed: u64) -> Scene {
         twist: None,
         bend: 0.02,
         friction: 0.05,
+        analytic: false,
         steps_per_frame: 8,
         eye: Vec3::new(1.0, 0.75, 1.35),
         target: Vec3::new(0.0, -0.1, 0.0),
@@ -290,6 +295,7 @@ fn fold(triangles: usize, seed: u64) -> Scene {
         twist: None,
         bend: 0.005,
         friction: 0.3,
+        analytic: false,
         steps_per_frame: 8,
         eye: Vec3::new(0.9, 0.9, 1.3),
         target: Vec3::new(-0.2, 0.05, 0.0),
@@ -330,6 +336,7 @@ fn crumple(triangles: usize, seed: u64) -> Scene {
         twist: None,
         bend: 0.05,
         friction: 0.3,
+        analytic: false,
         steps_per_frame: 8,
         eye: Vec3::new(0.35, 1.25, 0.95),
         target: Vec3::new(0.0, 0.0, 0.0),
@@ -382,6 +389,7 @@ fn twist(triangles: usize, seed: u64) -> Scene {
         }),
         bend: 0.02,
         friction: 0.0,
+        analytic: false,
         steps_per_frame: 8,
         eye: Vec3::new(0.3, 0.9, 1.6),
         target: Vec3::new(0.0, 0.45, 0.0),

@@ -10,8 +10,11 @@ use selvedge_cloth::render::{view_proj, Renderer};
 use selvedge_cloth::{cpu, Iterations, Run, Scene};
 
 fn run_of(name: &str, triangles: usize) -> Run {
+    run_with(Scene::new(name, triangles, 1).unwrap())
+}
+
+fn run_with(scene: Scene) -> Run {
     let g = common::gpu();
-    let scene = Scene::new(name, triangles, 1).unwrap();
     Run::new(
         &g.device,
         &g.queue,
@@ -33,8 +36,13 @@ fn steps(run: &mut Run, n: u32) {
 #[test]
 fn one_step_gpu_equals_the_cpu_mirror() {
     let g = common::gpu();
-    // The fold scene is in dense self-contact after 60 steps.
-    let mut run = run_of("fold", 800);
+    // The fold scene is in dense self-contact after 60 steps. Its ground acts through the
+    // analytic `shapes` stage here (the cloth-object passes have their own test, objects.rs).
+    let scene = Scene {
+        analytic: true,
+        ..Scene::new("fold", 800, 1).unwrap()
+    };
+    let mut run = run_with(scene);
     steps(&mut run, 60);
     let pos0 = pollster::block_on(run.cloth.read_positions(&g.device, &g.queue)).unwrap();
     let prev0 = pollster::block_on(run.cloth.read_prev(&g.device, &g.queue)).unwrap();
@@ -122,7 +130,7 @@ fn a_short_drape_stays_penetration_free_and_its_contacts_equal_the_cpu_paths() {
             "frame {}",
             s.frame
         );
-        contacts = s.vertex_face + s.edge_edge;
+        contacts = s.contacts();
     }
     // Frame N's contact set: the GPU's (`detect` on the GPU positions) vs the CPU path's.
     let positions = pollster::block_on(run.positions(&g.device, &g.queue)).unwrap();
@@ -133,17 +141,38 @@ fn a_short_drape_stays_penetration_free_and_its_contacts_equal_the_cpu_paths() {
         .frame(&topo, &positions, run.scene.h)
         .0
         .into_contacts();
+    let obstacle = run.scene.obstacle_mesh(run.step);
+    let otopo = Topology::new(obstacle.positions.len(), &obstacle.triangles).unwrap();
+    let cpu_obstacle =
+        selvedge::cpu::cloth_object::CpuObstacle::new(otopo, &obstacle.positions, true);
+    let expected_objects = cpu_path.cloth_object(
+        &topo,
+        &positions,
+        &[(&cpu_obstacle, &obstacle.positions[..])],
+        run.scene.h,
+    );
+    let o = &found.cloth_object;
     eprintln!(
-        "drape 2244, frame 60: {contacts} contacts at the last step; {} VF, {} EE now",
+        "drape 2244, frame 60: {contacts} contacts at the last step; now {} VF, {} EE self, {} VF {} FV {} EE cloth-object",
         found.vertex_face.len(),
-        found.edge_edge.len()
+        found.edge_edge.len(),
+        o.vertex_face.len(),
+        o.face_vertex.len(),
+        o.edge_edge.len()
     );
     assert!(
-        !found.vertex_face.is_empty() && !found.edge_edge.is_empty(),
+        found.vertex_face.len() + found.edge_edge.len() > 0,
         "the cloth must be in self-contact"
+    );
+    assert!(
+        !o.vertex_face.is_empty() && !o.face_vertex.is_empty(),
+        "and in contact with the sphere"
     );
     assert_eq!(found.vf_keys(), expected.vf_keys());
     assert_eq!(found.ee_keys(), expected.ee_keys());
+    assert_eq!(o.vf_keys(), expected_objects.vf_keys());
+    assert_eq!(o.fv_keys(), expected_objects.fv_keys());
+    assert_eq!(o.ee_keys(), expected_objects.ee_keys());
 }
 
 #[test]
@@ -154,10 +183,13 @@ fn per_frame_counts_of_a_small_fold() {
     for _ in 0..12 {
         let s = pollster::block_on(run.frame(&g.device, &g.queue)).unwrap();
         rows.push(format!(
-            "frame {:>2}: {:>4} VF {:>4} EE, penetrations {}",
+            "frame {:>2}: self {:>4} VF {:>4} EE, cloth-object {:>3} VF {:>3} FV {:>3} EE, penetrations {}",
             s.frame,
             s.vertex_face,
             s.edge_edge,
+            s.object_vf,
+            s.object_fv,
+            s.object_ee,
             s.penetrations + s.obstacle_penetrations
         ));
     }

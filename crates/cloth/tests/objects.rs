@@ -118,7 +118,8 @@ fn object_contacts_push_the_cloth_to_h_on_gpu_and_cpu_alike() {
     let state = initial_state(&scene);
     let (mut pos, prev) = (state.clone(), state);
     let mut touched = vec![0; pos.len()];
-    for _ in 0..it.respond {
+    // The GPU's rounds: every contact `respond` times, then the obstacles' alone.
+    for _ in 0..it.respond + 1 {
         let mut accum = vec![0i32; 4 * pos.len()];
         objects::respond_objects(
             &params,

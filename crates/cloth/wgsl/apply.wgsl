@@ -1,6 +1,7 @@
 // apply: moves each free vertex by relax x its mean accumulated correction (Jacobi averaging of
 // the respond pass), keeping (1 - friction) of the tangential part of its step, and marks it in
-// `touched` (the renderer highlights touched vertices). Inputs: params, prev, accum.
+// `touched`: bit 0 after a self contact, bit 1 after cloth-object contacts only (the renderer
+// shows bit 0). Inputs: params, prev, accum.
 // In/out: pos, touched. One thread per vertex.
 
 @group(0) @binding(0) var<uniform> params: StepParams;
@@ -13,7 +14,9 @@
 fn apply(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
     let stride = stride_of(groups);
     for (var i = index_of(gid, groups); i < params.num_verts; i += stride) {
-        let cnt = accum[4u * i + 3u];
+        let raw = accum[4u * i + 3u];
+        // Self contacts count 1 each, cloth-object ones 65536 (respond's OBJECT_UNIT).
+        let cnt = (raw & 0xffff) + (raw >> 16u);
         let x = pos[i];
         if cnt == 0 || x.w <= 0.0 {
             continue;
@@ -28,6 +31,6 @@ fn apply(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups)
             y = y - (step - n * dot(step, n)) * params.friction;
         }
         pos[i] = vec4<f32>(y, x.w);
-        touched[i] = 1u;
+        touched[i] = touched[i] | select(2u, 1u, (raw & 0xffff) > 0);
     }
 }

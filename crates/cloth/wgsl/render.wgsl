@@ -1,5 +1,5 @@
 // render: the cloth (and the obstacles) shaded with a flat normal from screen-space derivatives,
-// two-sided, vertices a contact moved this step blended to red. Vertex inputs: xyz + w (ignored),
+// two-sided, vertices a self contact moved this step blended to red. Vertex inputs: xyz + w (ignored),
 // touched (u32). One uniform per draw: view-projection, base colour.
 
 struct Draw {
@@ -21,7 +21,7 @@ fn vs(@location(0) p: vec4<f32>, @location(1) touched: u32) -> Out {
     var out: Out;
     out.clip = draw.view_proj * vec4<f32>(p.xyz, 1.0);
     out.world = p.xyz;
-    out.touched = f32(min(touched, 1u));
+    out.touched = f32(touched & 1u);
     return out;
 }
 

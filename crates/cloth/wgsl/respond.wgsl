@@ -82,7 +82,11 @@ const C_OEE: u32 = 7u;
 @group(0) @binding(11) var<storage, read> opos: array<f32>;
 @group(0) @binding(12) var<storage, read> otris: array<u32>;
 
-fn add_correction(v: u32, w: f32, d: vec3<f32>) {
+// What a correction adds to a vertex's count: 1 for a self contact, OBJECT_UNIT for a
+// cloth-object one (apply averages over both and marks self contacts apart).
+const OBJECT_UNIT: i32 = 65536;
+
+fn add_correction(v: u32, w: f32, d: vec3<f32>, unit: i32) {
     if w <= 0.0 {
         return;
     }
@@ -90,7 +94,7 @@ fn add_correction(v: u32, w: f32, d: vec3<f32>) {
     atomicAdd(&accum[4u * v], q.x);
     atomicAdd(&accum[4u * v + 1u], q.y);
     atomicAdd(&accum[4u * v + 2u], q.z);
-    atomicAdd(&accum[4u * v + 3u], 1);
+    atomicAdd(&accum[4u * v + 3u], unit);
 }
 
 fn tri(f: u32) -> vec3<u32> {
@@ -165,10 +169,10 @@ fn respond_vf(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
             continue;
         }
         let lam = cv / wsum;
-        add_correction(r.v, p.w, n * (lam * p.w));
-        add_correction(t.x, a.w, n * (-lam * r.b0 * a.w));
-        add_correction(t.y, b.w, n * (-lam * r.b1 * b.w));
-        add_correction(t.z, c.w, n * (-lam * r.b2 * c.w));
+        add_correction(r.v, p.w, n * (lam * p.w), 1);
+        add_correction(t.x, a.w, n * (-lam * r.b0 * a.w), 1);
+        add_correction(t.y, b.w, n * (-lam * r.b1 * b.w), 1);
+        add_correction(t.z, c.w, n * (-lam * r.b2 * c.w), 1);
     }
 }
 
@@ -193,10 +197,10 @@ fn respond_ee(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
             continue;
         }
         let lam = cv / wsum;
-        add_correction(r.a0, a0.w, n * (lam * (1.0 - s) * a0.w));
-        add_correction(r.a1, a1.w, n * (lam * s * a1.w));
-        add_correction(r.b0, b0.w, n * (-lam * (1.0 - t) * b0.w));
-        add_correction(r.b1, b1.w, n * (-lam * t * b1.w));
+        add_correction(r.a0, a0.w, n * (lam * (1.0 - s) * a0.w), 1);
+        add_correction(r.a1, a1.w, n * (lam * s * a1.w), 1);
+        add_correction(r.b0, b0.w, n * (-lam * (1.0 - t) * b0.w), 1);
+        add_correction(r.b1, b1.w, n * (-lam * t * b1.w), 1);
     }
 }
 
@@ -217,7 +221,7 @@ fn respond_ovf(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
         if cv <= 0.0 || dot(n, n) == 0.0 {
             continue;
         }
-        add_correction(r.v, p.w, n * cv);
+        add_correction(r.v, p.w, n * cv, OBJECT_UNIT);
     }
 }
 
@@ -242,9 +246,9 @@ fn respond_ofv(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
             continue;
         }
         let lam = cv / wsum;
-        add_correction(t.x, a.w, n * (-lam * r.b0 * a.w));
-        add_correction(t.y, b.w, n * (-lam * r.b1 * b.w));
-        add_correction(t.z, c.w, n * (-lam * r.b2 * c.w));
+        add_correction(t.x, a.w, n * (-lam * r.b0 * a.w), OBJECT_UNIT);
+        add_correction(t.y, b.w, n * (-lam * r.b1 * b.w), OBJECT_UNIT);
+        add_correction(t.z, c.w, n * (-lam * r.b2 * c.w), OBJECT_UNIT);
     }
 }
 
@@ -267,7 +271,7 @@ fn respond_oee(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
             continue;
         }
         let lam = cv / wsum;
-        add_correction(r.a0, a0.w, n * (lam * (1.0 - s) * a0.w));
-        add_correction(r.a1, a1.w, n * (lam * s * a1.w));
+        add_correction(r.a0, a0.w, n * (lam * (1.0 - s) * a0.w), OBJECT_UNIT);
+        add_correction(r.a1, a1.w, n * (lam * s * a1.w), OBJECT_UNIT);
     }
 }

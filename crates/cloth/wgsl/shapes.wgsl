@@ -1,4 +1,4 @@
-// shapes: the scene's analytic obstacles (sphere, ground plane, two walls x = wall_lo and
+// shapes: the step-length clamp, then the scene's analytic obstacles (sphere, ground plane, two walls x = wall_lo and
 // x = wall_hi), each keeping free vertices h outside; a vertex pushed by the sphere or the
 // ground keeps (1 - friction) of the tangential part of its step. Inputs: params, prev. In/out: pos. One thread per vertex.
 
@@ -20,7 +20,14 @@ fn shapes(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups
         if x4.w <= 0.0 {
             continue;
         }
+        // The whole predicted step (integrate + stretch) is clamped to max_step, so two surfaces
+        // close in by at most 2 max_step < h before the detection sees them.
+        let p0 = prev[i].xyz;
         var x = x4.xyz;
+        let len0 = length(x - p0);
+        if len0 > params.max_step {
+            x = p0 + (x - p0) * (params.max_step / len0);
+        }
         let h = params.h;
         if (params.shapes & SHAPE_SPHERE) != 0u {
             let d = x - params.sphere.xyz;
