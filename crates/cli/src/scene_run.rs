@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use plotters::prelude::*;
-use selvedge::{gpu, Topology};
+use selvedge::gpu;
 use selvedge_cloth::render::{Image, Renderer};
 use selvedge_cloth::{FrameStats, Iterations, Run, Scene};
 
@@ -221,18 +221,21 @@ async fn report(run: &mut Run, device: &wgpu::Device, queue: &wgpu::Queue) -> Re
     }
     let positions = run.positions(device, queue).await?;
     let gpu_contacts = run.cloth.detector.detect(device, queue).await?;
-    let topo = Topology::new(positions.len(), &run.scene.mesh.triangles)?;
-    let mut cpu = selvedge::cpu::CpuPipeline::new(&topo, &positions, true);
-    let (raw, _) = cpu.frame(&topo, &positions, run.scene.h);
-    let cpu_contacts = raw.into_contacts();
+    let cpu_contacts = run.cpu_contacts(&positions)?;
+    let (g, c) = (&gpu_contacts.cloth_object, &cpu_contacts.cloth_object);
     let same = gpu_contacts.vf_keys() == cpu_contacts.vf_keys()
-        && gpu_contacts.ee_keys() == cpu_contacts.ee_keys();
+        && gpu_contacts.ee_keys() == cpu_contacts.ee_keys()
+        && g.vf_keys() == c.vf_keys()
+        && g.fv_keys() == c.fv_keys()
+        && g.ee_keys() == c.ee_keys();
     println!(
-        "final state: GPU {} vertex-face, {} edge-edge; CPU path {} / {}; {}",
+        "final state: GPU {} vertex-face, {} edge-edge, {} cloth-object; CPU path {} / {} / {}; {}",
         gpu_contacts.vertex_face.len(),
         gpu_contacts.edge_edge.len(),
+        g.vertex_face.len() + g.face_vertex.len() + g.edge_edge.len(),
         cpu_contacts.vertex_face.len(),
         cpu_contacts.edge_edge.len(),
+        c.vertex_face.len() + c.face_vertex.len() + c.edge_edge.len(),
         if same {
             "identical sets"
         } else {

@@ -5,7 +5,9 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 use std::time::Instant;
 
-use selvedge::{Counts, Pipelines, Profiler, RawContacts};
+use selvedge::cpu::cloth_object::CpuObstacle;
+use selvedge::cpu::CpuPipeline;
+use selvedge::{Counts, Pipelines, Profiler, RawContacts, Topology};
 
 use crate::model::{Cloth, Iterations};
 use crate::scene::Scene;
@@ -219,6 +221,29 @@ impl Run {
     ) -> Result<Vec<[f32; 3]>, Error> {
         let p = self.cloth.read_positions(device, queue).await?;
         Ok(p.iter().map(|p| [p[0], p[1], p[2]]).collect())
+    }
+
+    /// The CPU path's contacts at `positions` (self, and cloth-object against the scene's
+    /// obstacle mesh at the current step), to check the GPU's against.
+    ///
+    /// # Errors
+    /// A bad mesh (never for the generated scenes).
+    pub fn cpu_contacts(&self, positions: &[[f32; 3]]) -> Result<selvedge::Contacts, Error> {
+        let topo = Topology::new(positions.len(), &self.scene.mesh.triangles)?;
+        let mut cpu = CpuPipeline::new(&topo, positions, true);
+        let mut contacts = cpu.frame(&topo, positions, self.scene.h).0.into_contacts();
+        if self.cloth.obstacle.is_some() {
+            let obstacle = self.scene.obstacle_mesh(self.step);
+            let otopo = Topology::new(obstacle.positions.len(), &obstacle.triangles)?;
+            let o = CpuObstacle::new(otopo, &obstacle.positions, true);
+            contacts.cloth_object = cpu.cloth_object(
+                &topo,
+                positions,
+                &[(&o, &obstacle.positions[..])],
+                self.scene.h,
+            );
+        }
+        Ok(contacts)
     }
 
     /// (self, cloth-obstacle) penetrating triangle pairs now.

@@ -4,7 +4,6 @@
 
 mod common;
 
-use selvedge::Topology;
 use selvedge_cloth::model::{anchor_state, initial_state};
 use selvedge_cloth::render::{view_proj, Renderer};
 use selvedge_cloth::{cpu, Iterations, Run, Scene};
@@ -135,22 +134,8 @@ fn a_short_drape_stays_penetration_free_and_its_contacts_equal_the_cpu_paths() {
     // Frame N's contact set: the GPU's (`detect` on the GPU positions) vs the CPU path's.
     let positions = pollster::block_on(run.positions(&g.device, &g.queue)).unwrap();
     let found = pollster::block_on(run.cloth.detector.detect(&g.device, &g.queue)).unwrap();
-    let topo = Topology::new(positions.len(), &run.scene.mesh.triangles).unwrap();
-    let mut cpu_path = selvedge::cpu::CpuPipeline::new(&topo, &positions, true);
-    let expected = cpu_path
-        .frame(&topo, &positions, run.scene.h)
-        .0
-        .into_contacts();
-    let obstacle = run.scene.obstacle_mesh(run.step);
-    let otopo = Topology::new(obstacle.positions.len(), &obstacle.triangles).unwrap();
-    let cpu_obstacle =
-        selvedge::cpu::cloth_object::CpuObstacle::new(otopo, &obstacle.positions, true);
-    let expected_objects = cpu_path.cloth_object(
-        &topo,
-        &positions,
-        &[(&cpu_obstacle, &obstacle.positions[..])],
-        run.scene.h,
-    );
+    let expected = run.cpu_contacts(&positions).unwrap();
+    let expected_objects = &expected.cloth_object;
     let o = &found.cloth_object;
     eprintln!(
         "drape 2244, frame 60: {contacts} contacts at the last step; now {} VF, {} EE self, {} VF {} FV {} EE cloth-object",
