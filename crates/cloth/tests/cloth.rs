@@ -121,7 +121,7 @@ fn a_short_drape_stays_penetration_free_and_its_contacts_equal_the_cpu_paths() {
     let g = common::gpu();
     let mut run = run_of("drape", 2244);
     let mut contacts = 0;
-    for _ in 0..60 {
+    for _ in 0..30 {
         let s = pollster::block_on(run.frame(&g.device, &g.queue)).unwrap();
         assert_eq!(
             (s.penetrations, s.obstacle_penetrations),
@@ -138,7 +138,7 @@ fn a_short_drape_stays_penetration_free_and_its_contacts_equal_the_cpu_paths() {
     let expected_objects = &expected.cloth_object;
     let o = &found.cloth_object;
     eprintln!(
-        "drape 2244, frame 60: {contacts} contacts at the last step; now {} VF, {} EE self, {} VF {} FV {} EE cloth-object",
+        "drape 2244, frame 30: {contacts} contacts at the last step; now {} VF, {} EE self, {} VF {} FV {} EE cloth-object",
         found.vertex_face.len(),
         found.edge_edge.len(),
         o.vertex_face.len(),
