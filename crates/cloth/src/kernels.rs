@@ -3,7 +3,11 @@
 
 use crate::Error;
 
-/// A stage's WGSL source (shared declarations first).
+/// The core's record layouts and counter slots (`VertexFace`, `Obstacle*`, `C_*`): the
+/// response reads the detector's lists through the same declarations the detector writes.
+const CORE_TYPES: &str = include_str!("../../../wgsl/shared/types.wgsl");
+
+/// A stage's WGSL source (shared declarations first; `respond` also gets the core's types).
 pub fn source(stage: &str) -> Result<String, Error> {
     let body = match stage {
         "integrate" => include_str!("../wgsl/integrate.wgsl"),
@@ -13,7 +17,11 @@ pub fn source(stage: &str) -> Result<String, Error> {
         "apply" => include_str!("../wgsl/apply.wgsl"),
         other => return Err(Error::Scene(format!("no stage {other}"))),
     };
-    Ok(format!("{}\n{body}", include_str!("../wgsl/shared.wgsl")))
+    let core = if stage == "respond" { CORE_TYPES } else { "" };
+    Ok(format!(
+        "{core}\n{}\n{body}",
+        include_str!("../wgsl/shared.wgsl")
+    ))
 }
 
 /// (stage file, entry point) of every pipeline.

@@ -1,60 +1,16 @@
-//! Cloth-object contacts for the response: the GPU records of the obstacle API
-//! (/work/notes/OBSTACLE_API.md; `Obstacle*` in respond.wgsl), the buffers the three
+//! Cloth-object contacts for the response: the buffers the three
 //! `respond_o*` passes read, and the CPU mirror of those passes. Obstacles do not move in the
 //! response; only cloth vertices take corrections.
 
-use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 
 use crate::cpu::{add_correction, ee_direction, face_normal, mix, vf_direction, xyz, OBJECT_UNIT};
 use crate::params::StepParams;
 
-/// Cloth vertex `v` within h of face `f` of obstacle `obstacle`; `b` weights of that face.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
-pub struct ObstacleVertexFace {
-    pub v: u32,
-    pub obstacle: u32,
-    pub f: u32,
-    pub dist: f32,
-    pub b: [f32; 3],
-    pub _pad: u32,
-}
-
-/// Obstacle vertex `v` within h of cloth face `f`; `b` weights of the cloth face.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
-pub struct ObstacleFaceVertex {
-    pub f: u32,
-    pub obstacle: u32,
-    pub v: u32,
-    pub dist: f32,
-    pub b: [f32; 3],
-    pub _pad: u32,
-}
-
-/// Cloth edge (a0 < a1) and obstacle edge (b0 < b1); closest points a0 + s (a1 - a0),
-/// b0 + t (b1 - b0).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
-pub struct ObstacleEdgeEdge {
-    pub a0: u32,
-    pub a1: u32,
-    pub obstacle: u32,
-    pub b0: u32,
-    pub b1: u32,
-    pub dist: f32,
-    pub s: f32,
-    pub t: f32,
-}
-const _: () = assert!(std::mem::size_of::<ObstacleVertexFace>() == 32);
-const _: () = assert!(std::mem::size_of::<ObstacleFaceVertex>() == 32);
-const _: () = assert!(std::mem::size_of::<ObstacleEdgeEdge>() == 32);
-
-/// Counter slots of the three lists in the detector's counters buffer.
-pub const C_OVF: usize = 5;
-pub const C_OFV: usize = 6;
-pub const C_OEE: usize = 7;
+/// The GPU records (the core's twins of respond.wgsl's `Obstacle*`) and counter slots.
+pub use selvedge::low_level::types::{
+    GpuObstacleEdgeEdge, GpuObstacleFaceVertex, GpuObstacleVertexFace, C_OEE, C_OFV, C_OVF,
+};
 
 /// The buffers the `respond_o*` passes read: one obstacle (its positions as f32 words at
 /// `offset_words + i * stride_words`, its triangles u32 x3) and the three lists with their
@@ -75,9 +31,9 @@ pub struct ObjectLists<'a> {
 /// The three lists on the host, for the CPU mirror.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ObjectContacts {
-    pub vertex_face: Vec<ObstacleVertexFace>,
-    pub face_vertex: Vec<ObstacleFaceVertex>,
-    pub edge_edge: Vec<ObstacleEdgeEdge>,
+    pub vertex_face: Vec<GpuObstacleVertexFace>,
+    pub face_vertex: Vec<GpuObstacleFaceVertex>,
+    pub edge_edge: Vec<GpuObstacleEdgeEdge>,
 }
 
 /// respond.wgsl's respond_ovf, respond_ofv and respond_oee, into `accum`.
@@ -95,7 +51,7 @@ pub fn respond_objects(
         let t = obstacle_tris[r.f as usize];
         let x = pos[r.v as usize];
         let (a, b, c) = (o(t[0]), o(t[1]), o(t[2]));
-        let q = a * r.b[0] + b * r.b[1] + c * r.b[2];
+        let q = a * r.bary[0] + b * r.bary[1] + c * r.bary[2];
         let n = vf_direction(
             p,
             xyz(x),
@@ -114,7 +70,7 @@ pub fn respond_objects(
         let t = tris[r.f as usize];
         let (a, b, c) = (pos[t[0] as usize], pos[t[1] as usize], pos[t[2] as usize]);
         let v = o(r.v);
-        let [b0, b1, b2] = r.b;
+        let [b0, b1, b2] = r.bary;
         let q = xyz(a) * b0 + xyz(b) * b1 + xyz(c) * b2;
         let before = |i: u32| xyz(prev[i as usize]);
         let pq = before(t[0]) * b0 + before(t[1]) * b1 + before(t[2]) * b2;
@@ -130,11 +86,12 @@ pub fn respond_objects(
         add_correction(p, accum, t[2], c[3], n * (-lam * b2 * c[3]), OBJECT_UNIT);
     }
     for r in &lists.edge_edge {
-        let (a0, a1) = (pos[r.a0 as usize], pos[r.a1 as usize]);
-        let pb = mix(o(r.b0), o(r.b1), r.t);
+        let ([a0i, a1i], [b0i, b1i]) = (r.a, r.b);
+        let (a0, a1) = (pos[a0i as usize], pos[a1i as usize]);
+        let pb = mix(o(b0i), o(b1i), r.t);
         let s = r.s;
         let d = mix(xyz(a0), xyz(a1), s) - pb;
-        let dp = mix(xyz(prev[r.a0 as usize]), xyz(prev[r.a1 as usize]), s) - pb;
+        let dp = mix(xyz(prev[a0i as usize]), xyz(prev[a1i as usize]), s) - pb;
         let n = ee_direction(p, d, dp);
         let cv = p.h - d.dot(n);
         let wsum = (1.0 - s) * (1.0 - s) * a0[3] + s * s * a1[3];
@@ -145,11 +102,11 @@ pub fn respond_objects(
         add_correction(
             p,
             accum,
-            r.a0,
+            a0i,
             a0[3],
             n * (lam * (1.0 - s) * a0[3]),
             OBJECT_UNIT,
         );
-        add_correction(p, accum, r.a1, a1[3], n * (lam * s * a1[3]), OBJECT_UNIT);
+        add_correction(p, accum, a1i, a1[3], n * (lam * s * a1[3]), OBJECT_UNIT);
     }
 }

@@ -9,7 +9,8 @@ use glam::Vec3;
 use selvedge_cloth::cpu;
 use selvedge_cloth::model::initial_state;
 use selvedge_cloth::objects::{
-    self, ObjectContacts, ObjectLists, ObstacleEdgeEdge, ObstacleFaceVertex, ObstacleVertexFace,
+    self, GpuObstacleEdgeEdge, GpuObstacleFaceVertex, GpuObstacleVertexFace, ObjectContacts,
+    ObjectLists,
 };
 use selvedge_cloth::{Cloth, Iterations, Scene};
 use wgpu::util::DeviceExt;
@@ -57,28 +58,26 @@ fn object_contacts_push_the_cloth_to_h_on_gpu_and_cpu_alike() {
     let obstacle_tris = vec![[0u32, 1, 2]];
     let third = 1.0 / 3.0;
     let lists = ObjectContacts {
-        vertex_face: vec![ObstacleVertexFace {
+        vertex_face: vec![GpuObstacleVertexFace {
             v,
             obstacle: 0,
             f: 0,
             dist: 0.5 * h,
-            b: [0.25, 0.25, 0.5],
+            bary: [0.25, 0.25, 0.5],
             _pad: 0,
         }],
-        face_vertex: vec![ObstacleFaceVertex {
+        face_vertex: vec![GpuObstacleFaceVertex {
             f: face,
             obstacle: 0,
             v: 3,
             dist: 0.3 * h,
-            b: [third; 3],
+            bary: [third; 3],
             _pad: 0,
         }],
-        edge_edge: vec![ObstacleEdgeEdge {
-            a0: ea,
-            a1: eb,
+        edge_edge: vec![GpuObstacleEdgeEdge {
+            a: [ea, eb],
             obstacle: 0,
-            b0: 4,
-            b1: 5,
+            b: [4, 5],
             dist: 0.4 * h,
             s: 0.5,
             t: 0.5,

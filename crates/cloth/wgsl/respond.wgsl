@@ -8,65 +8,8 @@
 // Record counts come from the detector's counters, clamped to the list capacities.
 // One thread per record; grid-stride.
 
-struct VertexFace {
-    v: u32,
-    f: u32,
-    dist: f32,
-    b0: f32,
-    b1: f32,
-    b2: f32,
-}
-
-struct EdgeEdge {
-    a0: u32,
-    a1: u32,
-    b0: u32,
-    b1: u32,
-    dist: f32,
-    s: f32,
-    t: f32,
-    _pad: u32,
-}
-
-struct ObstacleVertexFace {
-    v: u32,
-    obstacle: u32,
-    f: u32,
-    dist: f32,
-    b0: f32,
-    b1: f32,
-    b2: f32,
-    _pad: u32,
-}
-
-struct ObstacleFaceVertex {
-    f: u32,
-    obstacle: u32,
-    v: u32,
-    dist: f32,
-    b0: f32,
-    b1: f32,
-    b2: f32,
-    _pad: u32,
-}
-
-struct ObstacleEdgeEdge {
-    a0: u32,
-    a1: u32,
-    obstacle: u32,
-    b0: u32,
-    b1: u32,
-    dist: f32,
-    s: f32,
-    t: f32,
-}
-
-// Counter slots of the detector (C_* in the core's types.rs).
-const C_VF: u32 = 1u;
-const C_EE: u32 = 2u;
-const C_OVF: u32 = 5u;
-const C_OFV: u32 = 6u;
-const C_OEE: u32 = 7u;
+// VertexFace, EdgeEdge, Obstacle* and the C_* counter slots come from the core's
+// wgsl/shared/types.wgsl, prepended to this file (see kernels.rs).
 
 @group(0) @binding(0) var<uniform> params: StepParams;
 @group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;
