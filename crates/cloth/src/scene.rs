@@ -81,6 +81,30 @@ fn uv(mesh: &Mesh) -> impl Iterator<Item = (f32, f32)> + '_ {
 }
 
 impl Scene {
+    /// A scene over the grid `flat` (whose positions are the rest lengths' source) starting
+    /// at `positions`: nothing pinned, no obstacles, h = 0.4 cells; the scenes override the rest.
+    fn base(name: &'static str, flat: Mesh, positions: Vec<[f32; 3]>, cell: f32) -> Self {
+        let n = flat.positions.len();
+        Self {
+            name,
+            rest: flat.positions,
+            mesh: Mesh::new(positions, flat.triangles),
+            pin_group: vec![0; n],
+            cell,
+            h: H_CELLS * cell,
+            sphere: None,
+            ground: None,
+            walls: None,
+            twist: None,
+            bend: 0.02,
+            friction: 0.0,
+            analytic: false,
+            steps_per_frame: 8,
+            eye: Vec3::new(1.0, 0.8, 1.4),
+            target: Vec3::ZERO,
+        }
+    }
+
     /// # Errors
     /// An unknown name.
     pub fn new(name: &str, triangles: usize, seed: u64) -> Result<Self, String> {
@@ -240,24 +264,13 @@ fn drape(triangles: usize, seed: u64) -> Scene {
         .enumerate()
         .map(|(i, (u, v))| [u - 0.5, y0 + 0.05 * h * jitter(seed, i), v - 0.5 * ly])
         .collect();
-    let n = flat.positions.len();
     Scene {
-        name: "drape",
-        rest: flat.positions.clone(),
-        mesh: Mesh::new(positions, flat.triangles),
-        pin_group: vec![0; n],
-        cell,
-        h,
         sphere: Some(([0.0, 0.0, 0.0], r)),
         ground: Some(-0.3),
-        walls: None,
-        twist: None,
-        bend: 0.02,
         friction: 0.05,
-        analytic: false,
-        steps_per_frame: 8,
         eye: Vec3::new(1.0, 0.75, 1.35),
         target: Vec3::new(0.0, -0.1, 0.0),
+        ..Scene::base("drape", flat, positions, cell)
     }
 }
 
@@ -281,24 +294,13 @@ fn fold(triangles: usize, seed: u64) -> Scene {
             }
         })
         .collect();
-    let n = flat.positions.len();
     Scene {
-        name: "fold",
-        rest: flat.positions.clone(),
-        mesh: Mesh::new(positions, flat.triangles),
-        pin_group: vec![0; n],
-        cell,
-        h,
-        sphere: None,
         ground: Some(0.0),
-        walls: None,
-        twist: None,
         bend: 0.005,
         friction: 0.3,
-        analytic: false,
-        steps_per_frame: 8,
         eye: Vec3::new(0.9, 0.9, 1.3),
         target: Vec3::new(-0.2, 0.05, 0.0),
+        ..Scene::base("fold", flat, positions, cell)
     }
 }
 
@@ -318,28 +320,18 @@ fn crumple(triangles: usize, seed: u64) -> Scene {
             ]
         })
         .collect();
-    let n = flat.positions.len();
     Scene {
-        name: "crumple",
-        rest: flat.positions.clone(),
-        mesh: Mesh::new(positions, flat.triangles),
-        pin_group: vec![0; n],
-        cell,
-        h,
-        sphere: None,
         ground: Some(0.0),
         walls: Some(Walls {
             start: 0.5 + 1.5 * h,
             end: 0.18,
             speed: 0.3,
         }),
-        twist: None,
         bend: 0.05,
         friction: 0.3,
-        analytic: false,
-        steps_per_frame: 8,
         eye: Vec3::new(0.35, 1.25, 0.95),
         target: Vec3::new(0.0, 0.0, 0.0),
+        ..Scene::base("crumple", flat, positions, cell)
     }
 }
 
@@ -371,15 +363,8 @@ fn twist(triangles: usize, seed: u64) -> Scene {
         .collect();
     let max_step = STEP_H * h;
     Scene {
-        name: "twist",
         rest,
-        mesh: Mesh::new(positions, flat.triangles),
         pin_group,
-        cell,
-        h,
-        sphere: None,
-        ground: None,
-        walls: None,
         twist: Some(Twist {
             rate: max_step / (0.5 * width),
             max_angle: 3.0 * std::f32::consts::PI,
@@ -387,11 +372,8 @@ fn twist(triangles: usize, seed: u64) -> Scene {
             max_shift: 0.4 * length,
             axis: [cy, 0.0],
         }),
-        bend: 0.02,
-        friction: 0.0,
-        analytic: false,
-        steps_per_frame: 8,
         eye: Vec3::new(0.3, 0.9, 1.6),
         target: Vec3::new(0.0, 0.45, 0.0),
+        ..Scene::base("twist", flat, positions, cell)
     }
 }
