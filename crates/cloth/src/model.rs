@@ -11,11 +11,14 @@ use selvedge::{
 use wgpu::util::DeviceExt;
 
 use crate::constraints::{self, Coloured};
+mod bind;
+mod readback;
+
 use crate::kernels::{bind, groups, Kernels};
-use crate::objects::ObjectLists;
 use crate::params::{Colour, StepParams, COLOUR_SLOT};
 use crate::scene::Scene;
 use crate::Error;
+use bind::{object_groups, ContactGroups, ObjectGroups};
 
 /// Iterations of the stretch solve and of the contact response per step.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -31,15 +34,6 @@ impl Default for Iterations {
             respond: 4,
         }
     }
-}
-
-/// Bind groups over the detector's outputs (remade when their generation changes).
-struct ContactGroups {
-    generation: u64,
-    vf: wgpu::BindGroup,
-    ee: wgpu::BindGroup,
-    cap_vf: u32,
-    cap_ee: u32,
 }
 
 pub struct Cloth {
@@ -68,16 +62,6 @@ pub struct Cloth {
     /// The scene's obstacles as one mesh in the detector (cloth-object contacts), if any.
     pub obstacle: Option<ObstacleId>,
     device: wgpu::Device,
-}
-
-/// Bind groups of the cloth-object passes, and what their parameters need.
-struct ObjectGroups {
-    vf: wgpu::BindGroup,
-    fv: wgpu::BindGroup,
-    ee: wgpu::BindGroup,
-    capacities: [u32; 3],
-    offset_words: u32,
-    stride_words: u32,
 }
 
 fn storage(
@@ -289,61 +273,6 @@ impl Cloth {
         })
     }
 
-    /// Makes the response read cloth-object contacts from `lists` (see [`ObjectLists`]) instead
-    /// of the detector's; call again whenever those buffers are replaced.
-    pub fn set_object_lists(&mut self, lists: ObjectLists<'_>) {
-        let own = [
-            &self.params,
-            &self.positions,
-            &self.prev,
-            &self.accum,
-            &self.triangles,
-        ];
-        self.objects = Some(object_groups(&self.device, &self.kernels, own, lists));
-    }
-
-    /// The detector's cloth-object lists and obstacle buffers, when it has an obstacle.
-    fn detector_lists(det: &Detector, id: Option<ObstacleId>) -> Option<ObjectLists<'_>> {
-        let id = id?;
-        let (out, ob) = (det.outputs(), det.obstacle_buffers(id));
-        let c = out.capacities;
-        Some(ObjectLists {
-            counters: out.counters,
-            vertex_face: out.cloth_object.vertex_face,
-            face_vertex: out.cloth_object.face_vertex,
-            edge_edge: out.cloth_object.edge_edge,
-            capacities: [c.cloth_object_vf, c.cloth_object_fv, c.cloth_object_ee],
-            positions: ob.positions,
-            offset_words: ob.offset_words,
-            stride_words: ob.stride_words,
-            triangles: ob.triangles,
-        })
-    }
-
-    /// Remakes the bind groups over the detector's outputs (after they were replaced).
-    fn rebind(&mut self) {
-        self.contacts = Self::contact_groups(
-            &self.device,
-            &self.kernels,
-            &self.detector,
-            &self.params,
-            &self.positions,
-            &self.prev,
-            &self.accum,
-            &self.triangles,
-        );
-        if let Some(lists) = Self::detector_lists(&self.detector, self.obstacle) {
-            let own = [
-                &self.params,
-                &self.positions,
-                &self.prev,
-                &self.accum,
-                &self.triangles,
-            ];
-            self.objects = Some(object_groups(&self.device, &self.kernels, own, lists));
-        }
-    }
-
     /// Writes the step parameters with this cloth's list capacities and obstacle layout.
     pub fn write_params(&self, queue: &wgpu::Queue, params: &StepParams) {
         let mut p = StepParams {
@@ -357,45 +286,6 @@ impl Cloth {
             p.obj_stride = o.stride_words;
         }
         queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&p));
-    }
-
-    #[allow(clippy::too_many_arguments)]
-    fn contact_groups<'a>(
-        device: &wgpu::Device,
-        k: &Kernels,
-        det: &'a Detector,
-        params: &'a wgpu::Buffer,
-        positions: &'a wgpu::Buffer,
-        prev: &'a wgpu::Buffer,
-        accum: &'a wgpu::Buffer,
-        triangles: &'a wgpu::Buffer,
-    ) -> ContactGroups {
-        let out = det.outputs();
-        let common = [
-            (0, params),
-            (1, positions),
-            (2, prev),
-            (3, out.counters),
-            (4, accum),
-        ];
-        let with = |extra| entries(&common, extra);
-        ContactGroups {
-            generation: out.generation,
-            vf: bind(
-                device,
-                &k.respond_vf,
-                "cloth.respond_vf",
-                &with(&[(5, out.vertex_face), (7, triangles)]),
-            ),
-            ee: bind(
-                device,
-                &k.respond_ee,
-                "cloth.respond_ee",
-                &with(&[(6, out.edge_edge)]),
-            ),
-            cap_vf: out.capacities.vertex_face,
-            cap_ee: out.capacities.edge_edge,
-        }
     }
 
     /// Writes a state (xyz + inverse mass) to positions and prev (tests start mid-scene).
@@ -500,105 +390,6 @@ impl Cloth {
             }
         }
     }
-
-    /// Positions (xyz + inverse mass), read back (a copy and a wait: for pictures and checks).
-    ///
-    /// # Errors
-    /// Mapping errors.
-    pub async fn read_positions(
-        &self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-    ) -> Result<Vec<[f32; 4]>, Error> {
-        read_vec4(device, queue, &self.positions, self.num_verts).await
-    }
-
-    /// The positions before this step's integrate.
-    ///
-    /// # Errors
-    /// Mapping errors.
-    pub async fn read_prev(
-        &self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-    ) -> Result<Vec<[f32; 4]>, Error> {
-        read_vec4(device, queue, &self.prev, self.num_verts).await
-    }
-
-    /// Which vertices a contact moved in the last step.
-    ///
-    /// # Errors
-    /// Mapping errors.
-    pub async fn read_touched(
-        &self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-    ) -> Result<Vec<u32>, Error> {
-        let bytes =
-            selvedge::gpu::copy_and_read(device, queue, &self.touched, 4 * self.num_verts as u64)
-                .await?;
-        Ok(bytemuck::cast_slice(&bytes).to_vec())
-    }
-}
-
-/// The cloth-object passes' bind groups; `own`: params, positions, prev, accum, triangles.
-fn object_groups(
-    device: &wgpu::Device,
-    k: &Kernels,
-    own: [&wgpu::Buffer; 5],
-    lists: ObjectLists<'_>,
-) -> ObjectGroups {
-    let [params, positions, prev, accum, triangles] = own;
-    let common = [
-        (0, params),
-        (1, positions),
-        (2, prev),
-        (3, lists.counters),
-        (4, accum),
-        (11, lists.positions),
-    ];
-    let with = |extra| entries(&common, extra);
-    ObjectGroups {
-        vf: bind(
-            device,
-            &k.respond_ovf,
-            "cloth.respond_ovf",
-            &with(&[(8, lists.vertex_face), (12, lists.triangles)]),
-        ),
-        fv: bind(
-            device,
-            &k.respond_ofv,
-            "cloth.respond_ofv",
-            &with(&[(9, lists.face_vertex), (7, triangles)]),
-        ),
-        ee: bind(
-            device,
-            &k.respond_oee,
-            "cloth.respond_oee",
-            &with(&[(10, lists.edge_edge)]),
-        ),
-        capacities: lists.capacities,
-        offset_words: lists.offset_words,
-        stride_words: lists.stride_words,
-    }
-}
-
-/// `common` then `extra` bind group entries.
-fn entries<'a>(
-    common: &[(u32, &'a wgpu::Buffer)],
-    extra: &[(u32, &'a wgpu::Buffer)],
-) -> Vec<(u32, &'a wgpu::Buffer)> {
-    common.iter().chain(extra).copied().collect()
-}
-
-async fn read_vec4(
-    device: &wgpu::Device,
-    queue: &wgpu::Queue,
-    b: &wgpu::Buffer,
-    n: u32,
-) -> Result<Vec<[f32; 4]>, Error> {
-    let bytes = selvedge::gpu::copy_and_read(device, queue, b, 16 * n as u64).await?;
-    Ok(bytemuck::cast_slice(&bytes).to_vec())
 }
 
 /// A compute pass labelled `label`, timestamped when a profiler is given and has room.
