@@ -5,7 +5,8 @@
 // pair that crossed during the step is pushed back, not through. Corrections go to `accum` as
 // fixed-point integers (4 per vertex: dx, dy, dz, count): integer adds commute, so the sum is the
 // same whatever order the threads run in. `apply` then moves each vertex by its mean correction.
-// Record counts come from the detector's counters, clamped to the list capacities.
+// Record counts come from the detector's counters, clamped to the list capacities. One
+// obstacle's buffers are bound (opos, otris): the scenes merge their obstacles into one mesh.
 // One thread per record; grid-stride.
 
 // VertexFace, EdgeEdge, Obstacle* and the C_* counter slots come from the core's
