@@ -40,10 +40,13 @@ pub struct Buffers {
     pub node_range: Buffer,
     pub leaf_tri: Buffer,
     pub nodes: Buffer,
+    /// The narrow phase's records, in canonical order once `canonical_order` has run.
     pub pairs: Buffer,
     pub vertex_face: Buffer,
     pub edge_edge: Buffer,
-    /// The same records in canonical order (`canonical_order`); pairs only when read back.
+    /// `canonical_order`'s scratch: the records grouped by major key (each group unordered),
+    /// which `rank` writes back over the three lists above in canonical order; pairs only
+    /// when read back.
     pub pairs_sorted: Buffer,
     pub vertex_face_sorted: Buffer,
     pub edge_edge_sorted: Buffer,

@@ -254,7 +254,7 @@ impl Plan {
     /// Dispatches a frame records (for reports and tests).
     pub fn frame_dispatches(&self) -> usize {
         // refit chunks, traverse, narrow_phase prepare + indirect main, and canonical_order's
-        // prepare, count, three scan steps, scatter, sort_segments and check_order.
+        // prepare, count, three scan steps, scatter, rank and check_order.
         self.refit.len() + 3 + 8
     }
 
@@ -310,7 +310,7 @@ pub struct BufferSizes {
 pub struct OrderPlan {
     /// One workgroup per [`SCAN_BLOCK`] buckets (`scan_blocks`, `scan_add`).
     pub blocks: Dispatch,
-    /// One thread per bucket (`sort_segments`).
+    /// One thread per bucket (`cloth_object_order`'s `sort_segments`).
     pub buckets: Dispatch,
 }
 

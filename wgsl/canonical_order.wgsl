@@ -1,28 +1,35 @@
 // canonical_order: the frame's records reordered on the GPU into the canonical order the API
 // promises (triangle pairs by (a, b), vertex-face by (v, f), edge-edge by (a, b) as vertex
 // pairs), so the host reads them as they are and sorts nothing. A counting sort by the major
-// key, then a heap sort of each key's (short) segment by the rest of the key:
+// key into the `*_sorted` scratch lists, then every record ranked within its (short) segment by
+// the rest of the key and written back, in order, over the narrow phase's lists:
 // `prepare` (1 thread): the indirect grid for `count` and `scatter` (records, clamped to
 //   capacity; pairs only when params.sort_pairs).
 // `count` (one thread per record): buckets[major] += 1. Buckets: K pair buckets (by a), V
 //   vertex-face buckets (by v), V edge-edge buckets (by the lower vertex of edge a).
 // `scan_blocks`, `scan_sums`, `scan_add`: exclusive prefix sum over all buckets at once (blocks
 //   of 1024, then the block sums in one workgroup, then each block's offset added).
-// `scatter` (one thread per record): record -> sorted list at atomicAdd(buckets[major], 1); the
-//   buckets then hold each segment's end, the previous bucket its start.
-// `sort_segments` (one thread per bucket): heap sort of its segment (O(n log n) whatever n).
+// `scatter` (one thread per record): record -> scratch list at atomicAdd(buckets[major], 1) (its
+//   segment, in any order); the buckets then hold each segment's end, the previous its start.
+// `rank` (one thread per scratch slot): counts the records of its segment with a smaller key
+//   and writes its record to segment start + that rank in the narrow phase's list (those are
+//   the outputs; the scratch lists are not read after). Neighbouring threads share a segment,
+//   so their loops run in step; a segment costs n^2 key reads in all, n per thread, where a
+//   heap sort by one thread per segment took n log n dependent record swaps in a row.
 // `check_order` (one thread per record): flags FLAG_UNORDERED if a record does not follow its
-//   predecessor. Some adapters end long loops early (lavapipe stops an invocation after 65,535
-//   loop iterations in all, so a segment of more than ~5,000 records stays partly unsorted
-//   there); the host then sorts what it read instead of returning a wrong order.
+//   predecessor. A segment longer than RANK_MAX is copied as it is (complete, unordered: this
+//   keeps every thread's loop short, since some adapters end long loops early — lavapipe
+//   stops an invocation after 65,535 loop iterations in all); the host then sorts what it
+//   read instead of returning a wrong order.
 // Keys are unique (R-triangle ownership reports each contact once), so the order is total and
-// the result deterministic. Mirrored in src/cpu/canonical_order.rs.
+// the result deterministic; without ownership equal keys rank by slot. Mirrored in
+// src/cpu/canonical_order.rs.
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read_write> counters: array<atomic<u32>>;
-@group(0) @binding(2) var<storage, read> pairs: array<vec2<u32>>;
-@group(0) @binding(3) var<storage, read> vf: array<VertexFace>;
-@group(0) @binding(4) var<storage, read> ee: array<EdgeEdge>;
+@group(0) @binding(2) var<storage, read_write> pairs: array<vec2<u32>>;
+@group(0) @binding(3) var<storage, read_write> vf: array<VertexFace>;
+@group(0) @binding(4) var<storage, read_write> ee: array<EdgeEdge>;
 @group(0) @binding(5) var<storage, read_write> buckets: array<atomic<u32>>;
 @group(0) @binding(6) var<storage, read_write> block_sums: array<u32>;
 @group(0) @binding(7) var<storage, read_write> pairs_sorted: array<vec2<u32>>;
@@ -36,6 +43,9 @@ const MAX_X: u32 = 65535u;
 const SCAN_BLOCK: u32 = 1024u;
 // First word of this stage's indirect grid in `args` (narrow_phase uses 0..3).
 const ARGS: u32 = 4u;
+// Longest segment `rank` orders (its loop runs once per record of the segment); a longer one is
+// copied unordered and the host sorts (never on real meshes: a vertex's records number dozens).
+const RANK_MAX: u32 = 8192u;
 
 // Records of each list this frame (clamped to capacity: past it nothing was written).
 fn record_counts() -> vec3<u32> {
@@ -224,98 +234,86 @@ fn scatter(
     }
 }
 
-// Lists: 0 pairs, 1 vertex-face, 2 edge-edge. Within a segment the major key is equal, so
-// records compare by the rest of the key.
-fn less(list: u32, i: u32, j: u32) -> bool {
-    if (list == 0u) {
-        return (pairs_sorted[i].y & ~ADJACENT_BIT) < (pairs_sorted[j].y & ~ADJACENT_BIT);
-    }
-    if (list == 1u) {
-        return vf_sorted[i].f < vf_sorted[j].f;
-    }
-    let a = ee_sorted[i];
-    let b = ee_sorted[j];
-    return a.a1 < b.a1 || (a.a1 == b.a1 && (a.b0 < b.b0 || (a.b0 == b.b0 && a.b1 < b.b1)));
-}
-
-fn swap(list: u32, i: u32, j: u32) {
-    if (list == 0u) {
-        let t = pairs_sorted[i];
-        pairs_sorted[i] = pairs_sorted[j];
-        pairs_sorted[j] = t;
-    } else if (list == 1u) {
-        let t = vf_sorted[i];
-        vf_sorted[i] = vf_sorted[j];
-        vf_sorted[j] = t;
-    } else {
-        let t = ee_sorted[i];
-        ee_sorted[i] = ee_sorted[j];
-        ee_sorted[j] = t;
-    }
-}
-
-// Max-heap sift-down of node `root` within [base, base + n).
-fn sift_down(list: u32, base: u32, start: u32, n: u32) {
-    var root = start;
-    loop {
-        let child = 2u * root + 1u;
-        if (child >= n) {
-            break;
-        }
-        var big = child;
-        if (child + 1u < n && less(list, base + child, base + child + 1u)) {
-            big = child + 1u;
-        }
-        if (!less(list, base + root, base + big)) {
-            break;
-        }
-        swap(list, base + root, base + big);
-        root = big;
-    }
-}
-
-fn heap_sort(list: u32, base: u32, n: u32) {
-    for (var s = n / 2u; s > 0u; s--) {
-        sift_down(list, base, s - 1u, n);
-    }
-    for (var end = n; end > 1u; end--) {
-        swap(list, base, base + end - 1u);
-        sift_down(list, base, 0u, end - 1u);
-    }
-}
-
 fn segment_end(b: u32) -> u32 {
     return atomicLoad(&buckets[b]);
 }
 
+// The rest of a scratch record's key (its major key is its segment's), and the record written
+// to slot `dst` of its output list. Lists: 0 pairs, 1 vertex-face, 2 edge-edge.
+fn minor(list: u32, i: u32) -> vec3<u32> {
+    if (list == 0u) {
+        return vec3<u32>(pairs_sorted[i].y & ~ADJACENT_BIT, 0u, 0u);
+    }
+    if (list == 1u) {
+        return vec3<u32>(vf_sorted[i].f, 0u, 0u);
+    }
+    let e = ee_sorted[i];
+    return vec3<u32>(e.a1, e.b0, e.b1);
+}
+
+fn before(a: vec3<u32>, b: vec3<u32>) -> bool {
+    return a.x < b.x || (a.x == b.x && (a.y < b.y || (a.y == b.y && a.z < b.z)));
+}
+
+fn put(list: u32, src: u32, dst: u32) {
+    if (list == 0u) {
+        pairs[dst] = pairs_sorted[src];
+    } else if (list == 1u) {
+        vf[dst] = vf_sorted[src];
+    } else {
+        ee[dst] = ee_sorted[src];
+    }
+}
+
 @compute @workgroup_size(256)
-fn sort_segments(
+fn rank(
     @builtin(local_invocation_id) lid: vec3<u32>,
     @builtin(workgroup_id) wid: vec3<u32>,
     @builtin(num_workgroups) nwg: vec3<u32>,
 ) {
-    let b = linear_workgroup(wid, nwg) * WG + lid.x;
-    if (b >= num_buckets()) {
-        return;
-    }
+    let s = linear_workgroup(wid, nwg) * WG + lid.x;
     let k = params.num_tris;
     let v = params.num_verts;
-    let start = select(0u, segment_end(b - 1u), b > 0u);
-    let end = segment_end(b);
-    if (end - start < 2u) {
+    // Each list's slots in the global numbering end where its last bucket does.
+    let end_pairs = segment_end(k - 1u);
+    let end_vf = segment_end(k + v - 1u);
+    if (s >= segment_end(k + 2u * v - 1u)) {
         return;
     }
-    // Each list's base in the global slot numbering: the end of the list before it.
-    var list = 0u;
-    var base = 0u;
-    if (b >= k + v) {
-        list = 2u;
-        base = segment_end(k + v - 1u);
-    } else if (b >= k) {
+    var list = 2u;
+    var base = end_vf;
+    if (s < end_pairs) {
+        list = 0u;
+        base = 0u;
+    } else if (s < end_vf) {
         list = 1u;
-        base = select(0u, segment_end(k - 1u), k > 0u);
+        base = end_pairs;
     }
-    heap_sort(list, start - base, end - start);
+    let j = s - base;
+    // The record's bucket, hence its segment.
+    var b = 0u;
+    if (list == 0u) {
+        b = pairs_sorted[j].x;
+    } else if (list == 1u) {
+        b = k + vf_sorted[j].v;
+    } else {
+        b = k + v + ee_sorted[j].a0;
+    }
+    let start = select(0u, segment_end(b - 1u), b > 0u) - base;
+    let end = segment_end(b) - base;
+    if (end - start > RANK_MAX) {
+        put(list, j, j);
+        return;
+    }
+    let me = minor(list, j);
+    var r = 0u;
+    for (var t = start; t < end; t++) {
+        let o = minor(list, t);
+        if (before(o, me) || (all(o == me) && t < j)) {
+            r += 1u;
+        }
+    }
+    put(list, j, start + r);
 }
 
 // Whether record i + 1 of `list` may follow record i: strictly greater with ownership (each
@@ -324,14 +322,14 @@ fn in_order(list: u32, i: u32) -> bool {
     var a = vec4<u32>();
     var b = vec4<u32>();
     if (list == 0u) {
-        a = vec4<u32>(pairs_sorted[i].x, pairs_sorted[i].y & ~ADJACENT_BIT, 0u, 0u);
-        b = vec4<u32>(pairs_sorted[i + 1u].x, pairs_sorted[i + 1u].y & ~ADJACENT_BIT, 0u, 0u);
+        a = vec4<u32>(pairs[i].x, pairs[i].y & ~ADJACENT_BIT, 0u, 0u);
+        b = vec4<u32>(pairs[i + 1u].x, pairs[i + 1u].y & ~ADJACENT_BIT, 0u, 0u);
     } else if (list == 1u) {
-        a = vec4<u32>(vf_sorted[i].v, vf_sorted[i].f, 0u, 0u);
-        b = vec4<u32>(vf_sorted[i + 1u].v, vf_sorted[i + 1u].f, 0u, 0u);
+        a = vec4<u32>(vf[i].v, vf[i].f, 0u, 0u);
+        b = vec4<u32>(vf[i + 1u].v, vf[i + 1u].f, 0u, 0u);
     } else {
-        let x = ee_sorted[i];
-        let y = ee_sorted[i + 1u];
+        let x = ee[i];
+        let y = ee[i + 1u];
         a = vec4<u32>(x.a0, x.a1, x.b0, x.b1);
         b = vec4<u32>(y.a0, y.a1, y.b0, y.b1);
     }

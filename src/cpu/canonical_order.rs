@@ -1,8 +1,8 @@
 //! Mirror of `wgsl/canonical_order.wgsl`: a counting sort of the records by their major key
 //! (pairs by a, vertex-face by v, edge-edge by the lower vertex of edge a) over one bucket
-//! array, an exclusive scan, a scatter, and a sort of each bucket's segment by the rest of the
-//! key. The GPU's atomics scatter a bucket's records in any order; the segment sort makes the
-//! result the same.
+//! array, an exclusive scan, a scatter, and each bucket's segment ordered by the rest of the
+//! key. The GPU's atomics scatter a bucket's records in any order; ranking them within the
+//! segment (here: sorting it) makes the result the same.
 
 use crate::contacts::RawContacts;
 use crate::types::ADJACENT_BIT;
@@ -52,8 +52,8 @@ pub fn canonical_order(
             }
         }
     }
-    // sort_segments: each bucket's records by the rest of the key (the GPU's heap sort gives
-    // the same order: keys are unique).
+    // rank: each bucket's records by the rest of the key (the GPU ranks each record within
+    // its segment and writes it there: the same order, since keys are unique).
     let segment = |b: usize| {
         let start = if b == 0 { 0 } else { buckets[b - 1] as usize };
         start..buckets[b] as usize

@@ -30,8 +30,8 @@ use policy::check_limits;
 
 /// The GPU outputs, for callers who keep results on the GPU. Record counts are in `counters`
 /// (u32 each: pairs, vertex_face, edge_edge, flags, visits); records past capacity were not
-/// written. The contact lists are in canonical order; `pairs` is the traversal's (unordered)
-/// candidate list. Bind groups over these buffers stay valid while `generation` does not
+/// written. The contact lists are in canonical order; `pairs` is the traversal's candidate
+/// list (in canonical order too with [`Config::read_pairs`], else unordered). Bind groups over these buffers stay valid while `generation` does not
 /// change ([`Detector::grow`] replaces them).
 pub struct OutputBuffers<'a> {
     pub pairs: &'a wgpu::Buffer,
@@ -283,8 +283,8 @@ impl Detector {
     pub fn outputs(&self) -> OutputBuffers<'_> {
         OutputBuffers {
             pairs: &self.buffers.pairs,
-            vertex_face: &self.buffers.vertex_face_sorted,
-            edge_edge: &self.buffers.edge_edge_sorted,
+            vertex_face: &self.buffers.vertex_face,
+            edge_edge: &self.buffers.edge_edge,
             counters: &self.buffers.counters,
             cloth_object: ClothObjectBuffers {
                 vertex_face: &self.object.vertex_face_sorted,

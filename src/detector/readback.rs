@@ -87,8 +87,8 @@ impl Detector {
         Ok(c)
     }
 
-    /// The records of the last frame as the narrow phase wrote them (unordered; for A/B
-    /// checks and throughput measurements).
+    /// The records of the last frame as read without `detect`'s conversion (in canonical order
+    /// once `canonical_order` has run; for A/B checks and throughput measurements).
     ///
     /// # Errors
     /// [`Error::Overflow`] (the exact count needed), [`Error::NonFiniteOnGpu`], mapping errors.
@@ -194,9 +194,9 @@ impl Detector {
         }
     }
 
-    /// How many `detect` calls had to order their results on the host because the adapter
-    /// cut the GPU ordering short (never on a discrete GPU; on lavapipe for segments of more
-    /// than ~5,000 records).
+    /// How many `detect` calls had to order their results on the host: an owner with more
+    /// than 8,192 records (`canonical_order` copies it unordered), or a cloth–object segment
+    /// the adapter cut short (lavapipe ends loops after 65,535 iterations in all).
     pub fn host_sorts(&self) -> usize {
         self.host_sorts
     }
@@ -209,9 +209,9 @@ impl Detector {
     fn sorted_outputs(&self) -> [wgpu::Buffer; 6] {
         let (b, o) = (&self.buffers, &self.object);
         [
-            &b.pairs_sorted,
-            &b.vertex_face_sorted,
-            &b.edge_edge_sorted,
+            &b.pairs,
+            &b.vertex_face,
+            &b.edge_edge,
             &o.vertex_face_sorted,
             &o.face_vertex_sorted,
             &o.edge_edge_sorted,

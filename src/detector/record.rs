@@ -149,7 +149,8 @@ impl Detector {
                 kn.scan_add.dispatch(&mut pass, 0, order.blocks);
                 kn.order_scatter
                     .dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
-                kn.sort_segments.dispatch(&mut pass, 0, order.buckets);
+                kn.order_rank
+                    .dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
                 kn.check_order
                     .dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
             }

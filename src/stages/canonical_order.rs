@@ -1,5 +1,6 @@
 //! `wgsl/canonical_order.wgsl`: the frame's records reordered on the GPU into canonical order
-//! (a counting sort by the major key, then a heap sort per key), so the host sorts nothing.
+//! (a counting sort by the major key into scratch lists, then each record ranked within its
+//! key's segment and written back in order), so the host sorts nothing.
 
 use super::{b, Access::*, Binding, Entry, Res::*};
 use crate::shaders::{stage_shader, Shader};
@@ -31,9 +32,9 @@ pub const COUNT: Entry = Entry {
     bindings: &[
         b(0, Params, Uniform),
         b(1, Counters, ReadWrite),
-        b(2, Pairs, Read),
-        b(3, VertexFace, Read),
-        b(4, EdgeEdge, Read),
+        b(2, Pairs, ReadWrite),
+        b(3, VertexFace, ReadWrite),
+        b(4, EdgeEdge, ReadWrite),
         b(5, Buckets, ReadWrite),
     ],
 };
@@ -66,9 +67,9 @@ pub const SCATTER: Entry = Entry {
     bindings: &[
         b(0, Params, Uniform),
         b(1, Counters, ReadWrite),
-        b(2, Pairs, Read),
-        b(3, VertexFace, Read),
-        b(4, EdgeEdge, Read),
+        b(2, Pairs, ReadWrite),
+        b(3, VertexFace, ReadWrite),
+        b(4, EdgeEdge, ReadWrite),
         b(5, Buckets, ReadWrite),
         b(7, PairsSorted, ReadWrite),
         b(8, VertexFaceSorted, ReadWrite),
@@ -83,18 +84,22 @@ pub const CHECK_ORDER: Entry = Entry {
     bindings: &[
         b(0, Params, Uniform),
         b(1, Counters, ReadWrite),
-        b(7, PairsSorted, ReadWrite),
-        b(8, VertexFaceSorted, ReadWrite),
-        b(9, EdgeEdgeSorted, ReadWrite),
+        b(2, Pairs, ReadWrite),
+        b(3, VertexFace, ReadWrite),
+        b(4, EdgeEdge, ReadWrite),
     ],
 };
 
-pub const SORT_SEGMENTS: Entry = Entry {
+/// Reads the scratch lists `scatter` grouped by segment, writes the outputs in order.
+pub const RANK: Entry = Entry {
     shader: &SHADER,
-    function: "sort_segments",
+    function: "rank",
     workgroup_size: WG_WIDE,
     bindings: &[
         b(0, Params, Uniform),
+        b(2, Pairs, ReadWrite),
+        b(3, VertexFace, ReadWrite),
+        b(4, EdgeEdge, ReadWrite),
         b(5, Buckets, ReadWrite),
         b(7, PairsSorted, ReadWrite),
         b(8, VertexFaceSorted, ReadWrite),

@@ -139,7 +139,7 @@ pub struct Kernels<T> {
     pub scan_sums: T,
     pub scan_add: T,
     pub order_scatter: T,
-    pub sort_segments: T,
+    pub order_rank: T,
     pub check_order: T,
 }
 
@@ -166,7 +166,7 @@ impl<T> Kernels<T> {
             &self.scan_sums,
             &self.scan_add,
             &self.order_scatter,
-            &self.sort_segments,
+            &self.order_rank,
             &self.check_order,
         ]
         .into_iter()
@@ -194,7 +194,7 @@ impl<T> Kernels<T> {
             scan_sums: f(&self.scan_sums),
             scan_add: f(&self.scan_add),
             order_scatter: f(&self.order_scatter),
-            sort_segments: f(&self.sort_segments),
+            order_rank: f(&self.order_rank),
             check_order: f(&self.check_order),
         }
     }
@@ -277,6 +277,6 @@ pub const KERNELS: Kernels<&'static Entry> = Kernels {
     scan_sums: &canonical_order::SCAN_SUMS,
     scan_add: &canonical_order::SCAN_ADD,
     order_scatter: &canonical_order::SCATTER,
-    sort_segments: &canonical_order::SORT_SEGMENTS,
+    order_rank: &canonical_order::RANK,
     check_order: &canonical_order::CHECK_ORDER,
 };
