@@ -31,10 +31,11 @@ use bind::Bound;
 use policy::check_limits;
 
 /// The GPU outputs, for callers who keep results on the GPU. Record counts are in `counters`
-/// (u32 each: pairs, vertex_face, edge_edge, flags, visits, three reserved, vertex_face_ccd,
-/// edge_edge_ccd); records past capacity were not
-/// written. The contact lists are in canonical order; `pairs` is the traversal's (unordered)
-/// candidate list. Bind groups over these buffers stay valid while `generation` does not
+/// (u32 each: pairs, vertex_face, edge_edge, flags, visits, the cloth–object counts,
+/// vertex_face_ccd, edge_edge_ccd: see `types::C_*`); records past capacity were not
+/// written. The contact lists are in canonical order; `pairs` is the traversal's candidate
+/// list (in canonical order too with [`Config::read_pairs`], else unordered); the CCD lists are
+/// unordered. Bind groups over these buffers stay valid while `generation` does not
 /// change ([`Detector::grow`] replaces them).
 pub struct OutputBuffers<'a> {
     pub pairs: &'a wgpu::Buffer,
@@ -298,8 +299,8 @@ impl Detector {
     pub fn outputs(&self) -> OutputBuffers<'_> {
         OutputBuffers {
             pairs: &self.buffers.pairs,
-            vertex_face: &self.buffers.vertex_face_sorted,
-            edge_edge: &self.buffers.edge_edge_sorted,
+            vertex_face: &self.buffers.vertex_face,
+            edge_edge: &self.buffers.edge_edge,
             vertex_face_ccd: &self.buffers.vertex_face_ccd,
             edge_edge_ccd: &self.buffers.edge_edge_ccd,
             counters: &self.buffers.counters,
