@@ -64,6 +64,8 @@ struct Outcome {
     /// Reported pairs outside the ground truth's query set (undecided by it).
     other_vf: usize,
     other_ee: usize,
+    /// Of those, the ones the f64 reference puts within sqrt(3) delta during the step.
+    other_near: usize,
 }
 
 fn scene(dir: &str, t0: &str, t1: &str, frame: &str) -> Outcome {
@@ -160,10 +162,24 @@ fn scene(dir: &str, t0: &str, t1: &str, frame: &str) -> Outcome {
         near_false,
         other_vf: vf_got.iter().filter(|k| !vf_known.contains(*k)).count(),
         other_ee: ee_got.iter().filter(|k| !ee_known.contains(*k)).count(),
+        other_near: vf_got
+            .iter()
+            .filter(|k| !vf_known.contains(*k))
+            .filter(|&&(v, f)| {
+                let t = tris[f as usize];
+                near([v, t[0], t[1], t[2]], true)
+            })
+            .count()
+            + ee_got
+                .iter()
+                .filter(|k| !ee_known.contains(*k))
+                .filter(|k| near(**k, false))
+                .count(),
     };
     eprintln!(
         "{dir}: true VF {} EE {}; false negatives {}; false positives VF {} EE {} ({} of them \
-         within sqrt(3) delta in f64); reported outside the ground truth's queries VF {} EE {}",
+         within sqrt(3) delta in f64); reported outside the ground truth's queries VF {} EE {} \
+         ({} of them within sqrt(3) delta in f64)",
         out.true_vf,
         out.true_ee,
         out.missed,
@@ -171,7 +187,8 @@ fn scene(dir: &str, t0: &str, t1: &str, frame: &str) -> Outcome {
         out.false_ee,
         out.near_false,
         out.other_vf,
-        out.other_ee
+        out.other_ee,
+        out.other_near
     );
     assert_eq!(out.missed, 0, "{dir}: false negatives");
     assert!(
