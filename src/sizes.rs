@@ -17,6 +17,10 @@ pub const SUBTREE_SLOTS: u32 = 1024;
 pub const REFIT_SPAN: u32 = 9;
 /// Buckets one `canonical_order` scan workgroup handles (keep in sync with WGSL SCAN_BLOCK).
 pub const SCAN_BLOCK: u32 = 1024;
+/// Slots one `axis_split::flags` workgroup scans (keep in sync with WGSL SPLIT_BLOCK).
+pub const SPLIT_BLOCK: u32 = 1024;
+/// Deepest tree `axis_split` builds: 3 * 2^22 keys of 8 bytes fit a 128 MiB binding.
+pub const AXIS_SPLIT_MAX_LEVELS: u32 = 22;
 /// Depth bound of the traversal stack (keep in sync with traverse.wgsl STACK).
 pub const TRAVERSE_STACK: u32 = 32;
 
@@ -61,6 +65,47 @@ pub struct LevelPlan {
     pub sort: Vec<SortStep>,
 }
 
+/// The sort of a padded layout of `slots` slots in blocks of `table[slot].seg`: one
+/// `sort_local` up to min(seg, TILE), then per larger stage its global steps and a local finish
+/// (mode + 1), each step's parameters appended to `table`.
+fn sort_steps(table: &mut Vec<PassParams>, slot: u32, slots: u32) -> Vec<SortStep> {
+    let params = table[slot as usize];
+    let groups = fold_groups(slots, SORT_TILE);
+    let mut sort = vec![SortStep::Local(Dispatch { slot, groups })];
+    let mut kk = SORT_TILE * 2;
+    while kk <= params.seg {
+        let mut j = kk / 2;
+        while j >= SORT_TILE {
+            let s = table.len() as u32;
+            table.push(PassParams { kk, j, ..params });
+            sort.push(SortStep::Global(Dispatch {
+                slot: s,
+                groups: fold_groups(slots / 2, WG_WIDE),
+            }));
+            j /= 2;
+        }
+        let s = table.len() as u32;
+        table.push(PassParams {
+            kk,
+            mode: params.mode | 1,
+            ..params
+        });
+        sort.push(SortStep::Local(Dispatch { slot: s, groups }));
+        kk *= 2;
+    }
+    sort
+}
+
+/// `axis_split`'s dispatches: one three-array sort, then per level above `subtree` `flags`
+/// (one workgroup per [`SPLIT_BLOCK`] slots), `sums` (one workgroup) and `scatter` (one
+/// thread per slot), all over 3 * 2^L slots, at the level's pass-table slot.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct AxisSplitPlan {
+    pub sort: Vec<SortStep>,
+    pub flags: [u32; 2],
+    pub scatter: [u32; 2],
+}
+
 /// How the tree's levels map to dispatches. Every schedule computes the same tree and boxes;
 /// only the dispatch count, and so the speed on a given adapter, differs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -69,6 +114,10 @@ pub struct Schedule {
     pub refit_levels: u32,
     /// Build the bottom levels in one `subtree` dispatch (else four dispatches per level).
     pub subtree: bool,
+    /// Above `subtree`: one sort per axis and a stable partition per level (`axis_split`),
+    /// else a sort per level. Needs `subtree`; meshes past 2^[`AXIS_SPLIT_MAX_LEVELS`]
+    /// triangles sort per level (three arrays would pass the 128 MiB binding limit).
+    pub axis_split: bool,
 }
 
 impl Schedule {
@@ -76,6 +125,7 @@ impl Schedule {
     pub const PER_LEVEL: Self = Self {
         refit_levels: 1,
         subtree: false,
+        axis_split: false,
     };
 }
 
@@ -85,6 +135,7 @@ impl Default for Schedule {
         Self {
             refit_levels: REFIT_SPAN,
             subtree: true,
+            axis_split: true,
         }
     }
 }
@@ -148,6 +199,9 @@ pub struct Plan {
     /// The `subtree` dispatch and the first level it builds: every level whose nodes own at
     /// most [`SUBTREE_SLOTS`] slots (the bottom ten), in one dispatch instead of four each.
     pub subtree: Option<(u32, Dispatch)>,
+    /// The levels above `subtree` from one sort per axis (`axis_split`) instead of a sort per
+    /// level; the same tree.
+    pub axis_split: Option<AxisSplitPlan>,
     /// The pass-parameter table, one entry per slot.
     pub table: Vec<PassParams>,
 }
@@ -168,35 +222,7 @@ impl Plan {
             };
             let slot = table.len() as u32;
             table.push(params);
-            let sort_groups = fold_groups(n, SORT_TILE);
-            let mut sort = vec![SortStep::Local(Dispatch {
-                slot,
-                groups: sort_groups,
-            })];
-            let mut kk = SORT_TILE * 2;
-            while kk <= seg {
-                let mut j = kk / 2;
-                while j >= SORT_TILE {
-                    let s = table.len() as u32;
-                    table.push(PassParams { kk, j, ..params });
-                    sort.push(SortStep::Global(Dispatch {
-                        slot: s,
-                        groups: fold_groups(n / 2, WG_WIDE),
-                    }));
-                    j /= 2;
-                }
-                let s = table.len() as u32;
-                table.push(PassParams {
-                    kk,
-                    mode: 1,
-                    ..params
-                });
-                sort.push(SortStep::Local(Dispatch {
-                    slot: s,
-                    groups: sort_groups,
-                }));
-                kk *= 2;
-            }
+            let sort = sort_steps(&mut table, slot, n);
             levels.push(LevelPlan {
                 level,
                 params,
@@ -212,6 +238,21 @@ impl Plan {
             let groups = fold_groups(n.div_ceil(SUBTREE_SLOTS), 1);
             (first, Dispatch { slot, groups })
         });
+        let axis_split = subtree
+            .filter(|&(first, _)| schedule.axis_split && first > 0)
+            .filter(|_| shape.levels <= AXIS_SPLIT_MAX_LEVELS)
+            .map(|_| {
+                let slot = table.len() as u32;
+                table.push(PassParams {
+                    mode: 2,
+                    ..levels[0].params
+                });
+                AxisSplitPlan {
+                    sort: sort_steps(&mut table, slot, 3 * n),
+                    flags: fold_groups(3 * n, SPLIT_BLOCK),
+                    scatter: fold_groups(3 * n, WG_WIDE),
+                }
+            });
         let mut refit = Vec::new();
         if shape.triangles > 0 {
             let mut top = shape.levels as i64;
@@ -237,6 +278,7 @@ impl Plan {
             levels,
             refit,
             subtree,
+            axis_split,
             table,
         }
     }
@@ -269,7 +311,11 @@ impl Plan {
     /// Dispatches the build records (for reports and tests): centroids, ownership (2), four
     /// stages per level (the sort one or more), and the subtree.
     pub fn build_dispatches(&self) -> usize {
-        let levels: usize = self.per_level().iter().map(|l| 3 + l.sort.len()).sum();
+        let levels: usize = match &self.axis_split {
+            // One sort, then flags, sums and scatter per level.
+            Some(a) => a.sort.len() + 3 * self.per_level().len(),
+            None => self.per_level().iter().map(|l| 3 + l.sort.len()).sum(),
+        };
         1 + 2 + levels + self.subtree.is_some() as usize
     }
 }
@@ -285,6 +331,11 @@ pub struct BufferSizes {
     pub owned: u64,
     pub centroids: u64,
     pub keys: u64,
+    /// `axis_split`'s (16 bytes, unused, without it): two sets of three sorted arrays, the
+    /// per-slot left counts and their block sums.
+    pub axis_keys: u64,
+    pub split_scan: u64,
+    pub split_sums: u64,
     pub node_bounds: u64,
     pub node_axis: u64,
     pub node_range: u64,
@@ -421,6 +472,7 @@ impl BufferSizes {
         let k = shape.triangles as u64;
         let v = num_vertices as u64;
         let buckets = k + 2 * v;
+        let (split, n) = (plan.axis_split.is_some(), shape.virtual_len as u64);
         Self {
             positions: nz(12 * v),
             triangles: nz(12 * k),
@@ -430,6 +482,9 @@ impl BufferSizes {
             owned: nz(4 * k),
             centroids: nz(16 * k),
             keys: nz(8 * shape.virtual_len as u64),
+            axis_keys: nz(if split { 24 * n } else { 0 }),
+            split_scan: nz(if split { 12 * n } else { 0 }),
+            split_sums: nz(if split { 4 * (3 * n).div_ceil(SPLIT_BLOCK as u64) } else { 0 }),
             node_bounds: nz(24 * shape.internal_nodes() as u64),
             node_axis: nz(4 * shape.internal_nodes() as u64),
             node_range: nz(8 * shape.nodes as u64),
@@ -460,6 +515,9 @@ impl BufferSizes {
             + self.owned
             + self.centroids
             + 2 * self.keys
+            + 2 * self.axis_keys
+            + self.split_scan
+            + self.split_sums
             + self.node_bounds
             + self.buckets
             + self.block_sums
@@ -486,6 +544,7 @@ impl BufferSizes {
         [
             ("positions", self.positions),
             ("keys", self.keys),
+            ("axis_keys", self.axis_keys),
             ("nodes", self.nodes),
             ("centroids", self.centroids),
             ("node_bounds", self.node_bounds),

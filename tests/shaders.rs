@@ -72,6 +72,7 @@ fn every_stage_file_is_named_after_its_stage() {
             "r_triangle",
             "longest_axis",
             "bitonic_sort",
+            "axis_split",
             "subdivide",
             "subtree",
             "refit",
@@ -231,6 +232,14 @@ fn shader_constants_match_rust() {
     assert!(body("bitonic_sort").contains(&format!(
         "const TILE: u32 = {}u;",
         selvedge::low_level::sizes::SORT_TILE
+    )));
+    assert!(body("axis_split").contains(&format!(
+        "const SPLIT_BLOCK: u32 = {}u;",
+        selvedge::low_level::sizes::SPLIT_BLOCK
+    )));
+    assert!(body("axis_split").contains(&format!(
+        "const ST: u32 = {}u;",
+        selvedge::low_level::sizes::SUBTREE_SLOTS
     )));
     assert!(body("subtree").contains(&format!(
         "const ST: u32 = {}u;",

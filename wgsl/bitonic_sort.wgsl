@@ -6,6 +6,8 @@
 // `sort_local` (one workgroup per TILE slots): mode 0 loads triangle ids, makes the keys
 //   (ordered bits of the centroid coordinate) and runs every stage up to min(B, TILE) in
 //   workgroup memory; mode 1 finishes stage `kk` for steps j < TILE after `merge_global`.
+//   Modes 2 and 3 (the same, bound over axis_keys): three arrays of 2^L slots, array a keyed by the
+//   centroid on axis a, made from the triangle count alone (axis_split's one sort).
 // `merge_global` (one thread per compare-exchange pair): one step (kk, j) with j >= TILE.
 
 @group(0) @binding(0) var<uniform> params: Params;
@@ -18,6 +20,15 @@ const TILE: u32 = 2048u;
 const PER_THREAD: u32 = 8u; // TILE / 256
 
 var<workgroup> wg_keys: array<vec2<u32>, TILE>;
+
+fn three_axes() -> bool {
+    return (pass_params.mode & 2u) != 0u;
+}
+
+// Slots sorted: one padded layout, or three.
+fn slots() -> u32 {
+    return select(params.virtual_len, 3u * params.virtual_len, three_axes());
+}
 
 fn local_step(base: u32, lid: u32, kk: u32, j: u32) {
     for (var i = 0u; i < PER_THREAD / 2u; i++) {
@@ -41,13 +52,19 @@ fn sort_local(
 ) {
     let base = linear_workgroup(wid, nwg) * TILE;
     let seg = pass_params.seg;
+    let fresh = (pass_params.mode & 1u) == 0u;
     for (var i = 0u; i < PER_THREAD; i++) {
         let p = lid.x + i * 256u;
         let v = base + p;
         var e = vec2<u32>(NONE, NONE);
-        if (v < params.virtual_len) {
+        if (fresh && three_axes() && v < slots()) {
+            let t = v & (params.virtual_len - 1u);
+            if (t < params.num_tris) {
+                e = vec2<u32>(ordered_bits(centroids[t][v >> params.levels]), t);
+            }
+        } else if (v < slots()) {
             e = keys[v];
-            if (pass_params.mode == 0u && e.y != NONE) {
+            if (fresh && e.y != NONE) {
                 let node = pass_params.first_node + v / seg;
                 var axis = 0u;
                 if (node + 1u < params.num_tris) {
@@ -59,7 +76,7 @@ fn sort_local(
         wg_keys[p] = e;
     }
     workgroupBarrier();
-    if (pass_params.mode == 0u) {
+    if (fresh) {
         let top = min(seg, TILE);
         for (var kk = 2u; kk <= top; kk <<= 1u) {
             for (var j = kk >> 1u; j > 0u; j >>= 1u) {
@@ -74,7 +91,7 @@ fn sort_local(
     for (var i = 0u; i < PER_THREAD; i++) {
         let p = lid.x + i * 256u;
         let v = base + p;
-        if (v < params.virtual_len) {
+        if (v < slots()) {
             keys[v] = wg_keys[p];
         }
     }
@@ -87,7 +104,7 @@ fn merge_global(
     @builtin(num_workgroups) nwg: vec3<u32>,
 ) {
     let q = linear_workgroup(wid, nwg) * 256u + lid.x;
-    if (q >= params.virtual_len / 2u) {
+    if (q >= slots() / 2u) {
         return;
     }
     let lo = pair_low(q, pass_params.j);

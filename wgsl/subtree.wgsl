@@ -4,8 +4,8 @@
 // workgroup memory. On a discrete GPU each of those dispatches costs microseconds against
 // nanoseconds of work, and the bottom ten levels are 40 of them.
 //
-// Reads the layout of level `pass.level` (keys, the previous dispatch's output), centroids and
-// node_range; writes node_bounds, node_axis, node_range and leaf_tri for every level below.
+// Reads the layout of level `pass.level` (keys, the previous dispatch's output: subdivide's or
+// axis_split.scatter's, slots past each node's count ignored), centroids and node_range; writes node_bounds, node_axis, node_range and leaf_tri for every level below.
 // The keys of the levels it builds stay in workgroup memory.
 
 @group(0) @binding(0) var<uniform> params: Params;
@@ -57,8 +57,12 @@ fn main(
     for (var i = 0u; i < PER; i++) {
         let p = t + i * 256u;
         var e = vec2<u32>(NONE, NONE);
-        if (base + p < params.virtual_len) {
-            e = keys[base + p];
+        let v = base + p;
+        // Slots past a node's count are padding (axis_split.scatter leaves them unwritten).
+        let seg0 = 1u << (params.levels - pass_params.level);
+        let node0 = (1u << pass_params.level) - 1u + v / seg0;
+        if (v < params.virtual_len && v % seg0 < node_range[node0].y) {
+            e = keys[v];
         }
         wk[p] = e;
     }

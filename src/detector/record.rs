@@ -249,7 +249,30 @@ let k = plan.shape.triangles;
         Some(_) => plan.per_level(),
         None => &plan.levels[..],
     };
+    // Above subtree, from one sort per axis: per level axis_split's flags -> sums -> scatter.
+    if let Some(split) = plan.axis_split.as_ref().filter(|_| subtree.is_some()) {
+        pass_for("selvedge.bitonic_sort", encoder, &mut fused, &mut |p| {
+            record_sort(p, 0, &split.sort, &kn.axis_sort_local, &kn.axis_merge_global)
+        });
+        for lp in levels {
+            let parity = (lp.level % 2) as usize;
+            let at = |groups| Dispatch {
+                slot: lp.slot,
+                groups,
+            };
+            pass_for("selvedge.axis_split", encoder, &mut fused, &mut |p| {
+                kn.split_flags.dispatch(p, parity, at(split.flags));
+                kn.split_sums.dispatch(p, parity, at([1, 1]));
+                kn.split_scatter.dispatch(p, parity, at(split.scatter));
+            });
+        }
+    }
     // Per level: centroid_aabb.bounds -> longest_axis -> bitonic_sort -> subdivide.
+    let levels = if plan.axis_split.is_some() && subtree.is_some() {
+        &[][..]
+    } else {
+        levels
+    };
     for lp in levels {
         let parity = (lp.level % 2) as usize;
         let at = |groups| Dispatch {
@@ -263,12 +286,7 @@ let k = plan.shape.triangles;
             kn.longest_axis.dispatch(p, parity, at(lp.node_groups))
         });
         pass_for("selvedge.bitonic_sort", encoder, &mut fused, &mut |p| {
-            for step in &lp.sort {
-                match *step {
-                    SortStep::Local(d) => kn.sort_local.dispatch(p, parity, d),
-                    SortStep::Global(d) => kn.merge_global.dispatch(p, parity, d),
-                }
-            }
+            record_sort(p, parity, &lp.sort, &kn.sort_local, &kn.merge_global)
         });
         if stop == Some(lp.level) {
             return;
@@ -288,5 +306,21 @@ let k = plan.shape.triangles;
 fn record_refit(pass: &mut wgpu::ComputePass<'_>, plan: &Plan, kn: &Kernels<Bound>) {
     for &d in &plan.refit {
         kn.refit.dispatch(pass, 0, d);
+    }
+}
+
+/// One bitonic sort's steps (a level's, or axis_split's three arrays).
+fn record_sort(
+    pass: &mut wgpu::ComputePass<'_>,
+    parity: usize,
+    steps: &[SortStep],
+    local: &Bound,
+    global: &Bound,
+) {
+    for step in steps {
+        match *step {
+            SortStep::Local(d) => local.dispatch(pass, parity, d),
+            SortStep::Global(d) => global.dispatch(pass, parity, d),
+        }
     }
 }

@@ -3,6 +3,7 @@
 //! bind groups and the shader-contract test are all made from). [`KERNELS`] is the one list of
 //! every entry point; `Detector::record_*` orders them. Stage modules never call each other.
 
+pub mod axis_split;
 pub mod bitonic_sort;
 pub mod canonical_order;
 pub mod centroid_aabb;
@@ -34,6 +35,12 @@ pub enum Res {
     Keys,
     /// The next level's.
     NextKeys,
+    /// `axis_split`'s three per-axis sorted arrays (ping-pong by level parity).
+    AxisKeys,
+    NextAxisKeys,
+    /// `axis_split`'s per-slot left counts (flag in bit 31) and their block sums.
+    SplitScan,
+    SplitSums,
     NodeBounds,
     NodeAxis,
     NodeRange,
@@ -122,6 +129,11 @@ pub struct Kernels<T> {
     pub longest_axis: T,
     pub sort_local: T,
     pub merge_global: T,
+    pub axis_sort_local: T,
+    pub axis_merge_global: T,
+    pub split_flags: T,
+    pub split_sums: T,
+    pub split_scatter: T,
     pub subdivide: T,
     pub subtree: T,
     pub refit: T,
@@ -149,6 +161,11 @@ impl<T> Kernels<T> {
             &self.longest_axis,
             &self.sort_local,
             &self.merge_global,
+            &self.axis_sort_local,
+            &self.axis_merge_global,
+            &self.split_flags,
+            &self.split_sums,
+            &self.split_scatter,
             &self.subdivide,
             &self.subtree,
             &self.refit,
@@ -177,6 +194,11 @@ impl<T> Kernels<T> {
             longest_axis: f(&self.longest_axis),
             sort_local: f(&self.sort_local),
             merge_global: f(&self.merge_global),
+            axis_sort_local: f(&self.axis_sort_local),
+            axis_merge_global: f(&self.axis_merge_global),
+            split_flags: f(&self.split_flags),
+            split_sums: f(&self.split_sums),
+            split_scatter: f(&self.split_scatter),
             subdivide: f(&self.subdivide),
             subtree: f(&self.subtree),
             refit: f(&self.refit),
@@ -234,6 +256,11 @@ pub const KERNELS: Kernels<&'static Entry> = Kernels {
     longest_axis: &longest_axis::MAIN,
     sort_local: &bitonic_sort::SORT_LOCAL,
     merge_global: &bitonic_sort::MERGE_GLOBAL,
+    axis_sort_local: &bitonic_sort::AXIS_SORT_LOCAL,
+    axis_merge_global: &bitonic_sort::AXIS_MERGE_GLOBAL,
+    split_flags: &axis_split::FLAGS,
+    split_sums: &axis_split::SUMS,
+    split_scatter: &axis_split::SCATTER,
     subdivide: &subdivide::MAIN,
     subtree: &subtree::MAIN,
     refit: &refit::CHUNK,

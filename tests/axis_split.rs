@@ -1,0 +1,126 @@
+//! `axis_split` (one sort per axis, a stable partition per level) against the per-level sort
+//! build and the CPU mirror: every node array bit for bit, on meshes full of ties.
+
+mod common;
+
+use common::*;
+use selvedge::cpu;
+use selvedge::low_level::types::Node;
+use selvedge::{Config, Mesh, PassMode, Schedule};
+use selvedge_scenes as scene;
+
+/// Every array the build and the first refit write.
+#[derive(Debug, PartialEq)]
+struct TreeArrays {
+    node_bounds: Vec<u32>,
+    node_axis: Vec<u32>,
+    node_range: Vec<[u32; 2]>,
+    leaf_tri: Vec<u32>,
+    nodes: Vec<Node>,
+    owned: Vec<u32>,
+}
+
+fn built(mesh: &Mesh, schedule: Schedule, mode: PassMode) -> (TreeArrays, selvedge::Detector) {
+    let g = gpu();
+    let config = Config {
+        schedule,
+        ..Config::new(0.01)
+    };
+    let mut det = detector(mesh, config);
+    let mut encoder = g.device.create_command_encoder(&Default::default());
+    det.record_build(&mut encoder, mode, None);
+    det.record_frame(&mut encoder, None);
+    g.queue.submit([encoder.finish()]);
+    let s = det.plan().shape;
+    let b = det.buffers();
+    let internal = s.internal_nodes() as usize;
+    let arrays = TreeArrays {
+        node_bounds: read(&b.node_bounds, 6 * internal),
+        node_axis: read(&b.node_axis, internal),
+        node_range: read(&b.node_range, s.nodes as usize),
+        leaf_tri: read(&b.leaf_tri, s.triangles as usize),
+        nodes: read(&b.nodes, s.nodes as usize),
+        owned: read(&b.owned, s.triangles as usize),
+    };
+    (arrays, det)
+}
+
+/// `mesh` with every triangle repeated `copies` times on vertices of its own at the same
+/// coordinates: equal centroids, told apart only by the triangle index.
+fn repeated(mesh: &Mesh, copies: usize) -> Mesh {
+    let mut positions = vec![];
+    let mut triangles = vec![];
+    for t in &mesh.triangles {
+        for _ in 0..copies {
+            let base = positions.len() as u32;
+            positions.extend(t.iter().map(|&v| mesh.positions[v as usize]));
+            triangles.push([base, base + 1, base + 2]);
+        }
+    }
+    Mesh::new(positions, triangles)
+}
+
+/// A flat grid (every centroid on z = 0) with -0.0 on every third vertex.
+fn flat_signed_zeros(triangles: usize) -> Mesh {
+    let (nx, ny) = scene::grid_dims_for(triangles);
+    let mut mesh = scene::grid_sheet(nx, ny, 0.01);
+    for (i, p) in mesh.positions.iter_mut().enumerate() {
+        if i % 3 == 0 {
+            p[2] = -0.0;
+        }
+    }
+    mesh
+}
+
+fn meshes() -> Vec<(String, Mesh)> {
+    let mut out = vec![];
+    for k in [1usize, 2, 3, 1025, 1500, 4097] {
+        out.push((format!("random {k}"), scene::random_triangles(k, 0.2, k as u64)));
+    }
+    let soup = scene::random_triangles(700, 0.2, 9);
+    out.push(("700 x 3 duplicates".into(), repeated(&soup, 3)));
+    let one = scene::random_triangles(1, 0.2, 3);
+    out.push(("2100 identical".into(), repeated(&one, 2100)));
+    out.push(("flat grid, signed zeros".into(), flat_signed_zeros(5000)));
+    out.push(("folded 3000".into(), scene::folded_cloth(3000, 1)));
+    out
+}
+
+fn check(name: &str, mesh: &Mesh) {
+    let per_level_sort = Schedule {
+        axis_split: false,
+        ..Schedule::default()
+    };
+    let (split, det) = built(mesh, Schedule::default(), PassMode::Fused);
+    let (sorted, old) = built(mesh, per_level_sort, PassMode::Fused);
+    let k = det.plan().shape.triangles;
+    // Above 1024 triangles subtree leaves levels above it: axis_split builds those.
+    assert_eq!(det.plan().axis_split.is_some(), k > 1024, "{name}");
+    assert!(old.plan().axis_split.is_none());
+    if k > 1024 {
+        assert!(det.plan().build_dispatches() <= old.plan().build_dispatches());
+    }
+    assert!(split == sorted, "{name}: axis_split tree differs from the per-level sort's");
+    let tree = cpu::build(&mesh.positions, &mesh.triangles, det.plan());
+    assert_eq!(split.node_bounds, tree.node_bounds, "{name}: centroid bounds");
+    assert_eq!(split.node_axis, tree.node_axis, "{name}: axes");
+    assert_eq!(split.node_range, tree.node_range, "{name}: ranges");
+    assert_eq!(split.leaf_tri, tree.leaf_tri, "{name}: leaves");
+    let (cpu_nodes, _) = cpu::refit(&mesh.positions, &mesh.triangles, &tree, det.plan(), 0.01);
+    assert!(split.nodes == cpu_nodes, "{name}: refit nodes");
+    // One timestamped pass per stage and level: the same tree.
+    let (per_stage, _) = built(mesh, Schedule::default(), PassMode::PerStage);
+    assert!(per_stage == split, "{name}: PerStage passes");
+}
+
+#[test]
+fn axis_split_builds_the_per_level_sort_tree() {
+    for (name, mesh) in meshes() {
+        check(&name, &mesh);
+    }
+}
+
+#[test]
+fn axis_split_at_70k() {
+    check("folded 70000", &scene::folded_cloth(70_000, 4));
+}

@@ -1,0 +1,212 @@
+// axis_split: the levels above `subtree` without a sort per level. bitonic_sort sorts the
+// triangles once per axis (three arrays of 2^L slots in axis_keys, each by (ordered_bits of the
+// centroid on its axis, triangle)); here each level splits every node's segment
+// [x, x + count) of all three arrays by a stable partition, so the children's segments stay
+// sorted on every axis. The left child gets the first left_count(count) triangles of the axis
+// array of the node's longest axis: exactly the set subdivide gives it after a fresh sort, so
+// every node's triangle set, centroid bounds, axis and range are those of the per-level build.
+//
+// `flags` (4 slots per thread, SPLIT_BLOCK per workgroup): the node of each slot, its bounds
+//   (first and last key of each axis array: the min and max of that node's centroids, bit for
+//   bit what centroid_aabb.bounds' atomics give), its axis and whether the slot's triangle goes
+//   left; writes node_bounds, node_axis and the children's node_range (once per node) and
+//   split_scan[e] = the block's exclusive count of left slots before e | the flag in bit 31,
+//   split_sums[block] = the block's count.
+// `sums` (one workgroup): exclusive scan of split_sums.
+// `scatter` (one thread per slot): a left slot moves to x + (left slots of its segment before
+//   it), a right one to x + lc + (right slots before it). Below the last level it builds, the
+//   triangles go to `subtree`'s input instead: the padded layout of the next level.
+
+@group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(1) var<uniform> pass_params: PassParams;
+@group(0) @binding(2) var<storage, read> centroids: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read> axis_keys: array<vec2<u32>>;
+@group(0) @binding(4) var<storage, read_write> split_scan: array<u32>;
+@group(0) @binding(5) var<storage, read_write> split_sums: array<u32>;
+@group(0) @binding(6) var<storage, read_write> node_bounds: array<u32>;
+@group(0) @binding(7) var<storage, read_write> node_axis: array<u32>;
+@group(0) @binding(8) var<storage, read_write> node_range: array<vec2<u32>>;
+@group(0) @binding(9) var<storage, read_write> leaf_tri: array<u32>;
+@group(0) @binding(10) var<storage, read_write> next_axis_keys: array<vec2<u32>>;
+@group(0) @binding(11) var<storage, read_write> next_keys: array<vec2<u32>>;
+
+const WG: u32 = 256u;
+// Slots one `flags` workgroup scans: 4 per thread.
+const SPLIT_BLOCK: u32 = 1024u;
+// `subtree` builds every level whose nodes own at most this many slots (subtree.wgsl ST).
+const ST: u32 = 1024u;
+const COUNT_MASK: u32 = 0x7fffffffu;
+
+// The node of level `pass_params.level` holding sorted position i: (x, count, heap index). The
+// tree is complete, so the ranges follow from k alone (the same Eq. 1 steps as subdivide).
+fn locate(i: u32) -> vec3<u32> {
+    var x = 0u;
+    var count = params.num_tris;
+    var node = 0u;
+    for (var d = 0u; d < pass_params.level; d++) {
+        let lc = left_count(count, params.levels - d);
+        if (i < x + lc) {
+            count = lc;
+            node = 2u * node + 1u;
+        } else {
+            x += lc;
+            count -= lc;
+            node = 2u * node + 2u;
+        }
+    }
+    return vec3<u32>(x, count, node);
+}
+
+fn lp() -> u32 {
+    return params.levels - pass_params.level;
+}
+
+// Whether slot e (array e >> L, position e & (2^L - 1)) holds a triangle that goes left; the
+// slot at a node's start in array 0 also writes the node's bounds, axis and children.
+fn flag_of(e: u32) -> u32 {
+    let n = params.virtual_len;
+    let a = e >> params.levels;
+    let i = e & (n - 1u);
+    if (a >= 3u || i >= params.num_tris) {
+        return 0u;
+    }
+    let r = locate(i);
+    let x = r.x;
+    let count = r.y;
+    let last = x + count - 1u;
+    let enc = array<u32, 6>(~axis_keys[x].x, ~axis_keys[n + x].x, ~axis_keys[2u * n + x].x,
+        axis_keys[last].x, axis_keys[n + last].x, axis_keys[2u * n + last].x);
+    let axis = split_axis(enc);
+    let lc = left_count(count, lp());
+    if (a == 0u && i == x) {
+        let node = r.z;
+        for (var c = 0u; c < 6u; c++) {
+            node_bounds[6u * node + c] = enc[c];
+        }
+        node_axis[node] = axis;
+        node_range[2u * node + 1u] = vec2<u32>(x, lc);
+        node_range[2u * node + 2u] = vec2<u32>(x + lc, count - lc);
+        let k = params.num_tris;
+        if (lc == 1u) {
+            leaf_tri[2u * node + 2u - k] = axis_keys[axis * n + x].y;
+        }
+        if (count - lc == 1u) {
+            leaf_tri[2u * node + 3u - k] = axis_keys[axis * n + x + lc].y;
+        }
+    }
+    if (a == axis) {
+        return select(0u, 1u, i < x + lc);
+    }
+    let t = axis_keys[e].y;
+    let pivot = axis_keys[axis * n + x + lc];
+    return select(0u, 1u, key_greater(pivot, vec2<u32>(ordered_bits(centroids[t][axis]), t)));
+}
+
+var<workgroup> wg_sums: array<u32, 256>;
+
+// Exclusive scan of 4 values per thread across the workgroup (wg_sums[255]: the total).
+fn scan_workgroup(lid: u32, v: vec4<u32>) -> vec4<u32> {
+    let local = vec4<u32>(0u, v.x, v.x + v.y, v.x + v.y + v.z);
+    let total = local.w + v.w;
+    wg_sums[lid] = total;
+    workgroupBarrier();
+    for (var d = 1u; d < WG; d *= 2u) {
+        var add = 0u;
+        if (lid >= d) {
+            add = wg_sums[lid - d];
+        }
+        workgroupBarrier();
+        wg_sums[lid] += add;
+        workgroupBarrier();
+    }
+    return local + vec4<u32>(wg_sums[lid] - total);
+}
+
+fn num_blocks() -> u32 {
+    return (3u * params.virtual_len + SPLIT_BLOCK - 1u) / SPLIT_BLOCK;
+}
+
+@compute @workgroup_size(256)
+fn flags(
+    @builtin(local_invocation_id) lid: vec3<u32>,
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+) {
+    let block = linear_workgroup(wid, nwg);
+    let base = block * SPLIT_BLOCK + 4u * lid.x;
+    var f = vec4<u32>(0u);
+    for (var c = 0u; c < 4u; c++) {
+        f[c] = flag_of(base + c);
+    }
+    let r = scan_workgroup(lid.x, f);
+    for (var c = 0u; c < 4u; c++) {
+        if (base + c < 3u * params.virtual_len) {
+            split_scan[base + c] = r[c] | (f[c] << 31u);
+        }
+    }
+    if (lid.x == WG - 1u && block < num_blocks()) {
+        split_sums[block] = r.w + f.w;
+    }
+}
+
+// One workgroup: the block sums, 1024 at a time with a running carry.
+@compute @workgroup_size(256)
+fn sums(@builtin(local_invocation_id) lid: vec3<u32>) {
+    let blocks = num_blocks();
+    var carry = 0u;
+    for (var start = 0u; start < blocks; start += SPLIT_BLOCK) {
+        var v = vec4<u32>(0u);
+        for (var c = 0u; c < 4u; c++) {
+            let i = start + 4u * lid.x + c;
+            if (i < blocks) {
+                v[c] = split_sums[i];
+            }
+        }
+        let r = scan_workgroup(lid.x, v);
+        let chunk_total = wg_sums[WG - 1u];
+        for (var c = 0u; c < 4u; c++) {
+            let i = start + 4u * lid.x + c;
+            if (i < blocks) {
+                split_sums[i] = carry + r[c];
+            }
+        }
+        carry += chunk_total;
+        workgroupBarrier();
+    }
+}
+
+// Left slots before slot e across all three arrays (split_scan + its block's offset).
+fn lefts_before(e: u32) -> u32 {
+    return (split_scan[e] & COUNT_MASK) + split_sums[e / SPLIT_BLOCK];
+}
+
+@compute @workgroup_size(256)
+fn scatter(
+    @builtin(local_invocation_id) lid: vec3<u32>,
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+) {
+    let e = linear_workgroup(wid, nwg) * WG + lid.x;
+    let n = params.virtual_len;
+    let a = e >> params.levels;
+    let i = e & (n - 1u);
+    if (a >= 3u || i >= params.num_tris) {
+        return;
+    }
+    let r = locate(i);
+    let x = r.x;
+    let lc = left_count(r.y, lp());
+    let left = (split_scan[e] >> 31u) != 0u;
+    let before = lefts_before(e) - lefts_before(a * n + x);
+    let q = select(i - x - before, before, left);
+    let key = axis_keys[e];
+    let half = pass_params.seg >> 1u;
+    if (half > ST) {
+        next_axis_keys[a * n + x + select(lc + q, q, left)] = key;
+    } else if (a == 0u) {
+        // The children's level is subtree's first: child block + q (subtree pads past count).
+        let child = 2u * r.z + select(2u, 1u, left);
+        let block = child - ((2u << pass_params.level) - 1u);
+        next_keys[block * half + q] = vec2<u32>(0u, key.y);
+    }
+}
