@@ -7,6 +7,8 @@ use crate::types::{PassParams, NUM_COUNTERS, PASS_SLOT};
 pub const MAX_GROUPS_PER_DIM: u32 = 65_535;
 /// Slots sorted in workgroup memory by `bitonic_sort::sort_local` (keep in sync with WGSL TILE).
 pub const SORT_TILE: u32 = 2048;
+/// Bitonic steps one `merge_global` dispatch takes (keep in sync with WGSL MERGE_STEPS).
+pub const MERGE_STEPS: u32 = 3;
 /// Workgroup sizes (keep in sync with the WGSL `@workgroup_size`s; checked by tests/shaders.rs).
 pub const WG_WIDE: u32 = 256;
 pub const WG_TRAVERSE: u32 = 64;
@@ -49,7 +51,7 @@ pub fn fold_groups(threads: u32, wg: u32) -> [u32; 2] {
 pub enum SortStep {
     /// `sort_local` (mode 0: fresh keys, all stages up to min(B, TILE); mode 1: finish stage kk).
     Local(Dispatch),
-    /// `merge_global` at (kk, j), j >= TILE.
+    /// `merge_global`: steps j .. j >> (span - 1) of stage kk, all >= TILE.
     Global(Dispatch),
 }
 
@@ -76,13 +78,20 @@ fn sort_steps(table: &mut Vec<PassParams>, slot: u32, slots: u32) -> Vec<SortSte
     while kk <= params.seg {
         let mut j = kk / 2;
         while j >= SORT_TILE {
+            // Up to MERGE_STEPS steps per dispatch, never below TILE.
+            let span = MERGE_STEPS.min((j / SORT_TILE).trailing_zeros() + 1);
             let s = table.len() as u32;
-            table.push(PassParams { kk, j, ..params });
+            table.push(PassParams {
+                kk,
+                j,
+                span,
+                ..params
+            });
             sort.push(SortStep::Global(Dispatch {
                 slot: s,
-                groups: fold_groups(slots / 2, WG_WIDE),
+                groups: fold_groups(slots >> span, WG_WIDE),
             }));
-            j /= 2;
+            j >>= span;
         }
         let s = table.len() as u32;
         table.push(PassParams {
@@ -601,13 +610,26 @@ mod tests {
 
     #[test]
     fn sort_plan_counts() {
-        // 2^16 slots: level 0 sorts blocks of 65536: local + (global 1..5 + local) per stage.
+        // 2^16 slots: level 0 sorts blocks of 65536: local + (global 1..5 steps in dispatches
+        // of up to three, + local) per stage.
         let p = Plan::new(TreeShape::new(36_000), Schedule::default());
         let l0 = &p.levels[0];
         assert_eq!(
             l0.sort.len(),
-            1 + (1 + 1) + (2 + 1) + (3 + 1) + (4 + 1) + (5 + 1)
+            1 + (1 + 1) + (1 + 1) + (1 + 1) + (2 + 1) + (2 + 1)
         );
+        let steps = |sort: &[SortStep]| -> u32 {
+            sort.iter()
+                .map(|s| match s {
+                    SortStep::Global(d) => p.table[d.slot as usize].span,
+                    SortStep::Local(_) => 0,
+                })
+                .sum()
+        };
+        assert_eq!(steps(&l0.sort), 1 + 2 + 3 + 4 + 5);
+        let axes = p.axis_split.as_ref().unwrap();
+        assert_eq!(axes.sort.len(), l0.sort.len());
+        assert_eq!(steps(&axes.sort), 1 + 2 + 3 + 4 + 5);
         assert!(p.levels[5..].iter().all(|l| l.sort.len() == 1));
         assert!(p.table.len() < 200);
     }

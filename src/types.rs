@@ -38,7 +38,8 @@ pub struct PassParams {
     pub mode: u32,
     pub first_node: u32,
     pub node_count: u32,
-    /// Levels a refit chunk climbs, `level` down to `level + 1 - span`.
+    /// Levels a refit chunk climbs, `level` down to `level + 1 - span`; steps one
+    /// `merge_global` dispatch takes.
     pub span: u32,
 }
 const _: () = assert!(std::mem::size_of::<PassParams>() == 32);

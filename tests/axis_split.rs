@@ -124,3 +124,42 @@ fn axis_split_builds_the_per_level_sort_tree() {
 fn axis_split_at_70k() {
     check("folded 70000", &scene::folded_cloth(70_000, 4));
 }
+
+/// Host wall time of `record_build` + submit + wait (median of 7 after 2 warm-ups) for
+/// axis_split and the per-level sort, same device and binary:
+/// `cargo test --release -p selvedge --test axis_split build_time -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn build_time() {
+    let g = gpu();
+    for k in [36_000usize, 100_000] {
+        let mesh = scene::folded_cloth(k, 1);
+        for (label, axis_split) in [("axis_split", true), ("per-level sort", false)] {
+            let schedule = Schedule {
+                axis_split,
+                ..Schedule::default()
+            };
+            let mut det = detector(&mesh, Config { schedule, ..Config::new(0.01) });
+            let mut times = vec![];
+            for round in 0..9 {
+                let t0 = std::time::Instant::now();
+                let mut encoder = g.device.create_command_encoder(&Default::default());
+                det.record_build(&mut encoder, PassMode::Fused, None);
+                g.queue.submit([encoder.finish()]);
+                g.device
+                    .poll(wgpu::PollType::wait_indefinitely())
+                    .unwrap();
+                if round >= 2 {
+                    times.push(t0.elapsed().as_secs_f64() * 1e3);
+                }
+            }
+            times.sort_by(f64::total_cmp);
+            println!(
+                "{k} triangles, {label}: build {:.2} ms (median of 7, min {:.2}), {} dispatches",
+                times[3],
+                times[0],
+                det.plan().build_dispatches()
+            );
+        }
+    }
+}

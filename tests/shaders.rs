@@ -233,6 +233,10 @@ fn shader_constants_match_rust() {
         "const TILE: u32 = {}u;",
         selvedge::low_level::sizes::SORT_TILE
     )));
+    assert!(body("bitonic_sort").contains(&format!(
+        "const MERGE_SLOTS: u32 = {}u;",
+        1u32 << selvedge::low_level::sizes::MERGE_STEPS
+    )));
     assert!(body("axis_split").contains(&format!(
         "const SPLIT_BLOCK: u32 = {}u;",
         selvedge::low_level::sizes::SPLIT_BLOCK

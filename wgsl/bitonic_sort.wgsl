@@ -8,7 +8,7 @@
 //   workgroup memory; mode 1 finishes stage `kk` for steps j < TILE after `merge_global`.
 //   Modes 2 and 3 (the same, bound over axis_keys): three arrays of 2^L slots, array a keyed by the
 //   centroid on axis a, made from the triangle count alone (axis_split's one sort).
-// `merge_global` (one thread per compare-exchange pair): one step (kk, j) with j >= TILE.
+// `merge_global` (one thread per 2^span slots): steps j .. j >> (span - 1) of stage kk, j >= TILE.
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<uniform> pass_params: PassParams;
@@ -97,22 +97,47 @@ fn sort_local(
     }
 }
 
+// Slots one merge_global thread holds: 2^MERGE_STEPS (sizes.rs MERGE_STEPS).
+const MERGE_SLOTS: u32 = 8u;
+
 @compute @workgroup_size(256)
 fn merge_global(
     @builtin(local_invocation_id) lid: vec3<u32>,
     @builtin(workgroup_id) wid: vec3<u32>,
     @builtin(num_workgroups) nwg: vec3<u32>,
 ) {
+    // Steps j, j/2, .., j >> (steps - 1) of stage kk: each thread owns the 2^steps slots that
+    // differ only in those distance bits, so one pass over memory does `steps` steps.
+    let steps = pass_params.span;
+    let per = 1u << steps;
     let q = linear_workgroup(wid, nwg) * 256u + lid.x;
-    if (q >= slots() / 2u) {
+    if (q >= slots() >> steps) {
         return;
     }
-    let lo = pair_low(q, pass_params.j);
-    let hi = lo + pass_params.j;
-    let a = keys[lo];
-    let b = keys[hi];
-    if (key_greater(a, b) == ascending(lo, pass_params.kk, pass_params.seg)) {
-        keys[lo] = b;
-        keys[hi] = a;
+    let low = pass_params.j >> (steps - 1u);
+    let first = ((q & ~(low - 1u)) << steps) | (q & (low - 1u));
+    // Every slot of the group has the same kk bit (kk > j), so one direction.
+    let up = ascending(first, pass_params.kk, pass_params.seg);
+    var v: array<vec2<u32>, MERGE_SLOTS>;
+    for (var c = 0u; c < MERGE_SLOTS; c++) {
+        if (c < per) {
+            v[c] = keys[first + c * low];
+        }
+    }
+    for (var d = MERGE_SLOTS / 2u; d > 0u; d >>= 1u) {
+        if (d < per) {
+            for (var c = 0u; c < MERGE_SLOTS; c++) {
+                if (c < per && (c & d) == 0u && key_greater(v[c], v[c + d]) == up) {
+                    let t = v[c];
+                    v[c] = v[c + d];
+                    v[c + d] = t;
+                }
+            }
+        }
+    }
+    for (var c = 0u; c < MERGE_SLOTS; c++) {
+        if (c < per) {
+            keys[first + c * low] = v[c];
+        }
     }
 }

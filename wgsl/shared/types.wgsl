@@ -30,7 +30,8 @@ struct PassParams {
     mode: u32,       // sort_local: 0 = sort from fresh keys, 1 = finish a merge at stage kk
     first_node: u32, // first heap index of the level (2^level - 1)
     node_count: u32, // nodes of that level handled by this dispatch
-    span: u32,       // refit chunk: levels climbed, `level` down to `level + 1 - span`
+    span: u32,       // refit chunk: levels climbed, `level` down to `level + 1 - span`;
+                     // merge_global: bitonic steps taken
 }
 
 // A BVH node: 32 bytes. `rank` is the largest left-to-right leaf rank under the node, so a
