@@ -1,8 +1,8 @@
 //! Contact records as the caller reads them, in a canonical order.
 
 use crate::types::{
-    GpuEdgeEdge, GpuObstacleEdgeEdge, GpuObstacleFaceVertex, GpuObstacleVertexFace,
-    GpuVertexFace, ADJACENT_BIT,
+    GpuEdgeEdge, GpuObstacleEdgeEdge, GpuObstacleFaceVertex, GpuObstacleVertexFace, GpuVertexFace,
+    ADJACENT_BIT,
 };
 
 /// Two distinct triangles (a < b) whose boxes, each inflated by h/2, overlap.

@@ -493,7 +493,11 @@ impl BufferSizes {
             keys: nz(8 * shape.virtual_len as u64),
             axis_keys: nz(if split { 24 * n } else { 0 }),
             split_scan: nz(if split { 12 * n } else { 0 }),
-            split_sums: nz(if split { 4 * (3 * n).div_ceil(SPLIT_BLOCK as u64) } else { 0 }),
+            split_sums: nz(if split {
+                4 * (3 * n).div_ceil(SPLIT_BLOCK as u64)
+            } else {
+                0
+            }),
             node_bounds: nz(24 * shape.internal_nodes() as u64),
             node_axis: nz(4 * shape.internal_nodes() as u64),
             node_range: nz(8 * shape.nodes as u64),

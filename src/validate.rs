@@ -208,9 +208,30 @@ pub fn compare_cloth_object(
     let h = oracle.h;
     let mut out = Comparison::default();
     let (lo, hi) = (h - band, h + band);
-    compare_set(&found.vf_keys(), &oracle.vertex_face, lo, hi, "cloth-object vertex-face", &mut out);
-    compare_set(&found.fv_keys(), &oracle.face_vertex, lo, hi, "cloth-object face-vertex", &mut out);
-    compare_set(&found.ee_keys(), &oracle.edge_edge, lo, hi, "cloth-object edge-edge", &mut out);
+    compare_set(
+        &found.vf_keys(),
+        &oracle.vertex_face,
+        lo,
+        hi,
+        "cloth-object vertex-face",
+        &mut out,
+    );
+    compare_set(
+        &found.fv_keys(),
+        &oracle.face_vertex,
+        lo,
+        hi,
+        "cloth-object face-vertex",
+        &mut out,
+    );
+    compare_set(
+        &found.ee_keys(),
+        &oracle.edge_edge,
+        lo,
+        hi,
+        "cloth-object edge-edge",
+        &mut out,
+    );
     out
 }
 

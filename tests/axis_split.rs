@@ -5,6 +5,7 @@ mod common;
 
 use common::*;
 use selvedge::cpu;
+use selvedge::low_level::sizes::{Plan, TreeShape};
 use selvedge::low_level::types::Node;
 use selvedge::{Config, Mesh, PassMode, Schedule};
 use selvedge_scenes as scene;
@@ -75,7 +76,10 @@ fn flat_signed_zeros(triangles: usize) -> Mesh {
 fn meshes() -> Vec<(String, Mesh)> {
     let mut out = vec![];
     for k in [1usize, 2, 3, 1025, 1500, 4097] {
-        out.push((format!("random {k}"), scene::random_triangles(k, 0.2, k as u64)));
+        out.push((
+            format!("random {k}"),
+            scene::random_triangles(k, 0.2, k as u64),
+        ));
     }
     let soup = scene::random_triangles(700, 0.2, 9);
     out.push(("700 x 3 duplicates".into(), repeated(&soup, 3)));
@@ -100,9 +104,15 @@ fn check(name: &str, mesh: &Mesh) {
     if k > 1024 {
         assert!(det.plan().build_dispatches() <= old.plan().build_dispatches());
     }
-    assert!(split == sorted, "{name}: axis_split tree differs from the per-level sort's");
+    assert!(
+        split == sorted,
+        "{name}: axis_split tree differs from the per-level sort's"
+    );
     let tree = cpu::build(&mesh.positions, &mesh.triangles, det.plan());
-    assert_eq!(split.node_bounds, tree.node_bounds, "{name}: centroid bounds");
+    assert_eq!(
+        split.node_bounds, tree.node_bounds,
+        "{name}: centroid bounds"
+    );
     assert_eq!(split.node_axis, tree.node_axis, "{name}: axes");
     assert_eq!(split.node_range, tree.node_range, "{name}: ranges");
     assert_eq!(split.leaf_tri, tree.leaf_tri, "{name}: leaves");
@@ -117,6 +127,29 @@ fn check(name: &str, mesh: &Mesh) {
 fn axis_split_builds_the_per_level_sort_tree() {
     for (name, mesh) in meshes() {
         check(&name, &mesh);
+    }
+}
+
+#[test]
+fn cpu_mirror_of_axis_split_builds_the_same_tree() {
+    let mut cases = meshes();
+    for k in [2049usize, 3000, 8193, 20_000] {
+        cases.push((
+            format!("random {k}"),
+            scene::random_triangles(k, 0.05, k as u64),
+        ));
+    }
+    for (name, mesh) in cases {
+        let plan = Plan::new(
+            TreeShape::new(mesh.triangles.len() as u32),
+            Schedule::default(),
+        );
+        let a = cpu::build(&mesh.positions, &mesh.triangles, &plan);
+        let b = cpu::build_axis_split(&mesh.positions, &mesh.triangles, &plan);
+        assert_eq!(a.node_bounds, b.node_bounds, "{name}: centroid bounds");
+        assert_eq!(a.node_axis, b.node_axis, "{name}: axes");
+        assert_eq!(a.node_range, b.node_range, "{name}: ranges");
+        assert_eq!(a.leaf_tri, b.leaf_tri, "{name}: leaves");
     }
 }
 
@@ -139,16 +172,20 @@ fn build_time() {
                 axis_split,
                 ..Schedule::default()
             };
-            let mut det = detector(&mesh, Config { schedule, ..Config::new(0.01) });
+            let mut det = detector(
+                &mesh,
+                Config {
+                    schedule,
+                    ..Config::new(0.01)
+                },
+            );
             let mut times = vec![];
             for round in 0..9 {
                 let t0 = std::time::Instant::now();
                 let mut encoder = g.device.create_command_encoder(&Default::default());
                 det.record_build(&mut encoder, PassMode::Fused, None);
                 g.queue.submit([encoder.finish()]);
-                g.device
-                    .poll(wgpu::PollType::wait_indefinitely())
-                    .unwrap();
+                g.device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
                 if round >= 2 {
                     times.push(t0.elapsed().as_secs_f64() * 1e3);
                 }

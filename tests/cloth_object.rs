@@ -232,9 +232,8 @@ fn an_engine_buffer_obstacle_marked_moving() {
     let cloth = sheet(8, 0.0);
     let ball = sphere([0.0, 0.0, -0.8], 0.3, 8, 12);
     // vec4 positions, as an engine lays them out.
-    let words = |p: &[[f32; 3]]| -> Vec<f32> {
-        p.iter().flat_map(|q| [q[0], q[1], q[2], 1.0]).collect()
-    };
+    let words =
+        |p: &[[f32; 3]]| -> Vec<f32> { p.iter().flat_map(|q| [q[0], q[1], q[2], 1.0]).collect() };
     let buffer = g.device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("engine obstacle"),
         size: 16 * ball.num_vertices() as u64,
@@ -358,7 +357,10 @@ fn components(mesh: &Mesh) -> Vec<Mesh> {
     }
     for t in &mesh.triangles {
         for s in 1..3 {
-            let (a, b) = (root(&mut parent, t[0] as usize), root(&mut parent, t[s] as usize));
+            let (a, b) = (
+                root(&mut parent, t[0] as usize),
+                root(&mut parent, t[s] as usize),
+            );
             parent[a.max(b)] = a.min(b);
         }
     }
@@ -403,15 +405,15 @@ fn two_cubes_close_one_cloth_one_obstacle() {
 #[test]
 fn bunny_obstacle_under_a_sheet() {
     let bunny = external("bunny.ply");
-    let (lo, hi) = bunny.positions.iter().fold(
-        ([f32::MAX; 3], [f32::MIN; 3]),
-        |(lo, hi), p| {
+    let (lo, hi) = bunny
+        .positions
+        .iter()
+        .fold(([f32::MAX; 3], [f32::MIN; 3]), |(lo, hi), p| {
             (
                 std::array::from_fn(|i| lo[i].min(p[i])),
                 std::array::from_fn(|i| hi[i].max(p[i])),
             )
-        },
-    );
+        });
     // A sheet across the bunny's middle (along the longest horizontal extent), cutting it.
     let size = (0..3).map(|i| hi[i] - lo[i]).fold(0.0, f32::max);
     let mut cloth = scene::grid_sheet(16, 16, 1.2 * size / 16.0);

@@ -128,7 +128,10 @@ fn struct_sizes_match_rust() {
             "ObstacleFaceVertex",
             std::mem::size_of::<GpuObstacleFaceVertex>(),
         ),
-        ("ObstacleEdgeEdge", std::mem::size_of::<GpuObstacleEdgeEdge>()),
+        (
+            "ObstacleEdgeEdge",
+            std::mem::size_of::<GpuObstacleEdgeEdge>(),
+        ),
     ] {
         assert_eq!(size_of(name) as usize, size, "{name}");
     }

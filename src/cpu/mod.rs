@@ -2,6 +2,7 @@
 //! f32 operations), parallel with rayon. It is the reference the GPU stages are tested against
 //! and a usable CPU collision path. `brute_force` is the independent f64 oracle.
 
+pub mod axis_split;
 pub mod bitonic_sort;
 pub mod brute_force;
 pub mod canonical_order;
@@ -33,6 +34,16 @@ pub struct Tree {
 
 /// Builds the tree level by level, in the order `Pipeline::record_build` dispatches.
 pub fn build(positions: &[[f32; 3]], triangles: &[[u32; 3]], plan: &Plan) -> Tree {
+    build_from(positions, triangles, plan, false)
+}
+
+/// The same tree the way `plan.axis_split` builds it: the levels above `subtree` from one
+/// sort per axis (`sorted_levels` holds only the levels below).
+pub fn build_axis_split(positions: &[[f32; 3]], triangles: &[[u32; 3]], plan: &Plan) -> Tree {
+    build_from(positions, triangles, plan, true)
+}
+
+fn build_from(positions: &[[f32; 3]], triangles: &[[u32; 3]], plan: &Plan, split: bool) -> Tree {
     let shape = plan.shape;
     let k = shape.triangles;
     let (centroids, mut keys) = centroid_aabb::centroids(positions, triangles, shape.virtual_len);
@@ -53,8 +64,35 @@ pub fn build(positions: &[[f32; 3]], triangles: &[[u32; 3]], plan: &Plan) -> Tre
     }
     // The GPU builds the bottom levels in one `subtree` dispatch; per level it runs these same
     // steps on blocks that share no node, so one loop over every level mirrors both.
+    let mut from = 0;
+    if let (true, Some(_), Some((first, _))) = (split, &plan.axis_split, plan.subtree) {
+        let mut axis_keys = axis_split::sort_axes(k, shape.virtual_len, &centroids);
+        let mut next = axis_keys.clone();
+        for level in &plan.levels[..first as usize] {
+            let mut out = axis_split::NodeArrays {
+                node_bounds: &mut tree.node_bounds,
+                node_axis: &mut tree.node_axis,
+                node_range: &mut tree.node_range,
+                leaf_tri: &mut tree.leaf_tri,
+            };
+            let pass = &level.params;
+            axis_split::split_level(
+                k,
+                shape.levels,
+                pass,
+                &centroids,
+                &axis_keys,
+                &mut next,
+                &mut out,
+            );
+            std::mem::swap(&mut axis_keys, &mut next);
+        }
+        let seg = plan.levels[first as usize].params.seg;
+        keys = axis_split::subtree_layout(first, seg, &axis_keys, &tree.node_range);
+        from = first as usize;
+    }
     let mut next = vec![[NONE, NONE]; keys.len()];
-    for level in &plan.levels {
+    for level in &plan.levels[from..] {
         let pass = &level.params;
         centroid_aabb::bounds(pass, &centroids, &keys, &mut tree.node_bounds);
         longest_axis::longest_axis(k, pass, &tree.node_bounds, &mut tree.node_axis);

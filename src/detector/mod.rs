@@ -307,59 +307,64 @@ impl Detector {
 
 /// Checks an engine vertex buffer's layout and binds the range its positions span.
 fn engine_positions(device: &wgpu::Device, vertices: VertexBuffer<'_>) -> Result<PositionBuffer> {
-        let VertexBuffer {
-            buffer: vertex_buffer,
-            offset_bytes,
-            stride_bytes,
-            num_vertices,
-        } = vertices;
-        if !offset_bytes.is_multiple_of(4) || !stride_bytes.is_multiple_of(4) || stride_bytes < 12 {
-            return Err(Error::BadPositionLayout(format!(
-                "offset {offset_bytes} and stride {stride_bytes} must be multiples of 4, stride >= 12"
-            )));
-        }
-        if !vertex_buffer.usage().contains(wgpu::BufferUsages::STORAGE) {
-            return Err(Error::BadPositionLayout(
-                "the vertex buffer needs BufferUsages::STORAGE".into(),
-            ));
-        }
-        let needed = if num_vertices == 0 {
-            0
-        } else {
-            offset_bytes + (num_vertices as u64 - 1) * stride_bytes + 12
-        };
-        if needed > vertex_buffer.size() {
-            return Err(Error::BadPositionLayout(format!(
-                "{num_vertices} positions need {needed} bytes, the buffer has {}",
-                vertex_buffer.size()
-            )));
-        }
-        // Bind only the range the positions span, from an aligned start: the rest of the
-        // engine's buffer may be larger than a binding can be.
-        let align = u64::from(device.limits().min_storage_buffer_offset_alignment);
-        let start = offset_bytes / align * align;
-        let range = needed.saturating_sub(start).max(16).next_multiple_of(4);
-        let limit = device.limits().max_storage_buffer_binding_size;
-        if range > limit {
-            return Err(Error::DeviceLimit {
-                what: "the engine vertex buffer's position range",
-                limit: "max_storage_buffer_binding_size",
-                needed: range,
-                available: limit,
-            });
-        }
-        Ok(PositionBuffer {
-            buffer: vertex_buffer.clone(),
-            binding_offset: start,
-            binding_size: range.min(vertex_buffer.size() - start),
-            offset_words: ((offset_bytes - start) / 4) as u32,
-            stride_words: (stride_bytes / 4) as u32,
-            owned: false,
-        })
+    let VertexBuffer {
+        buffer: vertex_buffer,
+        offset_bytes,
+        stride_bytes,
+        num_vertices,
+    } = vertices;
+    if !offset_bytes.is_multiple_of(4) || !stride_bytes.is_multiple_of(4) || stride_bytes < 12 {
+        return Err(Error::BadPositionLayout(format!(
+            "offset {offset_bytes} and stride {stride_bytes} must be multiples of 4, stride >= 12"
+        )));
+    }
+    if !vertex_buffer.usage().contains(wgpu::BufferUsages::STORAGE) {
+        return Err(Error::BadPositionLayout(
+            "the vertex buffer needs BufferUsages::STORAGE".into(),
+        ));
+    }
+    let needed = if num_vertices == 0 {
+        0
+    } else {
+        offset_bytes + (num_vertices as u64 - 1) * stride_bytes + 12
+    };
+    if needed > vertex_buffer.size() {
+        return Err(Error::BadPositionLayout(format!(
+            "{num_vertices} positions need {needed} bytes, the buffer has {}",
+            vertex_buffer.size()
+        )));
+    }
+    // Bind only the range the positions span, from an aligned start: the rest of the
+    // engine's buffer may be larger than a binding can be.
+    let align = u64::from(device.limits().min_storage_buffer_offset_alignment);
+    let start = offset_bytes / align * align;
+    let range = needed.saturating_sub(start).max(16).next_multiple_of(4);
+    let limit = device.limits().max_storage_buffer_binding_size;
+    if range > limit {
+        return Err(Error::DeviceLimit {
+            what: "the engine vertex buffer's position range",
+            limit: "max_storage_buffer_binding_size",
+            needed: range,
+            available: limit,
+        });
+    }
+    Ok(PositionBuffer {
+        buffer: vertex_buffer.clone(),
+        binding_offset: start,
+        binding_size: range.min(vertex_buffer.size() - start),
+        offset_words: ((offset_bytes - start) / 4) as u32,
+        stride_words: (stride_bytes / 4) as u32,
+        owned: false,
+    })
 }
 
 /// A mesh's tree parameters (the cloth adds its capacities; an obstacle has no self lists).
-fn mesh_params(topology: &Topology, shape: &TreeShape, pos: &PositionBuffer, config: &Config) -> Params {
+fn mesh_params(
+    topology: &Topology,
+    shape: &TreeShape,
+    pos: &PositionBuffer,
+    config: &Config,
+) -> Params {
     Params {
         num_tris: shape.triangles,
         num_verts: topology.num_vertices,

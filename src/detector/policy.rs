@@ -163,7 +163,10 @@ impl Detector {
 }
 
 /// Whether the largest binding, `(what, needed)` bytes, fits the device.
-pub(super) fn check_limits(device: &wgpu::Device, (what, needed): (&'static str, u64)) -> Result<()> {
+pub(super) fn check_limits(
+    device: &wgpu::Device,
+    (what, needed): (&'static str, u64),
+) -> Result<()> {
     let limits = device.limits();
     for (limit, available) in [
         (

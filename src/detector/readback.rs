@@ -180,7 +180,8 @@ impl Detector {
             let bytes = views.each_ref().map(bytes_of);
             let mut contacts = Contacts::from_gpu_bytes([bytes[0], bytes[1], bytes[2]]);
             // Ordered on the host (the lists are short next to the self lists).
-            contacts.cloth_object = ClothObjectContacts::from_gpu_bytes([bytes[3], bytes[4], bytes[5]]);
+            contacts.cloth_object =
+                ClothObjectContacts::from_gpu_bytes([bytes[3], bytes[4], bytes[5]]);
             drop(views);
             self.unmap_staging();
             if c.flags & FLAG_UNORDERED != 0 {

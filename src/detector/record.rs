@@ -211,7 +211,7 @@ fn record_tree(
     tree: Tree<'_>,
 ) {
     let (plan, b, kn) = tree;
-let k = plan.shape.triangles;
+    let k = plan.shape.triangles;
     encoder.clear_buffer(&b.node_bounds, 0, None);
     encoder.clear_buffer(&b.vertex_owner, 0, None);
     encoder.clear_buffer(&b.edge_owner, 0, None);
@@ -229,19 +229,18 @@ let k = plan.shape.triangles;
         kn.r_triangle_claim.dispatch(&mut pass, 0, wide(k));
         kn.r_triangle_mark.dispatch(&mut pass, 0, wide(k));
     }
-    let mut fused = (mode == PassMode::Fused)
-        .then(|| begin(encoder, "selvedge.build_levels", profiler));
+    let mut fused =
+        (mode == PassMode::Fused).then(|| begin(encoder, "selvedge.build_levels", profiler));
     // In PerStage mode each stage of each level gets its own timestamped pass.
-    let mut pass_for =
-        |label: &'static str,
-         encoder: &mut wgpu::CommandEncoder,
-         fused: &mut Option<wgpu::ComputePass<'static>>,
-         f: &mut dyn FnMut(&mut wgpu::ComputePass<'_>)| {
-            match fused {
-                Some(pass) => f(pass),
-                None => f(&mut begin(encoder, label, profiler)),
-            }
-        };
+    let mut pass_for = |label: &'static str,
+                        encoder: &mut wgpu::CommandEncoder,
+                        fused: &mut Option<wgpu::ComputePass<'static>>,
+                        f: &mut dyn FnMut(&mut wgpu::ComputePass<'_>)| {
+        match fused {
+            Some(pass) => f(pass),
+            None => f(&mut begin(encoder, label, profiler)),
+        }
+    };
     // The bottom levels go to one `subtree` dispatch, except for stage tests that stop
     // after a level's sort (they read that level's keys, which `subtree` keeps on chip).
     let subtree = plan.subtree.filter(|_| stop.is_none());
@@ -252,7 +251,13 @@ let k = plan.shape.triangles;
     // Above subtree, from one sort per axis: per level axis_split's flags -> sums -> scatter.
     if let Some(split) = plan.axis_split.as_ref().filter(|_| subtree.is_some()) {
         pass_for("selvedge.bitonic_sort", encoder, &mut fused, &mut |p| {
-            record_sort(p, 0, &split.sort, &kn.axis_sort_local, &kn.axis_merge_global)
+            record_sort(
+                p,
+                0,
+                &split.sort,
+                &kn.axis_sort_local,
+                &kn.axis_merge_global,
+            )
         });
         for lp in levels {
             let parity = (lp.level % 2) as usize;

@@ -42,7 +42,8 @@ pub fn cloth_object(cloth: &Mesh, obstacles: &[&Mesh], h: f64, band: f64) -> Obj
         // Edges are (low, high) and the lower edge first: a cloth edge precedes any obstacle's.
         for (e, d) in all.edge_edge {
             if e[1] < nv && e[2] >= nv {
-                out.edge_edge.push(([e[0], e[1], id, e[2] - nv, e[3] - nv], d));
+                out.edge_edge
+                    .push(([e[0], e[1], id, e[2] - nv, e[3] - nv], d));
             }
         }
     }
