@@ -9,6 +9,7 @@ use common::gpu;
 use selvedge::cpu::brute_force;
 use selvedge::cpu::cloth_object::CpuObstacle;
 use selvedge::cpu::CpuPipeline;
+use selvedge::low_level::types::ObjectPair;
 use selvedge::{
     Capacities, ClothObjectContacts, Config, Detector, Error, Mesh, ObstacleId, OverflowPolicy,
     Topology, VertexBuffer,
@@ -159,6 +160,8 @@ fn check(name: &str, cloth: &Mesh, obstacles: &[&Mesh], h: f32) -> ClothObjectCo
     let mut det = with_obstacles(cloth, obstacles, Config::new(h));
     let found = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
     check_found(name, &found.cloth_object, cloth, obstacles, h);
+    // Ordered by cloth_object_order on the GPU, not by the host fallback.
+    assert_eq!(det.host_sorts(), 0, "{name}: host sort");
     found.cloth_object
 }
 
@@ -182,6 +185,51 @@ fn sheet_through_a_box() {
     let block = cube([-0.317, -0.251, -0.2], [0.263, 0.309, 0.2]);
     let c = check("sheet through box", &cloth, &[&block], 0.035);
     assert!(!c.vertex_face.is_empty() && !c.face_vertex.is_empty() && !c.edge_edge.is_empty());
+}
+
+/// The two-tree traversal's candidate pairs, GPU == CPU mirror exactly (the same f32 box
+/// arithmetic on both sides), each (cloth triangle, obstacle triangle) once.
+#[test]
+fn traverse_pairs_gpu_equal_cpu() {
+    let g = gpu();
+    let h = 0.05;
+    let cloth = sheet(10, 0.0);
+    let ball = sphere([0.03, 0.0, -0.3], 0.3, 8, 12);
+    let mut det = with_obstacles(&cloth, &[&ball], Config::new(h));
+    pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+    let n = pollster::block_on(det.counts(&g.device))
+        .unwrap()
+        .cloth_object_pairs as usize;
+    let pairs = det.cloth_object_buffers().pairs.clone();
+    let mut gpu_pairs: Vec<ObjectPair> = common::read(&pairs, n);
+    let topo = Topology::new(cloth.num_vertices(), &cloth.triangles).unwrap();
+    let cpu = CpuPipeline::new(&topo, &cloth.positions, true);
+    let (nodes, _) =
+        selvedge::cpu::refit(&cloth.positions, &topo.triangles, &cpu.tree, &cpu.plan, h);
+    let ot = Topology::new(ball.num_vertices(), &ball.triangles).unwrap();
+    let o = CpuObstacle::new(ot, &ball.positions, true);
+    let (onodes, _) =
+        selvedge::cpu::refit(&ball.positions, &o.topology.triangles, &o.tree, &o.plan, h);
+    let mut cpu_pairs = selvedge::cpu::cloth_object::traverse(
+        &nodes,
+        &topo.triangles,
+        &cpu.owned,
+        &onodes,
+        &o.topology.triangles,
+        &o.owned,
+    );
+    let key = |p: &ObjectPair| (p.tris[0], p.tris[1]);
+    gpu_pairs.sort_by_key(key);
+    cpu_pairs.sort_by_key(key);
+    assert!(n > 0);
+    assert!(
+        gpu_pairs == cpu_pairs,
+        "GPU and CPU cloth_object pairs differ"
+    );
+    assert!(
+        gpu_pairs.windows(2).all(|w| key(&w[0]) < key(&w[1])),
+        "a pair twice"
+    );
 }
 
 #[test]
@@ -265,6 +313,14 @@ fn an_engine_buffer_obstacle_marked_moving() {
     let b = det.obstacle_buffers(id);
     assert_eq!((b.offset_words, b.stride_words), (0, 4));
     assert_eq!(b.num_triangles as usize, ball.num_triangles());
+    // A NaN in the engine's buffer is found by the obstacle's refit and reported.
+    let mut bad = words(&at.positions);
+    bad[4] = f32::NAN;
+    g.queue.write_buffer(&buffer, 0, bytemuck::cast_slice(&bad));
+    match pollster::block_on(det.detect(&g.device, &g.queue)) {
+        Err(Error::NonFiniteOnGpu) => {}
+        other => panic!("expected NonFiniteOnGpu, got {other:?}"),
+    }
 }
 
 #[test]
@@ -333,6 +389,14 @@ fn zero_obstacles_leave_the_self_contacts_unchanged() {
     let b = pollster::block_on(with.detect(&g.device, &g.queue)).unwrap();
     assert!(a.same_sets(&b) && b.cloth_object.is_empty());
     assert!(!a.vertex_face.is_empty());
+    // An obstacle added after the cloth's tree is built: the next frame builds its tree.
+    let p = mesh.positions[0];
+    let near = sphere([p[0], p[1], p[2] - 0.2 * h], 2.0 * h, 6, 8);
+    plain.add_obstacle(&g.queue, &near).unwrap();
+    let c = pollster::block_on(plain.detect(&g.device, &g.queue)).unwrap();
+    assert!(a.vertex_face == c.vertex_face && a.edge_edge == c.edge_edge);
+    check_found("added late", &c.cloth_object, &mesh, &[&near], h);
+    assert!(!c.cloth_object.is_empty());
 }
 
 fn external(path: &str) -> Mesh {

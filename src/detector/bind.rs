@@ -72,6 +72,9 @@ pub(super) fn bind_object(
             Res::ObjectVertexFace => whole(&object.vertex_face),
             Res::ObjectFaceVertex => whole(&object.face_vertex),
             Res::ObjectEdgeEdge => whole(&object.edge_edge),
+            Res::ObjectVertexFaceSorted => whole(&object.vertex_face_sorted),
+            Res::ObjectFaceVertexSorted => whole(&object.face_vertex_sorted),
+            Res::ObjectEdgeEdgeSorted => whole(&object.edge_edge_sorted),
             other => cloth.resolve(other, 0),
         };
         let group = make_group(device, k.entry, &k.layout, 0, resolve);
@@ -111,10 +114,22 @@ pub(super) fn bind_all(
     pipelines: &Pipelines,
     buffers: &Buffers,
 ) -> Kernels<Bound> {
+    bind_all_counting_into(device, pipelines, buffers, &buffers.counters)
+}
+
+/// As [`bind_all`], with `counters` for the counters: an obstacle's refit flags non-finite
+/// positions in the cloth's counters, where the frame's check reads them.
+pub(super) fn bind_all_counting_into(
+    device: &wgpu::Device,
+    pipelines: &Pipelines,
+    buffers: &Buffers,
+    counters: &wgpu::Buffer,
+) -> Kernels<Bound> {
     pipelines.kernels.map(|k| {
         let groups = std::array::from_fn(|parity| {
-            make_group(device, k.entry, &k.layout, parity, |res| {
-                buffers.resolve(res, parity)
+            make_group(device, k.entry, &k.layout, parity, |res| match res {
+                Res::Counters => whole(counters),
+                other => buffers.resolve(other, parity),
             })
         });
         Bound {

@@ -27,7 +27,8 @@ pub struct ObstacleBuffers<'a> {
     pub num_triangles: u32,
 }
 
-/// The cloth–object lists on the GPU (unordered: `Detector::detect` returns them sorted).
+/// The cloth–object lists on the GPU, in canonical order (unless the frame's flags have
+/// `FLAG_UNORDERED`, as for the self lists).
 /// Counts in `counters` slots `C_OVF`, `C_OFV`, `C_OEE` (5, 6, 7).
 pub struct ClothObjectBuffers<'a> {
     pub vertex_face: &'a wgpu::Buffer,
@@ -53,12 +54,17 @@ pub(super) struct Obstacle {
 }
 
 /// The lists all obstacles append to, and each obstacle's pair range and indirect grid.
-pub(crate) struct ObjectBuffers {
+pub struct ObjectBuffers {
     pub sizes: ObjectSizes,
     pub pairs: wgpu::Buffer,
     pub vertex_face: wgpu::Buffer,
     pub face_vertex: wgpu::Buffer,
     pub edge_edge: wgpu::Buffer,
+    /// The same lists in canonical order (`cloth_object_order`).
+    pub vertex_face_sorted: wgpu::Buffer,
+    pub face_vertex_sorted: wgpu::Buffer,
+    pub edge_edge_sorted: wgpu::Buffer,
+    /// The ordering's indirect grid at 0, obstacle o's narrow-phase grid at 16 (o + 1).
     pub args: wgpu::Buffer,
     pub ranges: wgpu::Buffer,
 }
@@ -88,6 +94,9 @@ impl ObjectBuffers {
             vertex_face: make("selvedge.cloth_object.vertex_face", sizes.vf, st),
             face_vertex: make("selvedge.cloth_object.face_vertex", sizes.fv, st),
             edge_edge: make("selvedge.cloth_object.edge_edge", sizes.ee, st),
+            vertex_face_sorted: make("selvedge.cloth_object.vertex_face_sorted", sizes.vf, st),
+            face_vertex_sorted: make("selvedge.cloth_object.face_vertex_sorted", sizes.fv, st),
+            edge_edge_sorted: make("selvedge.cloth_object.edge_edge_sorted", sizes.ee, st),
             args: make(
                 "selvedge.cloth_object.args",
                 sizes.args,
@@ -164,7 +173,12 @@ impl Detector {
         );
         let params = mesh_params(&topology, &shape, &buffers.positions, &self.config);
         queue.write_buffer(&buffers.params, 0, bytemuck::bytes_of(&params));
-        let kernels = bind::bind_all(&device, &self.pipelines, &buffers);
+        let kernels = bind::bind_all_counting_into(
+            &device,
+            &self.pipelines,
+            &buffers,
+            &self.buffers.counters,
+        );
         let uniform = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("selvedge.cloth_object.params"),
             size: std::mem::size_of::<ObjectParams>() as u64,
@@ -271,6 +285,11 @@ impl Detector {
             num_vertices: o.topology.num_vertices,
             num_triangles: o.topology.num_triangles(),
         }
+    }
+
+    /// The cloth_object buffers (candidate pairs, raw and ordered lists), for stage tests.
+    pub fn cloth_object_buffers(&self) -> &ObjectBuffers {
+        &self.object
     }
 
     /// The obstacle's mesh topology.
