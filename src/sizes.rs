@@ -638,4 +638,27 @@ mod tests {
         assert!(p.levels[5..].iter().all(|l| l.sort.len() == 1));
         assert!(p.table.len() < 200);
     }
+
+    #[test]
+    fn axis_split_dispatches() {
+        let old = Schedule {
+            axis_split: false,
+            ..Schedule::default()
+        };
+        let count = |k, s| Plan::new(TreeShape::new(k), s).build_dispatches();
+        // 36k (L = 16): centroids + ownership (3), the three-array sort (13), six levels of
+        // flags + sums + scatter (18), subtree (1); a sort per level needs 61.
+        assert_eq!(count(36_000, Schedule::default()), 35);
+        assert_eq!(count(36_000, old), 61);
+        // 1M (L = 20): 3 + 28 + 30 + 1.
+        assert_eq!(count(1_000_000, Schedule::default()), 62);
+        assert_eq!(count(1_000_000, old), 161);
+        // Bytes per slot it adds: two sets of three arrays of (key, id), the scan and its sums.
+        let shape = TreeShape::new(36_000);
+        let plan = Plan::new(shape, Schedule::default());
+        let b = BufferSizes::new(18_000, 54_000, &shape, &Capacities::default(), &plan, false);
+        let n = shape.virtual_len as u64;
+        assert_eq!(2 * b.axis_keys + b.split_scan, 60 * n);
+        assert_eq!(b.split_sums, 4 * 3 * n / SPLIT_BLOCK as u64);
+    }
 }
