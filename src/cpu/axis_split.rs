@@ -9,16 +9,18 @@ use super::subdivide::left_count;
 /// bitonic_sort modes 2 and 3: three arrays of `n` slots, array a sorted by (centroid on axis a,
 /// triangle), sentinels last.
 pub fn sort_axes(num_tris: u32, n: u32, centroids: &[[f32; 4]]) -> Vec<[u32; 2]> {
-    let mut keys = Vec::with_capacity(3 * n as usize);
-    for a in 0..3 {
-        let start = keys.len();
-        keys.extend((0..n).map(|t| match t < num_tris {
-            true => [ordered_bits(centroids[t as usize][a]), t],
-            false => [NONE, NONE],
-        }));
-        keys[start..].sort_unstable();
-    }
-    keys
+    (0..3)
+        .flat_map(|a| {
+            let mut keys: Vec<[u32; 2]> = (0..n)
+                .map(|t| match t < num_tris {
+                    true => [ordered_bits(centroids[t as usize][a]), t],
+                    false => [NONE, NONE],
+                })
+                .collect();
+            keys.sort_unstable();
+            keys
+        })
+        .collect()
 }
 
 /// The outputs `flags` writes per node.
