@@ -106,8 +106,8 @@ fn sort_steps(table: &mut Vec<PassParams>, slot: u32, slots: u32) -> Vec<SortSte
 }
 
 /// `axis_split`'s dispatches: one three-array sort, then per level above `subtree` `flags`
-/// (one workgroup per [`SPLIT_BLOCK`] slots), `sums` (one workgroup) and `scatter` (one
-/// thread per slot), all over 3 * 2^L slots, at the level's pass-table slot.
+/// (one workgroup per [`SPLIT_BLOCK`] slots) and `scatter` (one thread per slot), both over
+/// 3 * 2^L slots, at the level's pass-table slot.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct AxisSplitPlan {
     pub sort: Vec<SortStep>,
@@ -321,8 +321,8 @@ impl Plan {
     /// stages per level (the sort one or more), and the subtree.
     pub fn build_dispatches(&self) -> usize {
         let levels: usize = match &self.axis_split {
-            // One sort, then flags, sums and scatter per level.
-            Some(a) => a.sort.len() + 3 * self.per_level().len(),
+            // One sort, then flags and scatter per level.
+            Some(a) => a.sort.len() + 2 * self.per_level().len(),
             None => self.per_level().iter().map(|l| 3 + l.sort.len()).sum(),
         };
         1 + 2 + levels + self.subtree.is_some() as usize
@@ -647,11 +647,11 @@ mod tests {
         };
         let count = |k, s| Plan::new(TreeShape::new(k), s).build_dispatches();
         // 36k (L = 16): centroids + ownership (3), the three-array sort (13), six levels of
-        // flags + sums + scatter (18), subtree (1); a sort per level needs 61.
-        assert_eq!(count(36_000, Schedule::default()), 35);
+        // flags + scatter (12), subtree (1); a sort per level needs 61.
+        assert_eq!(count(36_000, Schedule::default()), 29);
         assert_eq!(count(36_000, old), 61);
-        // 1M (L = 20): 3 + 28 + 30 + 1.
-        assert_eq!(count(1_000_000, Schedule::default()), 62);
+        // 1M (L = 20): 3 + 28 + 20 + 1.
+        assert_eq!(count(1_000_000, Schedule::default()), 52);
         assert_eq!(count(1_000_000, old), 161);
         // Bytes per slot it adds: two sets of three arrays of (key, id), the scan and its sums.
         let shape = TreeShape::new(36_000);

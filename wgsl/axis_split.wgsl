@@ -12,10 +12,11 @@
 //   left; writes node_bounds, node_axis and the children's node_range (once per node) and
 //   split_scan[e] = the block's exclusive count of left slots before e | the flag in bit 31,
 //   split_sums[block] = the block's count.
-// `sums` (one workgroup): exclusive scan of split_sums.
 // `scatter` (one thread per slot): a left slot moves to x + (left slots of its segment before
-//   it), a right one to x + lc + (right slots before it). Below the last level it builds, the
-//   triangles go to `subtree`'s input instead: the padded layout of the next level.
+//   it), a right one to x + lc + (right slots before it); each workgroup adds up the block
+//   counts between its segments' starts and itself (no scan dispatch in between). Below the
+//   last level it builds, the triangles go to `subtree`'s input instead: the padded layout of
+//   the next level.
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<uniform> pass_params: PassParams;
@@ -149,35 +150,25 @@ fn flags(
     }
 }
 
-// One workgroup: the block sums, 1024 at a time with a running carry.
-@compute @workgroup_size(256)
-fn sums(@builtin(local_invocation_id) lid: vec3<u32>) {
-    let blocks = num_blocks();
-    var carry = 0u;
-    for (var start = 0u; start < blocks; start += SPLIT_BLOCK) {
-        var v = vec4<u32>(0u);
-        for (var c = 0u; c < 4u; c++) {
-            let i = start + 4u * lid.x + c;
-            if (i < blocks) {
-                v[c] = split_sums[i];
-            }
+var<workgroup> wg_pair: array<vec2<u32>, 256>;
+
+// Sum of split_sums[b] for b in [lo.x, end) and [lo.y, end), lo.x <= lo.y, over the workgroup
+// (at most N / SPLIT_BLOCK / 256 loads per thread).
+fn block_sums(lid: u32, lo: vec2<u32>, end: u32) -> vec2<u32> {
+    var acc = vec2<u32>(0u);
+    for (var b = lo.x + lid; b < end; b += WG) {
+        let v = split_sums[b];
+        acc += vec2<u32>(v, select(0u, v, b >= lo.y));
+    }
+    wg_pair[lid] = acc;
+    workgroupBarrier();
+    for (var d = WG / 2u; d > 0u; d >>= 1u) {
+        if (lid < d) {
+            wg_pair[lid] += wg_pair[lid + d];
         }
-        let r = scan_workgroup(lid.x, v);
-        let chunk_total = wg_sums[WG - 1u];
-        for (var c = 0u; c < 4u; c++) {
-            let i = start + 4u * lid.x + c;
-            if (i < blocks) {
-                split_sums[i] = carry + r[c];
-            }
-        }
-        carry += chunk_total;
         workgroupBarrier();
     }
-}
-
-// Left slots before slot e across all three arrays (split_scan + its block's offset).
-fn lefts_before(e: u32) -> u32 {
-    return (split_scan[e] & COUNT_MASK) + split_sums[e / SPLIT_BLOCK];
+    return wg_pair[0];
 }
 
 @compute @workgroup_size(256)
@@ -186,18 +177,34 @@ fn scatter(
     @builtin(workgroup_id) wid: vec3<u32>,
     @builtin(num_workgroups) nwg: vec3<u32>,
 ) {
-    let e = linear_workgroup(wid, nwg) * WG + lid.x;
+    let w = linear_workgroup(wid, nwg);
     let n = params.virtual_len;
-    let a = e >> params.levels;
-    let i = e & (n - 1u);
-    if (a >= 3u || i >= params.num_tris) {
+    let k = params.num_tris;
+    // A workgroup's slots lie in one array and one scan block, and in at most two segments
+    // (upper-level nodes hold more than ST triangles); all of this is uniform in the workgroup.
+    let start = w * WG;
+    let a = start >> params.levels;
+    let i0 = start & (n - 1u);
+    if (a >= 3u || i0 >= k) {
+        return;
+    }
+    let lo = vec2<u32>(locate(i0).x, locate(min(i0 + WG - 1u, k - 1u)).x) + a * n;
+    let sums = block_sums(lid.x, lo / SPLIT_BLOCK, start / SPLIT_BLOCK);
+    let e = start + lid.x;
+    let i = i0 + lid.x;
+    if (i >= k) {
         return;
     }
     let r = locate(i);
     let x = r.x;
     let lc = left_count(r.y, lp());
-    let left = (split_scan[e] >> 31u) != 0u;
-    let before = lefts_before(e) - lefts_before(a * n + x);
+    let s = split_scan[e];
+    let left = (s >> 31u) != 0u;
+    // Left slots of the segment before e: the block scans' difference plus the whole blocks
+    // between the segment's block and e's.
+    let head = a * n + x;
+    let before = (s & COUNT_MASK) - (split_scan[head] & COUNT_MASK)
+        + select(sums.y, sums.x, head == lo.x);
     let q = select(i - x - before, before, left);
     let key = axis_keys[e];
     let half = pass_params.seg >> 1u;

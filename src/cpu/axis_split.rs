@@ -31,7 +31,7 @@ pub struct NodeArrays<'a> {
     pub leaf_tri: &'a mut [u32],
 }
 
-/// `flags` + `sums` + `scatter` for one level: per node its bounds from the first and last key
+/// `flags` + `scatter` for one level: per node its bounds from the first and last key
 /// of each array, its axis, the children's ranges, and each array's segment partitioned stably
 /// (left child: the first left_count triangles of the axis array) into `next`.
 pub fn split_level(

@@ -266,7 +266,7 @@ fn record_tree(
         Some(_) => plan.per_level(),
         None => &plan.levels[..],
     };
-    // Above subtree, from one sort per axis: per level axis_split's flags -> sums -> scatter.
+    // Above subtree, from one sort per axis: per level axis_split's flags -> scatter.
     if let Some(split) = plan.axis_split.as_ref().filter(|_| subtree.is_some()) {
         pass_for("selvedge.bitonic_sort", encoder, &mut fused, &mut |p| {
             record_sort(
@@ -285,7 +285,6 @@ fn record_tree(
             };
             pass_for("selvedge.axis_split", encoder, &mut fused, &mut |p| {
                 kn.split_flags.dispatch(p, parity, at(split.flags));
-                kn.split_sums.dispatch(p, parity, at([1, 1]));
                 kn.split_scatter.dispatch(p, parity, at(split.scatter));
             });
         }

@@ -1,6 +1,6 @@
 //! `wgsl/axis_split.wgsl`: the levels above `subtree` from one sort per axis (bitonic_sort's
-//! three-array mode): per level the split flags with a block scan, the block sums, and a stable
-//! partition of every node's segment in all three arrays.
+//! three-array mode): per level the split flags with a block scan, then a stable partition of
+//! every node's segment in all three arrays.
 
 use super::{b, Access::*, Entry, Res::*};
 use crate::shaders::{stage_shader, Shader};
@@ -24,13 +24,6 @@ pub const FLAGS: Entry = Entry {
         b(8, NodeRange, ReadWrite),
         b(9, LeafTri, ReadWrite),
     ],
-};
-
-pub const SUMS: Entry = Entry {
-    shader: &SHADER,
-    function: "sums",
-    workgroup_size: WG_WIDE,
-    bindings: &[b(0, Params, Uniform), b(5, SplitSums, ReadWrite)],
 };
 
 pub const SCATTER: Entry = Entry {
