@@ -106,8 +106,8 @@ fn sort_steps(table: &mut Vec<PassParams>, slot: u32, slots: u32) -> Vec<SortSte
 }
 
 /// `axis_split`'s dispatches: one three-array sort, then per level above `subtree` `flags`
-/// (one workgroup per [`SPLIT_BLOCK`] slots) and `scatter` (one thread per slot), both over
-/// 3 * 2^L slots, at the level's pass-table slot.
+/// and `scatter` (both one workgroup per [`SPLIT_BLOCK`] of the 3 * 2^L slots), at the
+/// level's pass-table slot.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct AxisSplitPlan {
     pub sort: Vec<SortStep>,
@@ -259,7 +259,7 @@ impl Plan {
                 AxisSplitPlan {
                     sort: sort_steps(&mut table, slot, 3 * n),
                     flags: fold_groups(3 * n, SPLIT_BLOCK),
-                    scatter: fold_groups(3 * n, WG_WIDE),
+                    scatter: fold_groups(3 * n, SPLIT_BLOCK),
                 }
             });
         let mut refit = Vec::new();

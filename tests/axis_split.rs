@@ -180,23 +180,43 @@ fn build_time() {
                 },
             );
             let mut times = vec![];
+            let mut cpu0 = 0.0;
             for round in 0..9 {
                 let t0 = std::time::Instant::now();
                 let mut encoder = g.device.create_command_encoder(&Default::default());
                 det.record_build(&mut encoder, PassMode::Fused, None);
                 g.queue.submit([encoder.finish()]);
                 g.device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
+                if round == 1 {
+                    cpu0 = cpu_ms();
+                }
                 if round >= 2 {
                     times.push(t0.elapsed().as_secs_f64() * 1e3);
                 }
             }
+            let cpu = (cpu_ms() - cpu0) / 7.0;
             times.sort_by(f64::total_cmp);
             println!(
-                "{k} triangles, {label}: build {:.2} ms (median of 7, min {:.2}), {} dispatches",
+                "{k} triangles, {label}: build {:.2} ms (median of 7, min {:.2}), CPU time {:.0} ms per build, {} dispatches",
                 times[3],
                 times[0],
+                cpu,
                 det.plan().build_dispatches()
             );
         }
     }
+}
+
+/// CPU time of this process (all threads: lavapipe's work, whatever else the machine runs), ms.
+fn cpu_ms() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap();
+    let fields: Vec<&str> = stat
+        .rsplit(')')
+        .next()
+        .unwrap()
+        .split_whitespace()
+        .collect();
+    // utime and stime (fields 14 and 15 of the whole line), in clock ticks of 10 ms.
+    let ticks: f64 = fields[11].parse::<f64>().unwrap() + fields[12].parse::<f64>().unwrap();
+    ticks * 10.0
 }

@@ -12,7 +12,7 @@
 //   left; writes node_bounds, node_axis and the children's node_range (once per node) and
 //   split_scan[e] = the block's exclusive count of left slots before e | the flag in bit 31,
 //   split_sums[block] = the block's count.
-// `scatter` (one thread per slot): a left slot moves to x + (left slots of its segment before
+// `scatter` (4 slots per thread, SPLIT_BLOCK per workgroup): a left slot moves to x + (left slots of its segment before
 //   it), a right one to x + lc + (right slots before it); each workgroup adds up the block
 //   counts between its segments' starts and itself (no scan dispatch in between). Below the
 //   last level it builds, the triangles go to `subtree`'s input instead: the padded layout of
@@ -62,15 +62,21 @@ fn lp() -> u32 {
     return params.levels - pass_params.level;
 }
 
-// Whether slot e (array e >> L, position e & (2^L - 1)) holds a triangle that goes left; the
-// slot at a node's start in array 0 also writes the node's bounds, axis and children.
-fn flag_of(e: u32) -> u32 {
+// A node of this level as `flags` sees it: its segment, axis, left count and the axis array's
+// first right entry (the pivot).
+struct Split {
+    x: u32,
+    count: u32,
+    node: u32,
+    axis: u32,
+    lc: u32,
+    pivot: vec2<u32>,
+}
+
+// The node holding sorted position i; the thread at its start in array 0 (`lead`) also writes
+// its bounds, axis and children.
+fn split_of(i: u32, lead: bool) -> Split {
     let n = params.virtual_len;
-    let a = e >> params.levels;
-    let i = e & (n - 1u);
-    if (a >= 3u || i >= params.num_tris) {
-        return 0u;
-    }
     let r = locate(i);
     let x = r.x;
     let count = r.y;
@@ -79,7 +85,8 @@ fn flag_of(e: u32) -> u32 {
         axis_keys[last].x, axis_keys[n + last].x, axis_keys[2u * n + last].x);
     let axis = split_axis(enc);
     let lc = left_count(count, lp());
-    if (a == 0u && i == x) {
+    let pivot = axis_keys[axis * n + x + lc];
+    if (lead && i == x) {
         let node = r.z;
         for (var c = 0u; c < 6u; c++) {
             node_bounds[6u * node + c] = enc[c];
@@ -92,15 +99,19 @@ fn flag_of(e: u32) -> u32 {
             leaf_tri[2u * node + 2u - k] = axis_keys[axis * n + x].y;
         }
         if (count - lc == 1u) {
-            leaf_tri[2u * node + 3u - k] = axis_keys[axis * n + x + lc].y;
+            leaf_tri[2u * node + 3u - k] = pivot.y;
         }
     }
-    if (a == axis) {
-        return select(0u, 1u, i < x + lc);
+    return Split(x, count, r.z, axis, lc, pivot);
+}
+
+// Whether the triangle at slot e (array a, position i of node sp) goes left.
+fn goes_left(e: u32, a: u32, i: u32, sp: Split) -> u32 {
+    if (a == sp.axis) {
+        return select(0u, 1u, i < sp.x + sp.lc);
     }
     let t = axis_keys[e].y;
-    let pivot = axis_keys[axis * n + x + lc];
-    return select(0u, 1u, key_greater(pivot, vec2<u32>(ordered_bits(centroids[t][axis]), t)));
+    return select(0u, 1u, key_greater(sp.pivot, vec2<u32>(ordered_bits(centroids[t][sp.axis]), t)));
 }
 
 var<workgroup> wg_sums: array<u32, 256>;
@@ -135,9 +146,20 @@ fn flags(
 ) {
     let block = linear_workgroup(wid, nwg);
     let base = block * SPLIT_BLOCK + 4u * lid.x;
+    // The thread's 4 slots are consecutive: one node's, but where a segment starts.
+    let n = params.virtual_len;
     var f = vec4<u32>(0u);
+    var sp = Split(0u, 0u, 0u, 0u, 0u, vec2<u32>(0u));
     for (var c = 0u; c < 4u; c++) {
-        f[c] = flag_of(base + c);
+        let e = base + c;
+        let a = e >> params.levels;
+        let i = e & (n - 1u);
+        if (a < 3u && i < params.num_tris) {
+            if (c == 0u || i == sp.x + sp.count) {
+                sp = split_of(i, a == 0u);
+            }
+            f[c] = goes_left(e, a, i, sp);
+        }
     }
     let r = scan_workgroup(lid.x, f);
     for (var c = 0u; c < 4u; c++) {
@@ -177,22 +199,30 @@ fn scatter(
     @builtin(workgroup_id) wid: vec3<u32>,
     @builtin(num_workgroups) nwg: vec3<u32>,
 ) {
-    let w = linear_workgroup(wid, nwg);
+    // One workgroup per scan block (flags' layout): its slots lie in one array and in at most
+    // two segments (upper-level nodes hold more than ST triangles); uniform in the workgroup.
+    let block = linear_workgroup(wid, nwg);
     let n = params.virtual_len;
     let k = params.num_tris;
-    // A workgroup's slots lie in one array and one scan block, and in at most two segments
-    // (upper-level nodes hold more than ST triangles); all of this is uniform in the workgroup.
-    let start = w * WG;
+    let start = block * SPLIT_BLOCK;
     let a = start >> params.levels;
     let i0 = start & (n - 1u);
     if (a >= 3u || i0 >= k) {
         return;
     }
-    let lo = vec2<u32>(locate(i0).x, locate(min(i0 + WG - 1u, k - 1u)).x) + a * n;
-    let sums = block_sums(lid.x, lo / SPLIT_BLOCK, start / SPLIT_BLOCK);
-    let e = start + lid.x;
-    let i = i0 + lid.x;
-    if (i >= k) {
+    let lo = vec2<u32>(locate(i0).x, locate(min(i0 + SPLIT_BLOCK - 1u, k - 1u)).x) + a * n;
+    let sums = block_sums(lid.x, lo / SPLIT_BLOCK, block);
+    for (var c = 0u; c < 4u; c++) {
+        move_slot(start + lid.x + c * WG, a, lo.x, sums);
+    }
+}
+
+// Slot e's triangle to its place in the children's segments (sums: the left slots of the
+// blocks from each of the two segments' first block up to e's).
+fn move_slot(e: u32, a: u32, first_head: u32, sums: vec2<u32>) {
+    let n = params.virtual_len;
+    let i = e & (n - 1u);
+    if (i >= params.num_tris) {
         return;
     }
     let r = locate(i);
@@ -200,11 +230,11 @@ fn scatter(
     let lc = left_count(r.y, lp());
     let s = split_scan[e];
     let left = (s >> 31u) != 0u;
-    // Left slots of the segment before e: the block scans' difference plus the whole blocks
-    // between the segment's block and e's.
+    // Left slots of the segment before e: the difference of the two block scans plus the
+    // whole blocks in between.
     let head = a * n + x;
     let before = (s & COUNT_MASK) - (split_scan[head] & COUNT_MASK)
-        + select(sums.y, sums.x, head == lo.x);
+        + select(sums.y, sums.x, head == first_head);
     let q = select(i - x - before, before, left);
     let key = axis_keys[e];
     let half = pass_params.seg >> 1u;
@@ -213,7 +243,7 @@ fn scatter(
     } else if (a == 0u) {
         // The children's level is subtree's first: child block + q (subtree pads past count).
         let child = 2u * r.z + select(2u, 1u, left);
-        let block = child - ((2u << pass_params.level) - 1u);
-        next_keys[block * half + q] = vec2<u32>(0u, key.y);
+        let first_child = (2u << pass_params.level) - 1u;
+        next_keys[(child - first_child) * half + q] = vec2<u32>(0u, key.y);
     }
 }
