@@ -48,8 +48,8 @@ pub mod validate;
 
 pub use config::{Config, OverflowPolicy, PassMode};
 pub use contacts::{
-    ClothObjectContacts, Contacts, EdgeEdge, ObstacleEdgeEdge, ObstacleFaceVertex,
-    ObstacleVertexFace, RawContacts, TrianglePair, VertexFace,
+    ClothObjectContacts, Contacts, EdgeEdge, EdgeEdgeCcd, ObstacleEdgeEdge, ObstacleFaceVertex,
+    ObstacleVertexFace, RawContacts, TrianglePair, VertexFace, VertexFaceCcd,
 };
 pub use detector::{
     ClothObjectBuffers, Counts, Detector, FrameId, ObstacleBuffers, ObstacleId, OutputBuffers,

@@ -305,7 +305,8 @@ impl Plan {
     /// Dispatches a frame records (for reports and tests).
     pub fn frame_dispatches(&self) -> usize {
         // refit chunks, traverse, narrow_phase prepare + indirect main, and canonical_order's
-        // prepare, count, three scan steps, scatter, sort_segments and check_order.
+        // prepare, count, three scan steps, scatter, rank and check_order (and ccd's one
+        // indirect dispatch when on: see Detector::record_frame).
         self.refit.len() + 3 + 8
     }
 
@@ -357,6 +358,10 @@ pub struct BufferSizes {
     pub pairs_sorted: u64,
     pub vf_sorted: u64,
     pub ee_sorted: u64,
+    /// CCD: end-of-step positions (when selvedge holds them) and the two impact lists.
+    pub end_positions: u64,
+    pub vf_ccd: u64,
+    pub ee_ccd: u64,
     /// `canonical_order`'s histogram (K + 2V buckets) and its scan's block sums.
     pub buckets: u64,
     pub block_sums: u64,
@@ -370,7 +375,7 @@ pub struct BufferSizes {
 pub struct OrderPlan {
     /// One workgroup per [`SCAN_BLOCK`] buckets (`scan_blocks`, `scan_add`).
     pub blocks: Dispatch,
-    /// One thread per bucket (`sort_segments`).
+    /// One thread per bucket (`cloth_object_order`'s `sort_segments`).
     pub buckets: Dispatch,
 }
 
@@ -397,6 +402,8 @@ pub struct Capacities {
     pub pairs: u32,
     pub vertex_face: u32,
     pub edge_edge: u32,
+    /// Records of each CCD list (vertex-face and edge-edge impacts); 0 without CCD.
+    pub ccd: u32,
     /// (cloth triangle, obstacle triangle) candidates, all obstacles together.
     pub cloth_object_pairs: u32,
     /// Cloth vertex–obstacle face, cloth face–obstacle vertex, cloth edge–obstacle edge.
@@ -406,18 +413,30 @@ pub struct Capacities {
 }
 
 impl Capacities {
-    /// A starting guess sized from the mesh: a few records per triangle.
+    /// A starting guess sized from the mesh: a few records per triangle (no CCD lists).
     pub fn for_triangles(k: u32) -> Self {
         let base = k.max(64);
         Self {
             pairs: base.saturating_mul(8),
             vertex_face: base.saturating_mul(2),
             edge_edge: base.saturating_mul(4),
+            ccd: 0,
             cloth_object_pairs: base.saturating_mul(4),
             cloth_object_vf: base,
             cloth_object_fv: base,
             cloth_object_ee: base.saturating_mul(2),
         }
+    }
+
+    /// The same with room for CCD impacts when `ccd` (as given, or four per triangle when 0),
+    /// none otherwise.
+    pub fn with_ccd(self, ccd: bool, k: u32) -> Self {
+        let ccd = match (ccd, self.ccd) {
+            (false, _) => 0,
+            (true, 0) => k.max(64).saturating_mul(4),
+            (true, given) => given,
+        };
+        Self { ccd, ..self }
     }
 }
 
@@ -510,6 +529,9 @@ impl BufferSizes {
             pairs_sorted: nz(if sort_pairs { 8 * caps.pairs as u64 } else { 0 }),
             vf_sorted: nz(24 * caps.vertex_face as u64),
             ee_sorted: nz(32 * caps.edge_edge as u64),
+            end_positions: nz(if caps.ccd > 0 { 12 * v } else { 0 }),
+            vf_ccd: nz(24 * caps.ccd as u64),
+            ee_ccd: nz(32 * caps.ccd as u64),
             buckets: nz(4 * buckets),
             block_sums: nz(4 * buckets.div_ceil(SCAN_BLOCK as u64)),
             counters: (4 * NUM_COUNTERS as u64).next_multiple_of(16),
@@ -522,6 +544,7 @@ impl BufferSizes {
     /// Bytes that depend on the mesh (everything but the contact outputs).
     pub fn mesh_bytes(&self) -> u64 {
         self.positions
+            + self.end_positions
             + self.triangles
             + self.tri_edges
             + self.vertex_owner
@@ -549,6 +572,8 @@ impl BufferSizes {
             + self.pairs_sorted
             + self.vf_sorted
             + self.ee_sorted
+            + self.vf_ccd
+            + self.ee_ccd
             + self.counters
             + self.args
     }
@@ -565,6 +590,7 @@ impl BufferSizes {
             ("pairs", self.pairs),
             ("vertex_face", self.vf),
             ("edge_edge", self.ee),
+            ("edge_edge_ccd", self.ee_ccd),
             ("buckets", self.buckets),
         ]
         .into_iter()

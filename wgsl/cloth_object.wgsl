@@ -8,7 +8,7 @@
 //   obstacle's end) and the indirect grid of `narrow_phase` over it, at args[4 * (obstacle + 1)]
 //   (args[0..3] is cloth_object_order's).
 // `narrow_phase` (one thread per pair of the range): the self narrow phase's tests with the same
-//   h^2 and f32 distance functions (shared/distance.wgsl), on the features each side owns (both
+//   h^2 and f32 distance functions (shared/geometry.wgsl), on the features each side owns (both
 //   meshes' R-triangle ownership), so each contact is produced by exactly one pair.
 // Mirrored in src/cpu/cloth_object.rs (keep the two in sync).
 

@@ -5,8 +5,7 @@
 //   the other triangle: owned vertices against the other face, owned edges against the other's
 //   owned edges. A contact is kept when its squared distance is <= h^2; its record keeps the
 //   distance and the closest-point parameters. Counters keep counting past capacity.
-// Mirrored line by line in src/cpu/narrow_phase.rs (keep the two in sync). The distance
-// functions are in wgsl/shared/distance.wgsl.
+// Distances: wgsl/shared/geometry.wgsl. Mirrored line by line in src/cpu/narrow_phase.rs.
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> positions: array<f32>;
@@ -53,28 +52,12 @@ fn emit_vf(v: u32, f: u32, r: vec4<f32>) {
     }
 }
 
-// Edges are reported as (low, high) vertex pairs, the lower edge first; s and t follow.
 fn emit_ee(a0: u32, a1: u32, b0: u32, b1: u32, r: vec3<f32>) {
-    var ea = vec2<u32>(min(a0, a1), max(a0, a1));
-    var eb = vec2<u32>(min(b0, b1), max(b0, b1));
-    var s = select(r.y, 1.0 - r.y, a0 > a1);
-    var t = select(r.z, 1.0 - r.z, b0 > b1);
-    if (eb.x < ea.x || (eb.x == ea.x && eb.y < ea.y)) {
-        let e = ea;
-        ea = eb;
-        eb = e;
-        let x = s;
-        s = t;
-        t = x;
-    }
+    let c = canonical_edges(a0, a1, b0, b1, r.yz);
     let slot = count_add(C_EE, 1u, FLAG_WRAPPED);
     if (slot < params.cap_ee) {
-        ee[slot] = EdgeEdge(ea.x, ea.y, eb.x, eb.y, sqrt(r.x), s, t, 0u);
+        ee[slot] = EdgeEdge(c.e.x, c.e.y, c.e.z, c.e.w, sqrt(r.x), c.st.x, c.st.y, 0u);
     }
-}
-
-fn contains(t: array<u32, 3>, v: u32) -> bool {
-    return t[0] == v || t[1] == v || t[2] == v;
 }
 
 @compute @workgroup_size(64)

@@ -125,9 +125,13 @@ pub struct PaperRow {
 /// Per-pass GPU time and host wall time at one size.
 #[derive(Clone, Debug, Serialize)]
 pub struct StageRow {
+    pub scene: String,
     pub triangles: usize,
     /// (pass label, median GPU ms) from a pass-per-stage build and the frame's passes.
     pub passes: Vec<(String, f64)>,
+    /// Per pass label recorded more than once in that build, its median GPU ms at each
+    /// occurrence in recording order (the levels, top-down).
+    pub levels: Vec<(String, Vec<f64>)>,
     pub build_fused_gpu_ms: f64,
     pub build_fused_wall_ms: f64,
     pub build_dispatches: usize,
@@ -185,6 +189,25 @@ pub struct AccuracyPoint {
     /// Found contacts farther than h + band (None for the brute force: see `recall`).
     pub extra: Option<usize>,
     pub true_contacts: usize,
+}
+
+/// One step of a scene timed discrete and with CCD (same detector shape, same step).
+#[derive(Clone, Debug, Serialize)]
+pub struct CcdRow {
+    pub scene: String,
+    pub triangles: usize,
+    pub h: f64,
+    /// The step ends at this frame.
+    pub step: u32,
+    /// Frame times are GPU timestamps (else host wall time of record + submit + wait).
+    pub frame_gpu_timestamps: bool,
+    pub discrete_frame_ms: f64,
+    pub ccd_frame_ms: f64,
+    /// `detect()` end to end, median.
+    pub discrete_detect_ms: f64,
+    pub ccd_detect_ms: f64,
+    /// Vertex-face + edge-edge impacts CCD reported over the step.
+    pub impacts: usize,
 }
 
 /// Refit-only against rebuild over frames of motion: tree quality vs time.
@@ -285,6 +308,7 @@ pub struct Report {
     pub published: Vec<Published>,
     pub speed_accuracy: Vec<AccuracyPoint>,
     pub stale: Vec<StaleRow>,
+    pub ccd: Vec<CcdRow>,
     pub peers: Vec<PeerRow>,
     pub real: Vec<RealRow>,
     pub sections: Vec<SectionTime>,

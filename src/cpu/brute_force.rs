@@ -8,6 +8,7 @@
 use glam::DVec3;
 use rayon::prelude::*;
 
+pub mod ccd;
 mod cloth_object;
 pub mod distance;
 

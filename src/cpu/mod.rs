@@ -6,6 +6,7 @@ pub mod axis_split;
 pub mod bitonic_sort;
 pub mod brute_force;
 pub mod canonical_order;
+pub mod ccd;
 pub mod centroid_aabb;
 pub mod cloth_object;
 pub mod longest_axis;
@@ -19,6 +20,34 @@ use crate::contacts::RawContacts;
 use crate::sizes::{Plan, Schedule, TreeShape};
 use crate::topology::Topology;
 use crate::types::{Node, NONE, PAD_REL};
+
+/// A per-pair stage's loop (`narrow_phase`, `ccd`): `f` pushes each pair's records onto two
+/// lists; the lists of all pairs are concatenated in pair order (in parallel).
+pub(crate) fn per_pair<A, B, F>(pairs: &[[u32; 2]], f: F) -> (Vec<A>, Vec<B>)
+where
+    A: Send,
+    B: Send,
+    F: Fn(&[u32; 2], &mut Vec<A>, &mut Vec<B>) + Sync + Send,
+{
+    use rayon::prelude::*;
+    pairs
+        .par_iter()
+        .fold(
+            || (Vec::new(), Vec::new()),
+            |(mut a, mut b), pr| {
+                f(pr, &mut a, &mut b);
+                (a, b)
+            },
+        )
+        .reduce(
+            || (Vec::new(), Vec::new()),
+            |(mut a, mut b), (mut c, mut d)| {
+                a.append(&mut c);
+                b.append(&mut d);
+                (a, b)
+            },
+        )
+}
 
 /// The built tree (topology of the BVH; boxes come from [`refit`]).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -122,6 +151,18 @@ pub fn refit(
     plan: &Plan,
     h: f32,
 ) -> (Vec<Node>, bool) {
+    refit_swept(positions, None, triangles, tree, plan, h)
+}
+
+/// [`refit`] on boxes swept from `positions` to `end` when given (CCD).
+pub fn refit_swept(
+    positions: &[[f32; 3]],
+    end: Option<&[[f32; 3]]>,
+    triangles: &[[u32; 3]],
+    tree: &Tree,
+    plan: &Plan,
+    h: f32,
+) -> (Vec<Node>, bool) {
     let mut nodes = vec![Node::default(); plan.shape.nodes as usize];
     let mut finite = true;
     // Deepest level first, independent of how the GPU groups levels into dispatches.
@@ -129,6 +170,7 @@ pub fn refit(
         finite &= refit::level(
             level,
             positions,
+            end,
             triangles,
             &tree.leaf_tri,
             &tree.node_range,
@@ -186,6 +228,36 @@ impl CpuPipeline {
                 pairs,
                 vertex_face,
                 edge_edge,
+                ..Default::default()
+            },
+            finite,
+        )
+    }
+
+    /// The frame of a step from `start` to `end` with CCD: swept refit, traversal, the narrow
+    /// phase at the start and the continuous tests over the step.
+    pub fn frame_ccd(
+        &mut self,
+        topo: &Topology,
+        start: &[[f32; 3]],
+        end: &[[f32; 3]],
+        h: f32,
+    ) -> (RawContacts, bool) {
+        let (nodes, finite) =
+            refit_swept(start, Some(end), &topo.triangles, &self.tree, &self.plan, h);
+        let (pairs, visits) = traverse::traverse(&nodes, &topo.triangles);
+        self.visits = visits;
+        let (vertex_face, edge_edge) =
+            narrow_phase::narrow_phase(start, &topo.triangles, &self.owned, &pairs, h * h);
+        let (vertex_face_ccd, edge_edge_ccd) =
+            ccd::ccd(start, end, &topo.triangles, &self.owned, &pairs, h);
+        (
+            RawContacts {
+                pairs,
+                vertex_face,
+                edge_edge,
+                vertex_face_ccd,
+                edge_edge_ccd,
             },
             finite,
         )

@@ -4,6 +4,7 @@
 //! (overflow and rebuild).
 
 mod bind;
+mod engine;
 mod obstacle;
 mod policy;
 mod readback;
@@ -12,6 +13,7 @@ mod ring;
 
 use std::sync::Arc;
 
+pub use engine::VertexBuffer;
 pub use obstacle::{ClothObjectBuffers, ObjectBuffers, ObstacleBuffers, ObstacleId};
 pub use readback::Counts;
 pub use ring::FrameId;
@@ -29,28 +31,25 @@ use bind::Bound;
 use policy::check_limits;
 
 /// The GPU outputs, for callers who keep results on the GPU. Record counts are in `counters`
-/// (u32 each: pairs, vertex_face, edge_edge, flags, visits); records past capacity were not
-/// written. The contact lists are in canonical order; `pairs` is the traversal's (unordered)
-/// candidate list. Bind groups over these buffers stay valid while `generation` does not
+/// (u32 each: pairs, vertex_face, edge_edge, flags, visits, the cloth–object counts,
+/// vertex_face_ccd, edge_edge_ccd: see `types::C_*`); records past capacity were not
+/// written. The contact lists are in canonical order; `pairs` is the traversal's candidate
+/// list (in canonical order too with [`Config::read_pairs`], else unordered); the CCD lists are
+/// unordered. Bind groups over these buffers stay valid while `generation` does not
 /// change ([`Detector::grow`] replaces them).
 pub struct OutputBuffers<'a> {
     pub pairs: &'a wgpu::Buffer,
     pub vertex_face: &'a wgpu::Buffer,
     pub edge_edge: &'a wgpu::Buffer,
+    /// CCD impacts (unordered), [`crate::types::GpuVertexFaceCcd`] and
+    /// [`crate::types::GpuEdgeEdgeCcd`] records.
+    pub vertex_face_ccd: &'a wgpu::Buffer,
+    pub edge_edge_ccd: &'a wgpu::Buffer,
     pub counters: &'a wgpu::Buffer,
     /// Cloth–object contacts (counters slots 5, 6, 7), in canonical order.
     pub cloth_object: ClothObjectBuffers<'a>,
     pub capacities: Capacities,
     pub generation: u64,
-}
-
-/// Positions in an engine's vertex buffer: f32 triples at `offset_bytes + i * stride_bytes`.
-#[derive(Clone, Copy, Debug)]
-pub struct VertexBuffer<'a> {
-    pub buffer: &'a wgpu::Buffer,
-    pub offset_bytes: u64,
-    pub stride_bytes: u64,
-    pub num_vertices: usize,
 }
 
 /// A collision detector for one mesh topology on one device.
@@ -78,11 +77,11 @@ pub struct Detector {
     obstacles: Vec<obstacle::Obstacle>,
     /// The cloth_object lists (placeholders while there are no obstacles).
     object: obstacle::ObjectBuffers,
-    /// Grow-only staging per list (pairs, vertex-face, edge-edge, then the cloth–object
-    /// vertex-face, face-vertex, edge-edge) for record readback.
-    staging: [Option<wgpu::Buffer>; 6],
+    /// Grow-only staging per list (pairs, vertex-face, edge-edge, the CCD lists, then the
+    /// cloth–object vertex-face, face-vertex, edge-edge) for record readback.
+    staging: [Option<wgpu::Buffer>; readback::LISTS],
     /// Which staging buffers are mapped now.
-    mapped: [bool; 6],
+    mapped: [bool; readback::LISTS],
     second_trips: usize,
     host_sorts: usize,
     /// Bumped whenever the output buffers are replaced (bind groups over them go stale).
@@ -107,36 +106,22 @@ impl Detector {
     ) -> Result<Self> {
         check_positions(&mesh.positions)?;
         let topology = Topology::new(mesh.num_vertices(), &mesh.triangles)?;
-        let det = Self::with_topology(device, queue, pipelines, topology, None, config)?;
+        let det = Self::with_topology(device, queue, pipelines, topology, None, None, config)?;
         det.write_positions(queue, &mesh.positions);
+        if config.ccd {
+            // No motion until the caller writes the step's end.
+            det.write_end(queue, &mesh.positions);
+        }
         Ok(det)
     }
 
-    /// Like [`Detector::new`], reading positions from the engine's vertex buffer (it needs
-    /// `BufferUsages::STORAGE`). Positions are f32 triples at `offset_bytes + i * stride_bytes`
-    /// (both multiples of 4). Non-finite values there are detected on the GPU and reported.
-    ///
-    /// # Errors
-    /// As [`Detector::new`], plus [`Error::BadPositionLayout`].
-    pub fn with_vertex_buffer(
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        pipelines: Arc<Pipelines>,
-        vertices: VertexBuffer<'_>,
-        triangles: &[[u32; 3]],
-        config: Config,
-    ) -> Result<Self> {
-        let pos = engine_positions(device, vertices)?;
-        let topology = Topology::new(vertices.num_vertices, triangles)?;
-        Self::with_topology(device, queue, pipelines, topology, Some(pos), config)
-    }
-
-    fn with_topology(
+    pub(super) fn with_topology(
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         pipelines: Arc<Pipelines>,
         topology: Topology,
         positions: Option<PositionBuffer>,
+        end_positions: Option<PositionBuffer>,
         config: Config,
     ) -> Result<Self> {
         check_thickness(config.thickness)?;
@@ -144,7 +129,8 @@ impl Detector {
         let plan = Plan::new(shape, config.schedule);
         let capacities = config
             .capacities
-            .unwrap_or_else(|| Capacities::for_triangles(shape.triangles));
+            .unwrap_or_else(|| Capacities::for_triangles(shape.triangles))
+            .with_ccd(config.ccd, shape.triangles);
         let sizes = BufferSizes::new(
             topology.num_vertices,
             topology.edges.len() as u32,
@@ -158,6 +144,7 @@ impl Detector {
             device,
             sizes,
             positions,
+            end_positions,
             bytemuck::cast_slice(&topology.triangles),
             bytemuck::cast_slice(&topology.tri_edges),
             &plan.table_bytes(),
@@ -168,6 +155,8 @@ impl Detector {
             cap_pairs: capacities.pairs,
             cap_vf: capacities.vertex_face,
             cap_ee: capacities.edge_edge,
+            end_offset: buffers.end_positions.offset_words,
+            cap_ccd: capacities.ccd,
             ..mesh_params(&topology, &shape, &buffers.positions, &config)
         };
         queue.write_buffer(&buffers.params, 0, bytemuck::bytes_of(&params));
@@ -192,7 +181,7 @@ impl Detector {
             obstacles: Vec::new(),
             object: obstacle::ObjectBuffers::new(device, &capacities, 0),
             staging: Default::default(),
-            mapped: [false; 6],
+            mapped: [false; readback::LISTS],
             second_trips: 0,
             host_sorts: 0,
             generation: 0,
@@ -209,23 +198,52 @@ impl Detector {
         );
     }
 
-    /// New positions for the next frame (same topology). Not needed with a vertex buffer.
+    fn write_end(&self, queue: &wgpu::Queue, positions: &[[f32; 3]]) {
+        queue.write_buffer(
+            &self.buffers.end_positions.buffer,
+            0,
+            bytemuck::cast_slice(positions),
+        );
+    }
+
+    /// End-of-step positions for the next frame's continuous detection ([`Config::ccd`]); the
+    /// start of the step is [`Detector::set_positions`]'s. Contacts within h are still those at
+    /// the start; `vertex_face_ccd`/`edge_edge_ccd` hold the earliest impacts over the step.
     ///
     /// # Errors
-    /// Wrong count, non-finite values, or a detector reading an engine's vertex buffer.
-    pub fn set_positions(&self, queue: &wgpu::Queue, positions: &[[f32; 3]]) -> Result<()> {
+    /// CCD off, wrong count, non-finite values, or end positions in an engine's vertex buffer.
+    pub fn write_end_positions(&self, queue: &wgpu::Queue, positions: &[[f32; 3]]) -> Result<()> {
+        if !self.config.ccd {
+            return Err(Error::BadPositionLayout(
+                "end positions need Config::ccd".into(),
+            ));
+        }
+        self.check_host_positions(positions, &self.buffers.end_positions)?;
+        self.write_end(queue, positions);
+        Ok(())
+    }
+
+    fn check_host_positions(&self, positions: &[[f32; 3]], to: &PositionBuffer) -> Result<()> {
         if positions.len() != self.topology.num_vertices as usize {
             return Err(Error::PositionCount {
                 expected: self.topology.num_vertices as usize,
                 got: positions.len(),
             });
         }
-        if !self.buffers.positions.owned {
+        if !to.owned {
             return Err(Error::BadPositionLayout(
                 "positions come from the engine's vertex buffer; write that buffer instead".into(),
             ));
         }
-        check_positions(positions)?;
+        check_positions(positions)
+    }
+
+    /// New positions for the next frame (same topology). Not needed with a vertex buffer.
+    ///
+    /// # Errors
+    /// Wrong count, non-finite values, or a detector reading an engine's vertex buffer.
+    pub fn set_positions(&self, queue: &wgpu::Queue, positions: &[[f32; 3]]) -> Result<()> {
+        self.check_host_positions(positions, &self.buffers.positions)?;
         self.write_positions(queue, positions);
         Ok(())
     }
@@ -264,13 +282,11 @@ impl Detector {
     }
     /// Bytes of GPU memory this detector holds (excluding an engine's vertex buffer).
     pub fn gpu_bytes(&self) -> u64 {
+        let engine = |p: &PositionBuffer, size: u64| if p.owned { 0 } else { size };
         let own = |b: &Buffers| {
             b.total_bytes()
-                - if b.positions.owned {
-                    0
-                } else {
-                    b.sizes.positions
-                }
+                - engine(&b.positions, b.sizes.positions)
+                - engine(&b.end_positions, b.sizes.end_positions)
         };
         let obstacles: u64 = self.obstacles.iter().map(|o| own(&o.buffers)).sum();
         let object = if self.obstacles.is_empty() {
@@ -283,8 +299,10 @@ impl Detector {
     pub fn outputs(&self) -> OutputBuffers<'_> {
         OutputBuffers {
             pairs: &self.buffers.pairs,
-            vertex_face: &self.buffers.vertex_face_sorted,
-            edge_edge: &self.buffers.edge_edge_sorted,
+            vertex_face: &self.buffers.vertex_face,
+            edge_edge: &self.buffers.edge_edge,
+            vertex_face_ccd: &self.buffers.vertex_face_ccd,
+            edge_edge_ccd: &self.buffers.edge_edge_ccd,
             counters: &self.buffers.counters,
             cloth_object: ClothObjectBuffers {
                 vertex_face: &self.object.vertex_face_sorted,
@@ -303,59 +321,6 @@ impl Detector {
     pub fn buffers(&self) -> &Buffers {
         &self.buffers
     }
-}
-
-/// Checks an engine vertex buffer's layout and binds the range its positions span.
-fn engine_positions(device: &wgpu::Device, vertices: VertexBuffer<'_>) -> Result<PositionBuffer> {
-    let VertexBuffer {
-        buffer: vertex_buffer,
-        offset_bytes,
-        stride_bytes,
-        num_vertices,
-    } = vertices;
-    if !offset_bytes.is_multiple_of(4) || !stride_bytes.is_multiple_of(4) || stride_bytes < 12 {
-        return Err(Error::BadPositionLayout(format!(
-            "offset {offset_bytes} and stride {stride_bytes} must be multiples of 4, stride >= 12"
-        )));
-    }
-    if !vertex_buffer.usage().contains(wgpu::BufferUsages::STORAGE) {
-        return Err(Error::BadPositionLayout(
-            "the vertex buffer needs BufferUsages::STORAGE".into(),
-        ));
-    }
-    let needed = if num_vertices == 0 {
-        0
-    } else {
-        offset_bytes + (num_vertices as u64 - 1) * stride_bytes + 12
-    };
-    if needed > vertex_buffer.size() {
-        return Err(Error::BadPositionLayout(format!(
-            "{num_vertices} positions need {needed} bytes, the buffer has {}",
-            vertex_buffer.size()
-        )));
-    }
-    // Bind only the range the positions span, from an aligned start: the rest of the
-    // engine's buffer may be larger than a binding can be.
-    let align = u64::from(device.limits().min_storage_buffer_offset_alignment);
-    let start = offset_bytes / align * align;
-    let range = needed.saturating_sub(start).max(16).next_multiple_of(4);
-    let limit = device.limits().max_storage_buffer_binding_size;
-    if range > limit {
-        return Err(Error::DeviceLimit {
-            what: "the engine vertex buffer's position range",
-            limit: "max_storage_buffer_binding_size",
-            needed: range,
-            available: limit,
-        });
-    }
-    Ok(PositionBuffer {
-        buffer: vertex_buffer.clone(),
-        binding_offset: start,
-        binding_size: range.min(vertex_buffer.size() - start),
-        offset_words: ((offset_bytes - start) / 4) as u32,
-        stride_words: (stride_bytes / 4) as u32,
-        owned: false,
-    })
 }
 
 /// A mesh's tree parameters (the cloth adds its capacities; an obstacle has no self lists).

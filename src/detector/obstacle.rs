@@ -2,8 +2,9 @@
 //! as the cloth's), static (built and refitted once) or moving (refitted every frame).
 
 use super::bind::{self, Bound};
+use super::engine::engine_positions;
 use super::policy::check_limits;
-use super::{engine_positions, mesh_params, Detector, VertexBuffer};
+use super::{mesh_params, Detector, VertexBuffer};
 use crate::buffers::{Buffers, PositionBuffer};
 use crate::error::Result;
 use crate::mesh::Mesh;
@@ -167,6 +168,7 @@ impl Detector {
             &device,
             sizes,
             positions,
+            None,
             bytemuck::cast_slice(&topology.triangles),
             bytemuck::cast_slice(&topology.tri_edges),
             &plan.table_bytes(),

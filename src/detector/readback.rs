@@ -15,6 +15,9 @@ pub struct Counts {
     pub pairs: u32,
     pub vertex_face: u32,
     pub edge_edge: u32,
+    /// CCD impacts (0 without CCD).
+    pub vertex_face_ccd: u32,
+    pub edge_edge_ccd: u32,
     pub flags: u32,
     /// Nodes the traversal tested (its cost; grows as a refitted tree goes stale).
     pub visits: u32,
@@ -33,10 +36,27 @@ impl Counts {
         self.pairs > c.pairs
             || self.vertex_face > c.vertex_face
             || self.edge_edge > c.edge_edge
+            || self.vertex_face_ccd > c.ccd
+            || self.edge_edge_ccd > c.ccd
             || self.cloth_object_pairs > c.cloth_object_pairs
             || self.cloth_object_vf > c.cloth_object_vf
             || self.cloth_object_fv > c.cloth_object_fv
             || self.cloth_object_ee > c.cloth_object_ee
+    }
+
+    /// Records of each list, in readback order: pairs, vertex-face, edge-edge, the two CCD
+    /// lists, then the cloth–object vertex-face, face-vertex and edge-edge lists.
+    pub fn lists(&self) -> [u32; LISTS] {
+        [
+            self.pairs,
+            self.vertex_face,
+            self.edge_edge,
+            self.vertex_face_ccd,
+            self.edge_edge_ccd,
+            self.cloth_object_vf,
+            self.cloth_object_fv,
+            self.cloth_object_ee,
+        ]
     }
 
     /// Whether `vertex_face` and `edge_edge` are exact. After a pair overflow the narrow phase
@@ -66,9 +86,12 @@ fn bytes_of(view: &Option<wgpu::BufferView>) -> &[u8] {
     view.as_deref().unwrap_or(&[])
 }
 
-/// Records to copy per list (pairs, vertex-face, edge-edge, then the cloth–object lists).
-type Lens = [u64; 6];
-const RECORD_BYTES: Lens = [8, 24, 32, 32, 32, 32];
+/// Lists read back: pairs, vertex-face, edge-edge, the two CCD lists, then the cloth–object
+/// vertex-face, face-vertex and edge-edge lists.
+pub(super) const LISTS: usize = 8;
+/// Records to copy per list.
+type Lens = [u64; LISTS];
+const RECORD_BYTES: Lens = [8, 24, 32, 24, 32, 32, 32, 32];
 
 impl Detector {
     /// Counters of the last recorded frame (waits for them; cached once read).
@@ -87,8 +110,8 @@ impl Detector {
         Ok(c)
     }
 
-    /// The records of the last frame as the narrow phase wrote them (unordered; for A/B
-    /// checks and throughput measurements).
+    /// The records of the last frame as read without `detect`'s conversion (in canonical order
+    /// once `canonical_order` has run; for A/B checks and throughput measurements).
     ///
     /// # Errors
     /// [`Error::Overflow`] (the exact count needed), [`Error::NonFiniteOnGpu`], mapping errors.
@@ -99,17 +122,28 @@ impl Detector {
     ) -> Result<RawContacts> {
         let c = self.counts(device).await?;
         self.check(&c)?;
-        let lens = [c.pairs, c.vertex_face, c.edge_edge, 0, 0, 0].map(u64::from);
+        let mut lens = c.lists().map(u64::from);
+        // The cloth–object lists have no unordered copy to read.
+        lens[5..].fill(0);
         let mut encoder = device.create_command_encoder(&Default::default());
         let b = &self.buffers;
         let mut raw = self.sorted_outputs();
-        raw[..3].clone_from_slice(&[&b.pairs, &b.vertex_face, &b.edge_edge].map(Clone::clone));
+        raw[..5].clone_from_slice(
+            &[
+                &b.pairs,
+                &b.vertex_face,
+                &b.edge_edge,
+                &b.vertex_face_ccd,
+                &b.edge_edge_ccd,
+            ]
+            .map(Clone::clone),
+        );
         self.copy_records(device, &mut encoder, raw, lens);
         queue.submit([encoder.finish()]);
         self.map_staging(device, lens).await?;
         let views = self.staged_bytes(lens)?;
         let bytes = views.each_ref().map(bytes_of);
-        let raw = RawContacts::from_gpu_bytes([bytes[0], bytes[1], bytes[2]]);
+        let raw = RawContacts::from_gpu_bytes([bytes[0], bytes[1], bytes[2], bytes[3], bytes[4]]);
         drop(views);
         self.unmap_staging();
         Ok(raw)
@@ -117,7 +151,7 @@ impl Detector {
 
     /// Everything in one call: builds if needed, runs a frame, and reads back the contacts
     /// (and the triangle pairs with [`Config::read_pairs`](crate::Config::read_pairs)) in
-    /// canonical order, as the GPU ordered them. On overflow grows and reruns (or errors, per
+    /// canonical order, as the GPU ordered them (the CCD lists sorted on the host). On overflow grows and reruns (or errors, per
     /// [`OverflowPolicy`]).
     ///
     /// # Performance
@@ -178,9 +212,10 @@ impl Detector {
             }
             let views = self.staged_bytes(need)?;
             let bytes = views.each_ref().map(bytes_of);
-            let mut contacts = Contacts::from_gpu_bytes([bytes[0], bytes[1], bytes[2]]);
+            let mut contacts =
+                Contacts::from_gpu_bytes([bytes[0], bytes[1], bytes[2], bytes[3], bytes[4]]);
             contacts.cloth_object =
-                ClothObjectContacts::from_gpu_bytes([bytes[3], bytes[4], bytes[5]]);
+                ClothObjectContacts::from_gpu_bytes([bytes[5], bytes[6], bytes[7]]);
             drop(views);
             self.unmap_staging();
             if c.flags & FLAG_UNORDERED != 0 {
@@ -194,9 +229,9 @@ impl Detector {
         }
     }
 
-    /// How many `detect` calls had to order their results on the host because the adapter
-    /// cut the GPU ordering short (never on a discrete GPU; on lavapipe for segments of more
-    /// than ~5,000 records).
+    /// How many `detect` calls had to order their results on the host: an owner with more
+    /// than 8,192 records (`canonical_order` copies it unordered), or a cloth–object segment
+    /// the adapter cut short (lavapipe ends loops after 65,535 iterations in all).
     pub fn host_sorts(&self) -> usize {
         self.host_sorts
     }
@@ -206,12 +241,16 @@ impl Detector {
         self.second_trips
     }
 
-    fn sorted_outputs(&self) -> [wgpu::Buffer; 6] {
+    /// What `detect` reads: the lists in canonical order, the CCD lists as written, then the
+    /// cloth–object lists in canonical order.
+    fn sorted_outputs(&self) -> [wgpu::Buffer; LISTS] {
         let (b, o) = (&self.buffers, &self.object);
         [
-            &b.pairs_sorted,
-            &b.vertex_face_sorted,
-            &b.edge_edge_sorted,
+            &b.pairs,
+            &b.vertex_face,
+            &b.edge_edge,
+            &b.vertex_face_ccd,
+            &b.edge_edge_ccd,
             &o.vertex_face_sorted,
             &o.face_vertex_sorted,
             &o.edge_edge_sorted,
@@ -221,16 +260,11 @@ impl Detector {
 
     /// Records of each list the caller gets from `c` (pairs only on request).
     fn wanted(&self, c: &Counts) -> Lens {
-        let pairs = if self.config.read_pairs { c.pairs } else { 0 };
-        [
-            pairs,
-            c.vertex_face,
-            c.edge_edge,
-            c.cloth_object_vf,
-            c.cloth_object_fv,
-            c.cloth_object_ee,
-        ]
-        .map(u64::from)
+        let mut lens = c.lists().map(u64::from);
+        if !self.config.read_pairs {
+            lens[0] = 0;
+        }
+        lens
     }
 
     /// This frame's guess: the last frame's counts plus a quarter, within the capacities (a
@@ -243,6 +277,8 @@ impl Detector {
             caps.pairs,
             caps.vertex_face,
             caps.edge_edge,
+            caps.ccd,
+            caps.ccd,
             object(caps.cloth_object_vf),
             object(caps.cloth_object_fv),
             object(caps.cloth_object_ee),
@@ -253,7 +289,7 @@ impl Detector {
             None => {
                 let k = u64::from(self.plan.shape.triangles);
                 let pairs = if self.config.read_pairs { k } else { 0 };
-                [pairs, k, k, k, k, k]
+                [pairs, k, k, k, k, k, k, k]
             }
         };
         std::array::from_fn(|i| {
@@ -271,10 +307,10 @@ impl Detector {
         &mut self,
         device: &wgpu::Device,
         encoder: &mut wgpu::CommandEncoder,
-        sources: [wgpu::Buffer; 6],
+        sources: [wgpu::Buffer; LISTS],
         lens: Lens,
     ) {
-        for i in 0..6 {
+        for i in 0..LISTS {
             let bytes = lens[i] * RECORD_BYTES[i];
             if bytes == 0 {
                 continue;
@@ -290,7 +326,7 @@ impl Detector {
     }
 
     async fn map_staging(&mut self, device: &wgpu::Device, lens: Lens) -> Result<()> {
-        let parts: Vec<_> = (0..6)
+        let parts: Vec<_> = (0..LISTS)
             .filter(|&i| lens[i] > 0)
             .map(|i| {
                 (
@@ -305,7 +341,7 @@ impl Detector {
     }
 
     /// The mapped bytes of the first `lens` records of each list.
-    fn staged_bytes(&self, lens: Lens) -> Result<[Option<wgpu::BufferView>; 6]> {
+    fn staged_bytes(&self, lens: Lens) -> Result<[Option<wgpu::BufferView>; LISTS]> {
         let view = |i: usize| -> Result<Option<wgpu::BufferView>> {
             let bytes = lens[i] * RECORD_BYTES[i];
             let Some(s) = self.staging[i].as_ref().filter(|_| bytes > 0) else {
@@ -317,7 +353,16 @@ impl Detector {
                 .map_err(|e| Error::Poll(e.to_string()))?;
             Ok(Some(v))
         };
-        Ok([view(0)?, view(1)?, view(2)?, view(3)?, view(4)?, view(5)?])
+        Ok([
+            view(0)?,
+            view(1)?,
+            view(2)?,
+            view(3)?,
+            view(4)?,
+            view(5)?,
+            view(6)?,
+            view(7)?,
+        ])
     }
 
     fn unmap_staging(&mut self) {

@@ -91,9 +91,10 @@ impl Detector {
         }
     }
 
-    /// Records one frame: refit (chunks of levels, deepest first), traversal, narrow
-    /// phase, the canonical ordering of the records, then with obstacles the refit of moved
-    /// ones and `cloth_object` per obstacle, and a copy of the counters into a ring
+    /// Records one frame: refit (chunks of levels, deepest first; swept boxes with CCD),
+    /// traversal, narrow phase, the continuous tests (with [`Config::ccd`](crate::Config::ccd)),
+    /// the canonical ordering of the records, then with obstacles the refit of moved ones and
+    /// `cloth_object` per obstacle, and a copy of the counters into a ring
     /// slot of their own (read with [`Detector::map_counts`] + [`Detector::try_counts`], or
     /// [`Detector::counts`]). Allocates nothing, unless more frames are in flight than the ring
     /// has slots (it then grows by one).
@@ -133,6 +134,11 @@ impl Detector {
                 kn.narrow_prepare.dispatch(&mut pass, 0, one);
                 kn.narrow_phase.dispatch_indirect(&mut pass, &b.args, 0);
             }
+            if self.config.ccd {
+                // The same pairs, on the grid narrow_prepare wrote.
+                let mut pass = begin(encoder, "selvedge.ccd", &mut profiler);
+                kn.ccd.dispatch_indirect(&mut pass, &b.args, 0);
+            }
             let order = &self.order;
             encoder.clear_buffer(&b.buckets, 0, None);
             {
@@ -149,7 +155,8 @@ impl Detector {
                 kn.scan_add.dispatch(&mut pass, 0, order.blocks);
                 kn.order_scatter
                     .dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
-                kn.sort_segments.dispatch(&mut pass, 0, order.buckets);
+                kn.order_rank
+                    .dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
                 kn.check_order
                     .dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
             }

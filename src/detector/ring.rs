@@ -10,7 +10,8 @@ use super::Detector;
 use crate::error::{Error, Result};
 use crate::sizes::Capacities;
 use crate::types::{
-    C_EE, C_FLAGS, C_OEE, C_OFV, C_OPAIRS, C_OVF, C_PAIRS, C_VF, C_VISITS, NUM_COUNTERS,
+    C_EE, C_EE_CCD, C_FLAGS, C_OEE, C_OFV, C_OPAIRS, C_OVF, C_PAIRS, C_VF, C_VF_CCD, C_VISITS,
+    NUM_COUNTERS,
 };
 
 /// A frame recorded by [`Detector::record_frame`]: pass it to [`Detector::map_counts`] after
@@ -160,6 +161,8 @@ impl Detector {
                 pairs: c[C_PAIRS],
                 vertex_face: c[C_VF],
                 edge_edge: c[C_EE],
+                vertex_face_ccd: c[C_VF_CCD],
+                edge_edge_ccd: c[C_EE_CCD],
                 flags: c[C_FLAGS],
                 visits: c[C_VISITS],
                 cloth_object_pairs: c[C_OPAIRS],

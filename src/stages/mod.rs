@@ -6,6 +6,7 @@
 pub mod axis_split;
 pub mod bitonic_sort;
 pub mod canonical_order;
+pub mod ccd;
 pub mod centroid_aabb;
 pub mod cloth_object;
 pub mod cloth_object_order;
@@ -26,6 +27,8 @@ pub enum Res {
     /// The per-dispatch table, bound with a dynamic offset.
     PassTable,
     Positions,
+    /// End-of-step positions (CCD); the start positions when CCD is off.
+    EndPositions,
     Triangles,
     TriEdges,
     VertexOwner,
@@ -53,6 +56,8 @@ pub enum Res {
     PairsSorted,
     VertexFaceSorted,
     EdgeEdgeSorted,
+    VertexFaceCcd,
+    EdgeEdgeCcd,
     Buckets,
     BlockSums,
     Counters,
@@ -144,13 +149,14 @@ pub struct Kernels<T> {
     pub traverse: T,
     pub narrow_prepare: T,
     pub narrow_phase: T,
+    pub ccd: T,
     pub order_prepare: T,
     pub order_count: T,
     pub scan_blocks: T,
     pub scan_sums: T,
     pub scan_add: T,
     pub order_scatter: T,
-    pub sort_segments: T,
+    pub order_rank: T,
     pub check_order: T,
 }
 
@@ -175,13 +181,14 @@ impl<T> Kernels<T> {
             &self.traverse,
             &self.narrow_prepare,
             &self.narrow_phase,
+            &self.ccd,
             &self.order_prepare,
             &self.order_count,
             &self.scan_blocks,
             &self.scan_sums,
             &self.scan_add,
             &self.order_scatter,
-            &self.sort_segments,
+            &self.order_rank,
             &self.check_order,
         ]
         .into_iter()
@@ -207,13 +214,14 @@ impl<T> Kernels<T> {
             traverse: f(&self.traverse),
             narrow_prepare: f(&self.narrow_prepare),
             narrow_phase: f(&self.narrow_phase),
+            ccd: f(&self.ccd),
             order_prepare: f(&self.order_prepare),
             order_count: f(&self.order_count),
             scan_blocks: f(&self.scan_blocks),
             scan_sums: f(&self.scan_sums),
             scan_add: f(&self.scan_add),
             order_scatter: f(&self.order_scatter),
-            sort_segments: f(&self.sort_segments),
+            order_rank: f(&self.order_rank),
             check_order: f(&self.check_order),
         }
     }
@@ -294,12 +302,13 @@ pub const KERNELS: Kernels<&'static Entry> = Kernels {
     traverse: &traverse::MAIN,
     narrow_prepare: &narrow_phase::PREPARE,
     narrow_phase: &narrow_phase::MAIN,
+    ccd: &ccd::MAIN,
     order_prepare: &canonical_order::PREPARE,
     order_count: &canonical_order::COUNT,
     scan_blocks: &canonical_order::SCAN_BLOCKS,
     scan_sums: &canonical_order::SCAN_SUMS,
     scan_add: &canonical_order::SCAN_ADD,
     order_scatter: &canonical_order::SCATTER,
-    sort_segments: &canonical_order::SORT_SEGMENTS,
+    order_rank: &canonical_order::RANK,
     check_order: &canonical_order::CHECK_ORDER,
 };

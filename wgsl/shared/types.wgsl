@@ -14,11 +14,11 @@ struct Params {
     half_h: f32,        // box inflation h/2
     h2: f32,            // h^2, the narrow-phase acceptance threshold
     pad_rel: f32,       // extra outward rounding relative to |coordinate| (see refit)
-    _pad1: f32,
+    end_offset: u32,    // CCD: first end-of-step position, in words (stride pos_stride)
     cap_pairs: u32,
     cap_vf: u32,
     cap_ee: u32,
-    _pad2: u32,
+    cap_ccd: u32,       // records per ccd list; 0: no CCD (no swept boxes, no ccd stage)
 }
 
 // Per-dispatch values, one 256-byte slot each in a prebuilt table, picked by dynamic offset.
@@ -60,6 +60,27 @@ struct EdgeEdge {
     dist: f32,
     s: f32,
     t: f32,
+    _pad: u32,
+}
+
+// Continuous impacts (ccd): earliest time t in [0, 1] and the closest point's weights at t.
+struct VertexFaceCcd {
+    v: u32,
+    f: u32,
+    t: f32,
+    b0: f32,
+    b1: f32,
+    b2: f32,
+}
+
+struct EdgeEdgeCcd {
+    a0: u32,
+    a1: u32,
+    b0: u32,
+    b1: u32,
+    t: f32,
+    s: f32,
+    u: f32,
     _pad: u32,
 }
 
@@ -129,7 +150,8 @@ const C_VISITS: u32 = 4u;  // nodes the traversal tested: the tree's cost, for t
 const C_OVF: u32 = 5u;     // cloth vertex - obstacle face
 const C_OFV: u32 = 6u;     // cloth face - obstacle vertex
 const C_OEE: u32 = 7u;     // cloth edge - obstacle edge
-// (slots 8 and 9 belong to the CCD stage)
+const C_VF_CCD: u32 = 8u;  // continuous impacts (ccd)
+const C_EE_CCD: u32 = 9u;
 const C_OPAIRS: u32 = 10u; // (cloth triangle, obstacle triangle) candidates, all obstacles
 // bits of counters[C_FLAGS]
 const FLAG_NONFINITE: u32 = 1u;

@@ -1,5 +1,8 @@
-//! `selvedge`: the main job on an embedded default scene, `contacts` on a mesh file, `bench`,
-//! `adapters`.
+//! `selvedge`: the main job (the drape scene at the paper's largest size), `scene` (the cloth
+//! scenes and their pictures, or a static generated mesh as OBJ), `timings` (per-stage detector
+//! timings on a folded cloth, GPU vs CPU), `contacts` on a mesh file, `bench`, `soak`, `adapters`.
+
+mod scene_run;
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -29,6 +32,10 @@ enum Command {
     /// Contacts of a mesh file (OBJ or PLY).
     Contacts {
         mesh: PathBuf,
+        /// Continuous detection over a step to this mesh (same faces, end-of-step positions):
+        /// adds "vertex_face_ccd" [v, f, t] and "edge_edge_ccd" [a, b, c, d, t] to the JSON.
+        #[arg(long)]
+        to: Option<PathBuf>,
         /// Contact distance h (>= 0), in the mesh's units.
         #[arg(long)]
         thickness: f32,
@@ -46,17 +53,36 @@ enum Command {
         #[arg(long = "obstacle")]
         obstacles: Vec<PathBuf>,
     },
-    /// Write a generated scene as OBJ (to feed `contacts`, or another tool).
+    /// Run a cloth scene (drape, fold, crumple, twist) and write its pictures, OBJ frames, a
+    /// per-frame CSV and a plot into --out; or write a static generated mesh (folded, crumpled,
+    /// pleated, random) as one OBJ file --out.
     Scene {
-        /// folded, crumpled, pleated or random.
+        /// drape, fold, crumple, twist; or folded, crumpled, pleated, random (static OBJ).
         kind: String,
-        #[arg(long, default_value_t = 36_000)]
-        triangles: usize,
+        /// About this many triangles (default: 2244 for cloth scenes, 36000 for static meshes).
+        #[arg(long)]
+        triangles: Option<usize>,
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Output folder (cloth scenes; default scene-out/KIND) or OBJ file (static meshes).
         #[arg(long)]
-        out: PathBuf,
+        out: Option<PathBuf>,
+        /// Frames to run (cloth scenes), each a few steps.
+        #[arg(long, default_value_t = 60)]
+        frames: u32,
+        /// PNG + OBJ frames to write, evenly spaced (cloth scenes).
+        #[arg(long, default_value_t = 6)]
+        pictures: u32,
+        /// Picture width in pixels (a multiple of 32; height 3/4 of it).
+        #[arg(long, default_value_t = 512)]
+        width: u32,
+        /// Also print GPU time per stage and check the last state's contacts against the CPU path.
+        #[arg(long)]
+        report: bool,
     },
+    /// Per-stage timings of the detector on a folded cloth of about 36k triangles, GPU and CPU
+    /// path, and whether their contact sets agree.
+    Timings,
     /// The benchmark suite: Markdown report, JSON and SVG charts into --out.
     Bench {
         /// Scaling sizes in triangles (default: from the adapter).
@@ -99,9 +125,35 @@ fn main() {
     env_logger::init();
     let cli = Cli::parse();
     let result = match cli.command {
-        None => pollster::block_on(default_job(cli.adapter.as_deref())),
+        None => pollster::block_on(main_job(cli.adapter.clone())),
+        Some(Command::Timings) => pollster::block_on(default_job(cli.adapter.as_deref())),
+        Some(Command::Contacts {
+            to: Some(_),
+            obstacles,
+            ..
+        }) if !obstacles.is_empty() => {
+            Err("--to (CCD) does not take --obstacle yet: cloth–obstacle CCD is not built".into())
+        }
         Some(Command::Contacts {
             mesh,
+            to: Some(to),
+            thickness,
+            json,
+            cpu,
+            check,
+            ..
+        }) => pollster::block_on(ccd_contacts(
+            &mesh,
+            &to,
+            thickness,
+            json,
+            cpu,
+            check,
+            cli.adapter.as_deref(),
+        )),
+        Some(Command::Contacts {
+            mesh,
+            to: None,
             thickness,
             json,
             cpu,
@@ -121,7 +173,35 @@ fn main() {
             triangles,
             seed,
             out,
-        }) => write_scene(&kind, triangles, seed, &out),
+            frames,
+            pictures,
+            width,
+            report,
+        }) if selvedge_cloth::SCENES.contains(&kind.as_str()) => {
+            let out = out.unwrap_or_else(|| PathBuf::from("scene-out").join(&kind));
+            let o = scene_run::Options {
+                name: kind,
+                triangles: triangles.unwrap_or(2_244),
+                seed,
+                frames,
+                pictures,
+                width,
+                out,
+                adapter: cli.adapter.clone(),
+                report,
+            };
+            pollster::block_on(scene_run::run(&o)).map(|_| ())
+        }
+        Some(Command::Scene {
+            kind,
+            triangles,
+            seed,
+            out,
+            ..
+        }) => match out {
+            Some(out) => write_scene(&kind, triangles.unwrap_or(36_000), seed, &out),
+            None => Err("--out FILE is needed for a static mesh".into()),
+        },
         Some(Command::Bench {
             sizes,
             out,
@@ -217,6 +297,31 @@ fn counts(c: &Contacts) -> String {
             o.edge_edge.len()
         )
     }
+}
+
+/// The main job: the drape scene at the paper's largest size (about 36k triangles), a short run
+/// with per-stage GPU times, contacts, penetrations and pictures in selvedge-out/drape.
+async fn main_job(adapter: Option<String>) -> Res<()> {
+    let o = scene_run::Options {
+        name: "drape".into(),
+        triangles: 36_000,
+        seed: 1,
+        frames: 8,
+        pictures: 2,
+        width: 512,
+        out: PathBuf::from("selvedge-out/drape"),
+        adapter,
+        report: true,
+    };
+    let rows = scene_run::run(&o).await?;
+    let pen: usize = rows
+        .iter()
+        .map(|r| r.penetrations + r.obstacle_penetrations)
+        .sum();
+    if pen > 0 {
+        return Err(format!("{pen} penetrating triangle pairs over the run").into());
+    }
+    Ok(())
 }
 
 async fn default_job(filter: Option<&str>) -> Res<()> {
@@ -471,18 +576,7 @@ async fn contacts(
         }
     }
     if let Some(out) = json {
-        let doc = serde_json::json!({
-            "triangles": mesh.num_triangles(),
-            "vertices": mesh.num_vertices(),
-            "thickness": h,
-            "adapter": adapter_name,
-            "source_faces": loaded.source_faces,
-            "triangulation": if loaded.fan_triangulated { "fan (polygons split in file order)" } else { "none (all faces are triangles)" },
-            "triangle_pairs": found.pair_keys().iter().map(|p| [p.0, p.1]).collect::<Vec<_>>(),
-            "vertex_face": found.vf_keys().iter().map(|p| [p.0, p.1]).collect::<Vec<_>>(),
-            "edge_edge": found.ee_keys(),
-        });
-        let mut doc = doc;
+        let mut doc = json_doc(&loaded, h, &adapter_name, &found);
         if !obstacles.is_empty() {
             let o = &found.cloth_object;
             doc["cloth_object"] = serde_json::json!({
@@ -491,6 +585,132 @@ async fn contacts(
                 "edge_edge": o.ee_keys(),
             });
         }
+        std::fs::write(&out, serde_json::to_string(&doc)?)?;
+        println!("wrote {}", out.display());
+    }
+    Ok(())
+}
+
+/// The `contacts --json` document (the CCD lists only when found has any or `ccd`).
+fn json_doc(
+    loaded: &selvedge_scenes::mesh_io::LoadedMesh,
+    h: f32,
+    adapter: &str,
+    found: &Contacts,
+) -> serde_json::Value {
+    let mesh = &loaded.mesh;
+    serde_json::json!({
+        "triangles": mesh.num_triangles(),
+        "vertices": mesh.num_vertices(),
+        "thickness": h,
+        "adapter": adapter,
+        "source_faces": loaded.source_faces,
+        "triangulation": if loaded.fan_triangulated { "fan (polygons split in file order)" } else { "none (all faces are triangles)" },
+        "triangle_pairs": found.pair_keys().iter().map(|p| [p.0, p.1]).collect::<Vec<_>>(),
+        "vertex_face": found.vf_keys().iter().map(|p| [p.0, p.1]).collect::<Vec<_>>(),
+        "edge_edge": found.ee_keys(),
+    })
+}
+
+/// `contacts MESH_T0 --to MESH_T1`: contacts within h at the start of the step and the
+/// earliest impacts over it (CCD), on a GPU or the CPU mirror; `--check` compares the GPU's
+/// impact sets with the CPU mirror's.
+async fn ccd_contacts(
+    path: &std::path::Path,
+    to: &std::path::Path,
+    h: f32,
+    json: Option<PathBuf>,
+    use_cpu: bool,
+    check: bool,
+    filter: Option<&str>,
+) -> Res<()> {
+    let loaded = selvedge_scenes::mesh_io::load_mesh(path)?;
+    let end = selvedge_scenes::mesh_io::load_mesh(to)?.mesh;
+    let mesh = &loaded.mesh;
+    if end.triangles != mesh.triangles {
+        return Err(format!(
+            "{} and {} have different faces",
+            path.display(),
+            to.display()
+        )
+        .into());
+    }
+    selvedge::check_thickness(h)?;
+    selvedge::check_positions(&mesh.positions)?;
+    selvedge::check_positions(&end.positions)?;
+    let topo = Topology::new(mesh.num_vertices(), &mesh.triangles)?;
+    println!(
+        "{} -> {}: {} vertices, {} triangles",
+        path.display(),
+        to.display(),
+        mesh.num_vertices(),
+        mesh.num_triangles()
+    );
+    let on_cpu = || {
+        let mut cpu = selvedge::cpu::CpuPipeline::new(&topo, &mesh.positions, true);
+        cpu.frame_ccd(&topo, &mesh.positions, &end.positions, h)
+            .0
+            .into_contacts()
+    };
+    let (adapter_name, found) = if use_cpu {
+        let t = Instant::now();
+        let c = on_cpu();
+        println!("CPU path: {} (build and frame)", ms(t.elapsed()));
+        ("cpu".to_string(), c)
+    } else {
+        let (adapter, device, queue, pipelines) = selvedge_bench::device::open(filter).await?;
+        let info = adapter.get_info();
+        println!("adapter: {}", gpu::describe(&info));
+        let config = Config {
+            ccd: true,
+            read_pairs: true,
+            ..Config::new(h)
+        };
+        let mut det = Detector::new(&device, &queue, pipelines, mesh, config)?;
+        det.write_end_positions(&queue, &end.positions)?;
+        let t = Instant::now();
+        det.detect(&device, &queue).await?;
+        let first = t.elapsed();
+        let t = Instant::now();
+        let c = det.detect(&device, &queue).await?;
+        println!(
+            "GPU detect() with CCD: first call (build, regrow) {}, next {}",
+            ms(first),
+            ms(t.elapsed())
+        );
+        (info.name, c)
+    };
+    println!(
+        "{}; {} vertex-face and {} edge-edge impacts over the step",
+        counts(&found),
+        found.vertex_face_ccd.len(),
+        found.edge_edge_ccd.len()
+    );
+    if check && !use_cpu {
+        let cpu = on_cpu();
+        let same =
+            cpu.vf_ccd_keys() == found.vf_ccd_keys() && cpu.ee_ccd_keys() == found.ee_ccd_keys();
+        println!(
+            "CPU mirror: {} the GPU's impacts",
+            if same { "same as" } else { "differs from" }
+        );
+        if !same {
+            return Err("GPU and CPU mirror impacts differ".into());
+        }
+    }
+    if let Some(out) = json {
+        let mut doc = json_doc(&loaded, h, &adapter_name, &found);
+        doc["to"] = serde_json::json!(to.display().to_string());
+        doc["vertex_face_ccd"] = found
+            .vertex_face_ccd
+            .iter()
+            .map(|c| serde_json::json!([c.vertex, c.face, c.t]))
+            .collect();
+        doc["edge_edge_ccd"] = found
+            .edge_edge_ccd
+            .iter()
+            .map(|c| serde_json::json!([c.a[0], c.a[1], c.b[0], c.b[1], c.t]))
+            .collect();
         std::fs::write(&out, serde_json::to_string(&doc)?)?;
         println!("wrote {}", out.display());
     }
@@ -563,9 +783,10 @@ fn write_scene(kind: &str, triangles: usize, seed: u64, out: &std::path::Path) -
         "pleated" => scene::pleated_cloth(triangles, seed),
         "random" => scene::random_triangles(triangles, 0.02, seed),
         other => {
-            return Err(
-                format!("unknown scene {other:?} (folded, crumpled, pleated, random)").into(),
+            return Err(format!(
+                "unknown scene {other:?} (drape, fold, crumple, twist; static: folded, crumpled, pleated, random)"
             )
+            .into())
         }
     };
     let mut w = std::io::BufWriter::new(std::fs::File::create(out)?);

@@ -1,5 +1,6 @@
-// Shared closest-distance geometry, prepended after types.wgsl to every stage shader: the
-// self narrow phase and cloth_object use one body (mirrored by cpu::narrow_phase::f32x).
+// Geometry shared by narrow_phase, ccd and cloth_object (prepended after types.wgsl): distances
+// between features with their closest-point parameters, and the canonical form of an edge pair.
+// Mirrored in src/cpu/narrow_phase.rs (one body for f32 and f64).
 
 // Parameter of the point of segment [a, b] closest to p.
 fn segment_param(p: vec3<f32>, a: vec3<f32>, b: vec3<f32>) -> f32 {
@@ -101,4 +102,32 @@ fn segment_segment(p1: vec3<f32>, q1: vec3<f32>, p2: vec3<f32>, q2: vec3<f32>) -
         best = vec3<f32>(dr, s1, 1.0);
     }
     return best;
+}
+
+// Whether triangle t has vertex v.
+fn contains(t: array<u32, 3>, v: u32) -> bool {
+    return t[0] == v || t[1] == v || t[2] == v;
+}
+
+// An edge pair as records report it: each edge (low, high), the lower edge first; the
+// closest-point parameters st follow their edges.
+struct EdgePair {
+    e: vec4<u32>,
+    st: vec2<f32>,
+}
+
+fn canonical_edges(a0: u32, a1: u32, b0: u32, b1: u32, st: vec2<f32>) -> EdgePair {
+    var ea = vec2<u32>(min(a0, a1), max(a0, a1));
+    var eb = vec2<u32>(min(b0, b1), max(b0, b1));
+    var s = select(st.x, 1.0 - st.x, a0 > a1);
+    var t = select(st.y, 1.0 - st.y, b0 > b1);
+    if (eb.x < ea.x || (eb.x == ea.x && eb.y < ea.y)) {
+        let e = ea;
+        ea = eb;
+        eb = e;
+        let x = s;
+        s = t;
+        t = x;
+    }
+    return EdgePair(vec4<u32>(ea, eb), vec2<f32>(s, t));
 }
