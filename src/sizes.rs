@@ -7,6 +7,8 @@ use crate::types::{PassParams, NUM_COUNTERS, PASS_SLOT};
 pub const MAX_GROUPS_PER_DIM: u32 = 65_535;
 /// Slots sorted in workgroup memory by `bitonic_sort::sort_local` (keep in sync with WGSL TILE).
 pub const SORT_TILE: u32 = 2048;
+/// Bitonic steps one `merge_global` dispatch takes (keep in sync with WGSL MERGE_STEPS).
+pub const MERGE_STEPS: u32 = 3;
 /// Workgroup sizes (keep in sync with the WGSL `@workgroup_size`s; checked by tests/shaders.rs).
 pub const WG_WIDE: u32 = 256;
 pub const WG_TRAVERSE: u32 = 64;
@@ -17,6 +19,10 @@ pub const SUBTREE_SLOTS: u32 = 1024;
 pub const REFIT_SPAN: u32 = 9;
 /// Buckets one `canonical_order` scan workgroup handles (keep in sync with WGSL SCAN_BLOCK).
 pub const SCAN_BLOCK: u32 = 1024;
+/// Slots one `axis_split::flags` workgroup scans (keep in sync with WGSL SPLIT_BLOCK).
+pub const SPLIT_BLOCK: u32 = 1024;
+/// Deepest tree `axis_split` builds: 3 * 2^22 keys of 8 bytes fit a 128 MiB binding.
+pub const AXIS_SPLIT_MAX_LEVELS: u32 = 22;
 /// Depth bound of the traversal stack (keep in sync with traverse.wgsl STACK).
 pub const TRAVERSE_STACK: u32 = 32;
 
@@ -45,7 +51,7 @@ pub fn fold_groups(threads: u32, wg: u32) -> [u32; 2] {
 pub enum SortStep {
     /// `sort_local` (mode 0: fresh keys, all stages up to min(B, TILE); mode 1: finish stage kk).
     Local(Dispatch),
-    /// `merge_global` at (kk, j), j >= TILE.
+    /// `merge_global`: steps j .. j >> (span - 1) of stage kk, all >= TILE.
     Global(Dispatch),
 }
 
@@ -61,6 +67,54 @@ pub struct LevelPlan {
     pub sort: Vec<SortStep>,
 }
 
+/// The sort of a padded layout of `slots` slots in blocks of `table[slot].seg`: one
+/// `sort_local` up to min(seg, TILE), then per larger stage its global steps and a local finish
+/// (mode + 1), each step's parameters appended to `table`.
+fn sort_steps(table: &mut Vec<PassParams>, slot: u32, slots: u32) -> Vec<SortStep> {
+    let params = table[slot as usize];
+    let groups = fold_groups(slots, SORT_TILE);
+    let mut sort = vec![SortStep::Local(Dispatch { slot, groups })];
+    let mut kk = SORT_TILE * 2;
+    while kk <= params.seg {
+        let mut j = kk / 2;
+        while j >= SORT_TILE {
+            // Up to MERGE_STEPS steps per dispatch, never below TILE.
+            let span = MERGE_STEPS.min((j / SORT_TILE).trailing_zeros() + 1);
+            let s = table.len() as u32;
+            table.push(PassParams {
+                kk,
+                j,
+                span,
+                ..params
+            });
+            sort.push(SortStep::Global(Dispatch {
+                slot: s,
+                groups: fold_groups(slots >> span, WG_WIDE),
+            }));
+            j >>= span;
+        }
+        let s = table.len() as u32;
+        table.push(PassParams {
+            kk,
+            mode: params.mode | 1,
+            ..params
+        });
+        sort.push(SortStep::Local(Dispatch { slot: s, groups }));
+        kk *= 2;
+    }
+    sort
+}
+
+/// `axis_split`'s dispatches: one three-array sort, then per level above `subtree` `flags`
+/// and `scatter` (both one workgroup per [`SPLIT_BLOCK`] of the 3 * 2^L slots), at the
+/// level's pass-table slot.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct AxisSplitPlan {
+    pub sort: Vec<SortStep>,
+    pub flags: [u32; 2],
+    pub scatter: [u32; 2],
+}
+
 /// How the tree's levels map to dispatches. Every schedule computes the same tree and boxes;
 /// only the dispatch count, and so the speed on a given adapter, differs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -69,6 +123,10 @@ pub struct Schedule {
     pub refit_levels: u32,
     /// Build the bottom levels in one `subtree` dispatch (else four dispatches per level).
     pub subtree: bool,
+    /// Above `subtree`: one sort per axis and a stable partition per level (`axis_split`),
+    /// else a sort per level. Needs `subtree`; meshes past 2^[`AXIS_SPLIT_MAX_LEVELS`]
+    /// triangles sort per level (three arrays would pass the 128 MiB binding limit).
+    pub axis_split: bool,
 }
 
 impl Schedule {
@@ -76,6 +134,7 @@ impl Schedule {
     pub const PER_LEVEL: Self = Self {
         refit_levels: 1,
         subtree: false,
+        axis_split: false,
     };
 }
 
@@ -85,6 +144,7 @@ impl Default for Schedule {
         Self {
             refit_levels: REFIT_SPAN,
             subtree: true,
+            axis_split: true,
         }
     }
 }
@@ -148,6 +208,9 @@ pub struct Plan {
     /// The `subtree` dispatch and the first level it builds: every level whose nodes own at
     /// most [`SUBTREE_SLOTS`] slots (the bottom ten), in one dispatch instead of four each.
     pub subtree: Option<(u32, Dispatch)>,
+    /// The levels above `subtree` from one sort per axis (`axis_split`) instead of a sort per
+    /// level; the same tree.
+    pub axis_split: Option<AxisSplitPlan>,
     /// The pass-parameter table, one entry per slot.
     pub table: Vec<PassParams>,
 }
@@ -168,35 +231,7 @@ impl Plan {
             };
             let slot = table.len() as u32;
             table.push(params);
-            let sort_groups = fold_groups(n, SORT_TILE);
-            let mut sort = vec![SortStep::Local(Dispatch {
-                slot,
-                groups: sort_groups,
-            })];
-            let mut kk = SORT_TILE * 2;
-            while kk <= seg {
-                let mut j = kk / 2;
-                while j >= SORT_TILE {
-                    let s = table.len() as u32;
-                    table.push(PassParams { kk, j, ..params });
-                    sort.push(SortStep::Global(Dispatch {
-                        slot: s,
-                        groups: fold_groups(n / 2, WG_WIDE),
-                    }));
-                    j /= 2;
-                }
-                let s = table.len() as u32;
-                table.push(PassParams {
-                    kk,
-                    mode: 1,
-                    ..params
-                });
-                sort.push(SortStep::Local(Dispatch {
-                    slot: s,
-                    groups: sort_groups,
-                }));
-                kk *= 2;
-            }
+            let sort = sort_steps(&mut table, slot, n);
             levels.push(LevelPlan {
                 level,
                 params,
@@ -212,6 +247,21 @@ impl Plan {
             let groups = fold_groups(n.div_ceil(SUBTREE_SLOTS), 1);
             (first, Dispatch { slot, groups })
         });
+        let axis_split = subtree
+            .filter(|&(first, _)| schedule.axis_split && first > 0)
+            .filter(|_| shape.levels <= AXIS_SPLIT_MAX_LEVELS)
+            .map(|_| {
+                let slot = table.len() as u32;
+                table.push(PassParams {
+                    mode: 2,
+                    ..levels[0].params
+                });
+                AxisSplitPlan {
+                    sort: sort_steps(&mut table, slot, 3 * n),
+                    flags: fold_groups(3 * n, SPLIT_BLOCK),
+                    scatter: fold_groups(3 * n, SPLIT_BLOCK),
+                }
+            });
         let mut refit = Vec::new();
         if shape.triangles > 0 {
             let mut top = shape.levels as i64;
@@ -237,6 +287,7 @@ impl Plan {
             levels,
             refit,
             subtree,
+            axis_split,
             table,
         }
     }
@@ -270,7 +321,11 @@ impl Plan {
     /// Dispatches the build records (for reports and tests): centroids, ownership (2), four
     /// stages per level (the sort one or more), and the subtree.
     pub fn build_dispatches(&self) -> usize {
-        let levels: usize = self.per_level().iter().map(|l| 3 + l.sort.len()).sum();
+        let levels: usize = match &self.axis_split {
+            // One sort, then flags and scatter per level.
+            Some(a) => a.sort.len() + 2 * self.per_level().len(),
+            None => self.per_level().iter().map(|l| 3 + l.sort.len()).sum(),
+        };
         1 + 2 + levels + self.subtree.is_some() as usize
     }
 }
@@ -286,6 +341,11 @@ pub struct BufferSizes {
     pub owned: u64,
     pub centroids: u64,
     pub keys: u64,
+    /// `axis_split`'s (16 bytes, unused, without it): two sets of three sorted arrays, the
+    /// per-slot left counts and their block sums.
+    pub axis_keys: u64,
+    pub split_scan: u64,
+    pub split_sums: u64,
     pub node_bounds: u64,
     pub node_axis: u64,
     pub node_range: u64,
@@ -441,6 +501,7 @@ impl BufferSizes {
         let k = shape.triangles as u64;
         let v = num_vertices as u64;
         let buckets = k + 2 * v;
+        let (split, n) = (plan.axis_split.is_some(), shape.virtual_len as u64);
         Self {
             positions: nz(12 * v),
             triangles: nz(12 * k),
@@ -450,6 +511,13 @@ impl BufferSizes {
             owned: nz(4 * k),
             centroids: nz(16 * k),
             keys: nz(8 * shape.virtual_len as u64),
+            axis_keys: nz(if split { 24 * n } else { 0 }),
+            split_scan: nz(if split { 12 * n } else { 0 }),
+            split_sums: nz(if split {
+                4 * (3 * n).div_ceil(SPLIT_BLOCK as u64)
+            } else {
+                0
+            }),
             node_bounds: nz(24 * shape.internal_nodes() as u64),
             node_axis: nz(4 * shape.internal_nodes() as u64),
             node_range: nz(8 * shape.nodes as u64),
@@ -484,6 +552,9 @@ impl BufferSizes {
             + self.owned
             + self.centroids
             + 2 * self.keys
+            + 2 * self.axis_keys
+            + self.split_scan
+            + self.split_sums
             + self.node_bounds
             + self.buckets
             + self.block_sums
@@ -512,6 +583,7 @@ impl BufferSizes {
         [
             ("positions", self.positions),
             ("keys", self.keys),
+            ("axis_keys", self.axis_keys),
             ("nodes", self.nodes),
             ("centroids", self.centroids),
             ("node_bounds", self.node_bounds),
@@ -569,14 +641,50 @@ mod tests {
 
     #[test]
     fn sort_plan_counts() {
-        // 2^16 slots: level 0 sorts blocks of 65536: local + (global 1..5 + local) per stage.
+        // 2^16 slots: level 0 sorts blocks of 65536: local + (global 1..5 steps in dispatches
+        // of up to three, + local) per stage.
         let p = Plan::new(TreeShape::new(36_000), Schedule::default());
         let l0 = &p.levels[0];
         assert_eq!(
             l0.sort.len(),
-            1 + (1 + 1) + (2 + 1) + (3 + 1) + (4 + 1) + (5 + 1)
+            1 + (1 + 1) + (1 + 1) + (1 + 1) + (2 + 1) + (2 + 1)
         );
+        let steps = |sort: &[SortStep]| -> u32 {
+            sort.iter()
+                .map(|s| match s {
+                    SortStep::Global(d) => p.table[d.slot as usize].span,
+                    SortStep::Local(_) => 0,
+                })
+                .sum()
+        };
+        assert_eq!(steps(&l0.sort), 1 + 2 + 3 + 4 + 5);
+        let axes = p.axis_split.as_ref().unwrap();
+        assert_eq!(axes.sort.len(), l0.sort.len());
+        assert_eq!(steps(&axes.sort), 1 + 2 + 3 + 4 + 5);
         assert!(p.levels[5..].iter().all(|l| l.sort.len() == 1));
         assert!(p.table.len() < 200);
+    }
+
+    #[test]
+    fn axis_split_dispatches() {
+        let old = Schedule {
+            axis_split: false,
+            ..Schedule::default()
+        };
+        let count = |k, s| Plan::new(TreeShape::new(k), s).build_dispatches();
+        // 36k (L = 16): centroids + ownership (3), the three-array sort (13), six levels of
+        // flags + scatter (12), subtree (1); a sort per level needs 61.
+        assert_eq!(count(36_000, Schedule::default()), 29);
+        assert_eq!(count(36_000, old), 61);
+        // 1M (L = 20): 3 + 28 + 20 + 1.
+        assert_eq!(count(1_000_000, Schedule::default()), 52);
+        assert_eq!(count(1_000_000, old), 161);
+        // Bytes per slot it adds: two sets of three arrays of (key, id), the scan and its sums.
+        let shape = TreeShape::new(36_000);
+        let plan = Plan::new(shape, Schedule::default());
+        let b = BufferSizes::new(18_000, 54_000, &shape, &Capacities::default(), &plan, false);
+        let n = shape.virtual_len as u64;
+        assert_eq!(2 * b.axis_keys + b.split_scan, 60 * n);
+        assert_eq!(b.split_sums, 4 * 3 * n / SPLIT_BLOCK as u64);
     }
 }

@@ -6,7 +6,9 @@
 // `sort_local` (one workgroup per TILE slots): mode 0 loads triangle ids, makes the keys
 //   (ordered bits of the centroid coordinate) and runs every stage up to min(B, TILE) in
 //   workgroup memory; mode 1 finishes stage `kk` for steps j < TILE after `merge_global`.
-// `merge_global` (one thread per compare-exchange pair): one step (kk, j) with j >= TILE.
+//   Modes 2 and 3 (the same, bound over axis_keys): three arrays of 2^L slots, array a keyed by the
+//   centroid on axis a, made from the triangle count alone (axis_split's one sort).
+// `merge_global` (one thread per 2^span slots): steps j .. j >> (span - 1) of stage kk, j >= TILE.
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<uniform> pass_params: PassParams;
@@ -18,6 +20,15 @@ const TILE: u32 = 2048u;
 const PER_THREAD: u32 = 8u; // TILE / 256
 
 var<workgroup> wg_keys: array<vec2<u32>, TILE>;
+
+fn three_axes() -> bool {
+    return (pass_params.mode & 2u) != 0u;
+}
+
+// Slots sorted: one padded layout, or three.
+fn slots() -> u32 {
+    return select(params.virtual_len, 3u * params.virtual_len, three_axes());
+}
 
 fn local_step(base: u32, lid: u32, kk: u32, j: u32) {
     for (var i = 0u; i < PER_THREAD / 2u; i++) {
@@ -41,13 +52,19 @@ fn sort_local(
 ) {
     let base = linear_workgroup(wid, nwg) * TILE;
     let seg = pass_params.seg;
+    let fresh = (pass_params.mode & 1u) == 0u;
     for (var i = 0u; i < PER_THREAD; i++) {
         let p = lid.x + i * 256u;
         let v = base + p;
         var e = vec2<u32>(NONE, NONE);
-        if (v < params.virtual_len) {
+        if (fresh && three_axes() && v < slots()) {
+            let t = v & (params.virtual_len - 1u);
+            if (t < params.num_tris) {
+                e = vec2<u32>(ordered_bits(centroids[t][v >> params.levels]), t);
+            }
+        } else if (v < slots()) {
             e = keys[v];
-            if (pass_params.mode == 0u && e.y != NONE) {
+            if (fresh && e.y != NONE) {
                 let node = pass_params.first_node + v / seg;
                 var axis = 0u;
                 if (node + 1u < params.num_tris) {
@@ -59,7 +76,7 @@ fn sort_local(
         wg_keys[p] = e;
     }
     workgroupBarrier();
-    if (pass_params.mode == 0u) {
+    if (fresh) {
         let top = min(seg, TILE);
         for (var kk = 2u; kk <= top; kk <<= 1u) {
             for (var j = kk >> 1u; j > 0u; j >>= 1u) {
@@ -74,11 +91,14 @@ fn sort_local(
     for (var i = 0u; i < PER_THREAD; i++) {
         let p = lid.x + i * 256u;
         let v = base + p;
-        if (v < params.virtual_len) {
+        if (v < slots()) {
             keys[v] = wg_keys[p];
         }
     }
 }
+
+// Slots one merge_global thread holds: 2^MERGE_STEPS (sizes.rs MERGE_STEPS).
+const MERGE_SLOTS: u32 = 8u;
 
 @compute @workgroup_size(256)
 fn merge_global(
@@ -86,16 +106,38 @@ fn merge_global(
     @builtin(workgroup_id) wid: vec3<u32>,
     @builtin(num_workgroups) nwg: vec3<u32>,
 ) {
+    // Steps j, j/2, .., j >> (steps - 1) of stage kk: each thread owns the 2^steps slots that
+    // differ only in those distance bits, so one pass over memory does `steps` steps.
+    let steps = pass_params.span;
+    let per = 1u << steps;
     let q = linear_workgroup(wid, nwg) * 256u + lid.x;
-    if (q >= params.virtual_len / 2u) {
+    if (q >= slots() >> steps) {
         return;
     }
-    let lo = pair_low(q, pass_params.j);
-    let hi = lo + pass_params.j;
-    let a = keys[lo];
-    let b = keys[hi];
-    if (key_greater(a, b) == ascending(lo, pass_params.kk, pass_params.seg)) {
-        keys[lo] = b;
-        keys[hi] = a;
+    let low = pass_params.j >> (steps - 1u);
+    let first = ((q & ~(low - 1u)) << steps) | (q & (low - 1u));
+    // Every slot of the group has the same kk bit (kk > j), so one direction.
+    let up = ascending(first, pass_params.kk, pass_params.seg);
+    var v: array<vec2<u32>, MERGE_SLOTS>;
+    for (var c = 0u; c < MERGE_SLOTS; c++) {
+        if (c < per) {
+            v[c] = keys[first + c * low];
+        }
+    }
+    for (var d = MERGE_SLOTS / 2u; d > 0u; d >>= 1u) {
+        if (d < per) {
+            for (var c = 0u; c < MERGE_SLOTS; c++) {
+                if (c < per && (c & d) == 0u && key_greater(v[c], v[c + d]) == up) {
+                    let t = v[c];
+                    v[c] = v[c + d];
+                    v[c + d] = t;
+                }
+            }
+        }
+    }
+    for (var c = 0u; c < MERGE_SLOTS; c++) {
+        if (c < per) {
+            keys[first + c * low] = v[c];
+        }
     }
 }
