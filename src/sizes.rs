@@ -21,6 +21,8 @@ pub const REFIT_SPAN: u32 = 9;
 pub const SCAN_BLOCK: u32 = 1024;
 /// Slots one `axis_split::flags` workgroup scans (keep in sync with WGSL SPLIT_BLOCK).
 pub const SPLIT_BLOCK: u32 = 1024;
+/// Default [`Schedule::axis_split_min_levels`].
+pub const AXIS_SPLIT_MIN_LEVELS: u32 = 5;
 /// Deepest tree `axis_split` builds: 3 * 2^22 keys of 8 bytes fit a 128 MiB binding.
 pub const AXIS_SPLIT_MAX_LEVELS: u32 = 22;
 /// Depth bound of the traversal stack (keep in sync with traverse.wgsl STACK).
@@ -127,6 +129,10 @@ pub struct Schedule {
     /// else a sort per level. Needs `subtree`; meshes past 2^[`AXIS_SPLIT_MAX_LEVELS`]
     /// triangles sort per level (three arrays would pass the 128 MiB binding limit).
     pub axis_split: bool,
+    /// Fewest levels above `subtree` for `axis_split` to run (default 5, i.e. past 32k
+    /// triangles): with fewer, its three sorts cost more than the per-level sorts they replace
+    /// (2-3x the build on lavapipe at 2k-8k triangles).
+    pub axis_split_min_levels: u32,
 }
 
 impl Schedule {
@@ -135,6 +141,7 @@ impl Schedule {
         refit_levels: 1,
         subtree: false,
         axis_split: false,
+        axis_split_min_levels: AXIS_SPLIT_MIN_LEVELS,
     };
 }
 
@@ -145,6 +152,7 @@ impl Default for Schedule {
             refit_levels: REFIT_SPAN,
             subtree: true,
             axis_split: true,
+            axis_split_min_levels: AXIS_SPLIT_MIN_LEVELS,
         }
     }
 }
@@ -248,7 +256,9 @@ impl Plan {
             (first, Dispatch { slot, groups })
         });
         let axis_split = subtree
-            .filter(|&(first, _)| schedule.axis_split && first > 0)
+            .filter(|&(first, _)| {
+                schedule.axis_split && first > 0 && first >= schedule.axis_split_min_levels
+            })
             .filter(|_| shape.levels <= AXIS_SPLIT_MAX_LEVELS)
             .map(|_| {
                 let slot = table.len() as u32;

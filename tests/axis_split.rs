@@ -21,6 +21,14 @@ struct TreeArrays {
     owned: Vec<u32>,
 }
 
+/// `axis_split` at every size (by default it waits for five levels above `subtree`).
+fn split_always() -> Schedule {
+    Schedule {
+        axis_split_min_levels: 1,
+        ..Schedule::default()
+    }
+}
+
 fn built(mesh: &Mesh, schedule: Schedule, mode: PassMode) -> (TreeArrays, selvedge::Detector) {
     let g = gpu();
     let config = Config {
@@ -95,7 +103,7 @@ fn check(name: &str, mesh: &Mesh) {
         axis_split: false,
         ..Schedule::default()
     };
-    let (split, det) = built(mesh, Schedule::default(), PassMode::Fused);
+    let (split, det) = built(mesh, split_always(), PassMode::Fused);
     let (sorted, old) = built(mesh, per_level_sort, PassMode::Fused);
     let k = det.plan().shape.triangles;
     // Above 1024 triangles subtree leaves levels above it: axis_split builds those.
@@ -119,7 +127,7 @@ fn check(name: &str, mesh: &Mesh) {
     let (cpu_nodes, _) = cpu::refit(&mesh.positions, &mesh.triangles, &tree, det.plan(), 0.01);
     assert!(split.nodes == cpu_nodes, "{name}: refit nodes");
     // One timestamped pass per stage and level: the same tree.
-    let (per_stage, _) = built(mesh, Schedule::default(), PassMode::PerStage);
+    let (per_stage, _) = built(mesh, split_always(), PassMode::PerStage);
     assert!(per_stage == split, "{name}: PerStage passes");
 }
 
@@ -140,10 +148,7 @@ fn cpu_mirror_of_axis_split_builds_the_same_tree() {
         ));
     }
     for (name, mesh) in cases {
-        let plan = Plan::new(
-            TreeShape::new(mesh.triangles.len() as u32),
-            Schedule::default(),
-        );
+        let plan = Plan::new(TreeShape::new(mesh.triangles.len() as u32), split_always());
         let a = cpu::build(&mesh.positions, &mesh.triangles, &plan);
         let b = cpu::build_axis_split(&mesh.positions, &mesh.triangles, &plan);
         assert_eq!(a.node_bounds, b.node_bounds, "{name}: centroid bounds");
