@@ -689,6 +689,9 @@ mod tests {
         // 1M (L = 20): 3 + 28 + 20 + 1.
         assert_eq!(count(1_000_000, Schedule::default()), 52);
         assert_eq!(count(1_000_000, old), 161);
+        // A frame: refit chunks (2 at 36k, 3 at 1M) + traverse + narrow phase (2) + ordering (8).
+        let frame = |k| Plan::new(TreeShape::new(k), Schedule::default()).frame_dispatches();
+        assert_eq!((frame(36_000), frame(1_000_000)), (13, 14));
         // Bytes per slot it adds: two sets of three arrays of (key, id), the scan and its sums.
         let shape = TreeShape::new(36_000);
         let plan = Plan::new(shape, Schedule::default());

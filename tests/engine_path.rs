@@ -231,8 +231,8 @@ fn engine_buffers_past_the_binding_limit() {
 }
 
 /// One vertex shared by every triangle of a tiny fan, with h larger than the fan: its
-/// edge-edge bucket holds ~160k records, more than lavapipe lets one invocation sort (it ends
-/// loops after 65,535 iterations). The GPU flags the order it could not finish and the host
+/// edge-edge bucket holds ~160k records, past the longest segment `canonical_order::rank`
+/// orders (RANK_MAX, 8,192). The GPU copies it unordered, `check_order` flags it and the host
 /// sorts: the result is canonical either way, never silently out of order.
 #[test]
 fn a_bucket_too_long_for_the_adapter_is_ordered_on_the_host() {
@@ -259,11 +259,9 @@ fn a_bucket_too_long_for_the_adapter_is_ordered_on_the_host() {
         g.info.name,
         det.host_sorts()
     );
-    if g.info.name.contains("llvmpipe") {
-        assert_eq!(
-            det.host_sorts(),
-            1,
-            "lavapipe cuts the sort: the fallback must fire"
-        );
-    }
+    assert_eq!(
+        det.host_sorts(),
+        1,
+        "a segment past RANK_MAX is unordered: the fallback must fire"
+    );
 }

@@ -40,7 +40,10 @@ rustup target add wasm32-unknown-unknown
 # The CLI must match the wasm-bindgen in Cargo.lock (0.2.130); it brings the test runner too.
 if [ "$(wasm-bindgen --version 2>/dev/null || true)" != "wasm-bindgen 0.2.130" ] ||
   [ "$(wasm-bindgen-test-runner --version 2>/dev/null || true)" != "wasm-bindgen-test-runner 0.2.130" ]; then
-  cargo install --locked --force wasm-bindgen-cli --version 0.2.130
+  # --locked first (the CLI's own lock file); where the registry lacks a version it pins (seen:
+  # webpki-roots 1.0.11), resolve against what the registry has.
+  cargo install --locked --force wasm-bindgen-cli --version 0.2.130 ||
+    cargo install --force wasm-bindgen-cli --version 0.2.130
 fi
 echo "$(/usr/bin/chromium --version 2>/dev/null), $(/usr/bin/chromedriver --version | cut -d' ' -f1-2)," \
   "node $(node --version), $(wasm-bindgen --version)"
