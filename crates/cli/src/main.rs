@@ -2,15 +2,17 @@
 //! scenes and their pictures, or a static generated mesh as OBJ), `timings` (per-stage detector
 //! timings on a folded cloth, GPU vs CPU), `contacts` on a mesh file, `bench`, `soak`, `adapters`.
 
+mod contacts;
 mod scene_run;
+mod timings;
 
 use std::path::PathBuf;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use clap::{Parser, Subcommand};
 use selvedge::gpu;
-use selvedge::{Config, Contacts, Detector, Mesh, PassMode, Topology};
-use selvedge_bench::timing::{self, CpuSampling, CpuTimes, GpuTimes, Sampling, Stat};
+use selvedge::Contacts;
+use selvedge_bench::timing::Stat;
 use selvedge_scenes as scene;
 
 #[derive(Parser)]
@@ -126,7 +128,7 @@ fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         None => pollster::block_on(main_job(cli.adapter.clone())),
-        Some(Command::Timings) => pollster::block_on(default_job(cli.adapter.as_deref())),
+        Some(Command::Timings) => pollster::block_on(timings::run(cli.adapter.as_deref())),
         Some(Command::Contacts {
             to: Some(_),
             obstacles,
@@ -142,7 +144,7 @@ fn main() {
             cpu,
             check,
             ..
-        }) => pollster::block_on(ccd_contacts(
+        }) => pollster::block_on(contacts::ccd(
             &mesh,
             &to,
             thickness,
@@ -159,7 +161,7 @@ fn main() {
             cpu,
             check,
             obstacles,
-        }) => pollster::block_on(contacts(
+        }) => pollster::block_on(contacts::run(
             &mesh,
             &obstacles,
             thickness,
@@ -324,86 +326,6 @@ async fn main_job(adapter: Option<String>) -> Res<()> {
     Ok(())
 }
 
-async fn default_job(filter: Option<&str>) -> Res<()> {
-    let mesh = scene::folded_cloth(36_000, 1);
-    let h = 0.5 * scene::median_edge_length(&mesh);
-    println!(
-        "scene: folded cloth, {} triangles, {} vertices, h = {h:.5} (half the median edge)",
-        mesh.num_triangles(),
-        mesh.num_vertices()
-    );
-    let (adapter, device, queue, pipelines) = selvedge_bench::device::open(filter).await?;
-    let info = adapter.get_info();
-    println!("adapter: {}", gpu::describe(&info));
-    let sampling = Sampling::for_adapter(&info, 21);
-    let mut det = Detector::new(&device, &queue, pipelines, &mesh, Config::new(h))?;
-    let detect = timing::time_detect(&mut det, &device, &queue, sampling).await?;
-    let gpu_contacts =
-        selvedge_bench::measure::with_pairs(&mut det, &device, &queue, detect.contacts.clone())
-            .await?;
-    let fused = timing::time_gpu(&mut det, &device, &queue, PassMode::Fused, sampling).await?;
-    let split = timing::time_gpu(
-        &mut det,
-        &device,
-        &queue,
-        PassMode::PerStage,
-        sampling.with_runs(9),
-    )
-    .await?;
-
-    let topo = Topology::new(mesh.num_vertices(), &mesh.triangles)?;
-    let cpu = timing::time_cpu(
-        &topo,
-        &mesh.positions,
-        h,
-        CpuSampling {
-            builds: 5,
-            frames: 21,
-            max: Duration::from_secs(10),
-        },
-    );
-    print_table(&fused, &split, &cpu.stages);
-    println!(
-        "{:<34}{}   {}",
-        "build (host wall / CPU)",
-        ms(fused.build_wall.median),
-        ms(cpu.build)
-    );
-    println!(
-        "{:<34}{}   {}",
-        "frame (host wall / CPU)",
-        ms(fused.frame_wall.median),
-        ms(cpu.frame.median)
-    );
-    println!(
-        "\nend to end, what a caller pays per frame:\n  detect() wall (contacts only):  {}, {:.2} round trips per call\n  GPU frame (timestamps):         {}\n  CPU path frame:                 {}",
-        stat(&detect.wall),
-        detect.round_trips,
-        stat(fused.frame()),
-        stat(&cpu.frame)
-    );
-    println!(
-        "  warm-up: {} frames in {} ({}); GPU frame median per round: {}",
-        fused.warmup.frames,
-        ms(fused.warmup.elapsed).trim_start(),
-        if fused.warmup.settled {
-            "settled"
-        } else {
-            "not settled"
-        },
-        round_medians(fused.frame())
-    );
-    let cpu_contacts = cpu.contacts;
-    println!("GPU: {}", counts(&gpu_contacts));
-    println!("CPU: {}", counts(&cpu_contacts));
-    if gpu_contacts.same_sets(&cpu_contacts) {
-        println!("GPU and CPU agree: identical pair, vertex-face and edge-edge sets");
-        Ok(())
-    } else {
-        Err("GPU and CPU contact sets differ".into())
-    }
-}
-
 fn round_medians(s: &Stat) -> String {
     let m: Vec<String> = s
         .round_medians
@@ -411,369 +333,6 @@ fn round_medians(s: &Stat) -> String {
         .map(|d| format!("{:.3}", d.as_secs_f64() * 1e3))
         .collect();
     format!("[{}] ms", m.join(", "))
-}
-
-fn print_table(fused: &GpuTimes, split: &GpuTimes, c: &CpuTimes) {
-    let src = if fused.has_timestamps {
-        "GPU timestamps"
-    } else {
-        "no timestamps on this adapter"
-    };
-    println!(
-        "\nmedians of {} runs in {} round(s) after warm-up ({src}; build stages from a pass-per-stage run)",
-        fused.frame_gpu.runs, fused.rounds
-    );
-    println!("{:<34}{:>12}   {:>12}", "stage", "GPU", "CPU path");
-    let rows: [(&str, Duration, Option<Duration>); 10] = [
-        (
-            "  centroid_aabb",
-            split.pass("selvedge.centroid_aabb"),
-            None,
-        ),
-        ("  longest_axis", split.pass("selvedge.longest_axis"), None),
-        ("  bitonic_sort", split.pass("selvedge.bitonic_sort"), None),
-        ("  subdivide", split.pass("selvedge.subdivide"), None),
-        ("  subtree", split.pass("selvedge.subtree"), None),
-        (
-            "  r_triangle",
-            fused.pass("selvedge.r_triangle"),
-            Some(c.r_triangle),
-        ),
-        (
-            "build (one fused pass for levels)",
-            fused.build_gpu.median,
-            Some(c.build + c.r_triangle),
-        ),
-        ("refit", fused.pass("selvedge.refit"), Some(c.refit)),
-        (
-            "traverse",
-            fused.pass("selvedge.traverse"),
-            Some(c.traverse),
-        ),
-        (
-            "narrow_phase",
-            fused.pass("selvedge.narrow_phase"),
-            Some(c.narrow_phase),
-        ),
-    ];
-    for (name, g, cpu) in rows {
-        println!("{name:<34}{}   {}", ms(g), cpu.map(ms).unwrap_or_default());
-    }
-    println!(
-        "{:<34}{}   {}",
-        "frame (refit+traverse+narrow+order)",
-        ms(fused.frame_gpu.median),
-        ms(c.refit + c.traverse + c.narrow_phase)
-    );
-}
-
-async fn contacts(
-    path: &std::path::Path,
-    obstacle_paths: &[PathBuf],
-    h: f32,
-    json: Option<PathBuf>,
-    use_cpu: bool,
-    check: bool,
-    filter: Option<&str>,
-) -> Res<()> {
-    let loaded = selvedge_scenes::mesh_io::load_mesh(path)?;
-    let mesh: &Mesh = &loaded.mesh;
-    selvedge::check_thickness(h)?;
-    selvedge::check_positions(&mesh.positions)?;
-    let topo = Topology::new(mesh.num_vertices(), &mesh.triangles)?;
-    println!(
-        "{}: {} vertices, {} triangles{}",
-        path.display(),
-        mesh.num_vertices(),
-        mesh.num_triangles(),
-        if loaded.fan_triangulated {
-            format!(" (from {} faces, fan-triangulated)", loaded.source_faces)
-        } else {
-            String::new()
-        }
-    );
-    let mut obstacles = Vec::new();
-    for p in obstacle_paths {
-        let o = selvedge_scenes::mesh_io::load_mesh(p)?.mesh;
-        selvedge::check_positions(&o.positions)?;
-        println!(
-            "obstacle {}: {}: {} vertices, {} triangles",
-            obstacles.len(),
-            p.display(),
-            o.num_vertices(),
-            o.num_triangles()
-        );
-        obstacles.push(o);
-    }
-    let obstacles: Vec<&Mesh> = obstacles.iter().collect();
-    let t0 = Instant::now();
-    let (adapter_name, found) = if use_cpu {
-        let (mut contacts, t) = timing::run_cpu(&topo, &mesh.positions, h);
-        if !obstacles.is_empty() {
-            contacts.cloth_object = cpu_cloth_object(&topo, mesh, &obstacles, h)?;
-        }
-        println!(
-            "CPU path: build {} frame {}",
-            ms(t.build + t.r_triangle),
-            ms(t.refit + t.traverse + t.narrow_phase)
-        );
-        ("cpu".to_string(), contacts)
-    } else {
-        let (adapter, device, queue, pipelines) = selvedge_bench::device::open(filter).await?;
-        let info = adapter.get_info();
-        println!("adapter: {}", gpu::describe(&info));
-        let sampling = Sampling::for_adapter(&info, 6);
-        let mut det = Detector::new(&device, &queue, pipelines, mesh, Config::new(h))?;
-        for o in &obstacles {
-            det.add_obstacle(&queue, o)?;
-        }
-        let d = timing::time_detect(&mut det, &device, &queue, sampling).await?;
-        // The pairs of the last `detect` (before `time_gpu` records frames of its own).
-        let c = selvedge_bench::measure::with_pairs(&mut det, &device, &queue, d.contacts.clone())
-            .await?;
-        let t = timing::time_gpu(&mut det, &device, &queue, PassMode::Fused, sampling).await?;
-        println!(
-            "GPU: build {} frame {} (GPU time{}); host wall build {} frame {}",
-            ms(t.build_gpu.median),
-            ms(t.frame_gpu.median),
-            if t.has_timestamps { "" } else { " unavailable" },
-            ms(t.build_wall.median),
-            ms(t.frame_wall.median)
-        );
-        println!(
-            "GPU frame {}; detect() end to end {}, {:.2} round trips per call; GPU frame median per round {}",
-            stat(t.frame()),
-            stat(&d.wall),
-            d.round_trips,
-            round_medians(t.frame())
-        );
-        (info.name, c)
-    };
-    println!("{} in {} total", counts(&found), ms(t0.elapsed()));
-    if check {
-        let band = selvedge::validate::band(&mesh.positions, h);
-        let t = Instant::now();
-        let oracle = selvedge::cpu::brute_force::contacts(mesh, &topo, h as f64, band);
-        let cmp = selvedge::validate::compare_with_oracle(&found, &oracle, band);
-        println!(
-            "brute force (f64, {}): {} missing, {} extra, {} borderline within {band:.2e} of h ({} of them reported)",
-            ms(t.elapsed()),
-            cmp.missing.len(),
-            cmp.extra.len(),
-            cmp.borderline,
-            cmp.borderline_found
-        );
-        if !cmp.is_exact() {
-            return Err(format!(
-                "differs from brute force: {:?} {:?}",
-                cmp.missing.first(),
-                cmp.extra.first()
-            )
-            .into());
-        }
-        if !obstacles.is_empty() {
-            check_cloth_object(&topo, mesh, &obstacles, &found, h)?;
-        }
-    }
-    if let Some(out) = json {
-        let mut doc = json_doc(&loaded, h, &adapter_name, &found);
-        if !obstacles.is_empty() {
-            let o = &found.cloth_object;
-            doc["cloth_object"] = serde_json::json!({
-                "vertex_face": o.vf_keys(),
-                "face_vertex": o.fv_keys(),
-                "edge_edge": o.ee_keys(),
-            });
-        }
-        std::fs::write(&out, serde_json::to_string(&doc)?)?;
-        println!("wrote {}", out.display());
-    }
-    Ok(())
-}
-
-/// The `contacts --json` document (the CCD lists only when found has any or `ccd`).
-fn json_doc(
-    loaded: &selvedge_scenes::mesh_io::LoadedMesh,
-    h: f32,
-    adapter: &str,
-    found: &Contacts,
-) -> serde_json::Value {
-    let mesh = &loaded.mesh;
-    serde_json::json!({
-        "triangles": mesh.num_triangles(),
-        "vertices": mesh.num_vertices(),
-        "thickness": h,
-        "adapter": adapter,
-        "source_faces": loaded.source_faces,
-        "triangulation": if loaded.fan_triangulated { "fan (polygons split in file order)" } else { "none (all faces are triangles)" },
-        "triangle_pairs": found.pair_keys().iter().map(|p| [p.0, p.1]).collect::<Vec<_>>(),
-        "vertex_face": found.vf_keys().iter().map(|p| [p.0, p.1]).collect::<Vec<_>>(),
-        "edge_edge": found.ee_keys(),
-    })
-}
-
-/// `contacts MESH_T0 --to MESH_T1`: contacts within h at the start of the step and the
-/// earliest impacts over it (CCD), on a GPU or the CPU mirror; `--check` compares the GPU's
-/// impact sets with the CPU mirror's.
-async fn ccd_contacts(
-    path: &std::path::Path,
-    to: &std::path::Path,
-    h: f32,
-    json: Option<PathBuf>,
-    use_cpu: bool,
-    check: bool,
-    filter: Option<&str>,
-) -> Res<()> {
-    let loaded = selvedge_scenes::mesh_io::load_mesh(path)?;
-    let end = selvedge_scenes::mesh_io::load_mesh(to)?.mesh;
-    let mesh = &loaded.mesh;
-    if end.triangles != mesh.triangles {
-        return Err(format!(
-            "{} and {} have different faces",
-            path.display(),
-            to.display()
-        )
-        .into());
-    }
-    selvedge::check_thickness(h)?;
-    selvedge::check_positions(&mesh.positions)?;
-    selvedge::check_positions(&end.positions)?;
-    let topo = Topology::new(mesh.num_vertices(), &mesh.triangles)?;
-    println!(
-        "{} -> {}: {} vertices, {} triangles",
-        path.display(),
-        to.display(),
-        mesh.num_vertices(),
-        mesh.num_triangles()
-    );
-    let on_cpu = || {
-        let mut cpu = selvedge::cpu::CpuPipeline::new(&topo, &mesh.positions, true);
-        cpu.frame_ccd(&topo, &mesh.positions, &end.positions, h)
-            .0
-            .into_contacts()
-    };
-    let (adapter_name, found) = if use_cpu {
-        let t = Instant::now();
-        let c = on_cpu();
-        println!("CPU path: {} (build and frame)", ms(t.elapsed()));
-        ("cpu".to_string(), c)
-    } else {
-        let (adapter, device, queue, pipelines) = selvedge_bench::device::open(filter).await?;
-        let info = adapter.get_info();
-        println!("adapter: {}", gpu::describe(&info));
-        let config = Config {
-            ccd: true,
-            read_pairs: true,
-            ..Config::new(h)
-        };
-        let mut det = Detector::new(&device, &queue, pipelines, mesh, config)?;
-        det.write_end_positions(&queue, &end.positions)?;
-        let t = Instant::now();
-        det.detect(&device, &queue).await?;
-        let first = t.elapsed();
-        let t = Instant::now();
-        let c = det.detect(&device, &queue).await?;
-        println!(
-            "GPU detect() with CCD: first call (build, regrow) {}, next {}",
-            ms(first),
-            ms(t.elapsed())
-        );
-        (info.name, c)
-    };
-    println!(
-        "{}; {} vertex-face and {} edge-edge impacts over the step",
-        counts(&found),
-        found.vertex_face_ccd.len(),
-        found.edge_edge_ccd.len()
-    );
-    if check && !use_cpu {
-        let cpu = on_cpu();
-        let same =
-            cpu.vf_ccd_keys() == found.vf_ccd_keys() && cpu.ee_ccd_keys() == found.ee_ccd_keys();
-        println!(
-            "CPU mirror: {} the GPU's impacts",
-            if same { "same as" } else { "differs from" }
-        );
-        if !same {
-            return Err("GPU and CPU mirror impacts differ".into());
-        }
-    }
-    if let Some(out) = json {
-        let mut doc = json_doc(&loaded, h, &adapter_name, &found);
-        doc["to"] = serde_json::json!(to.display().to_string());
-        doc["vertex_face_ccd"] = found
-            .vertex_face_ccd
-            .iter()
-            .map(|c| serde_json::json!([c.vertex, c.face, c.t]))
-            .collect();
-        doc["edge_edge_ccd"] = found
-            .edge_edge_ccd
-            .iter()
-            .map(|c| serde_json::json!([c.a[0], c.a[1], c.b[0], c.b[1], c.t]))
-            .collect();
-        std::fs::write(&out, serde_json::to_string(&doc)?)?;
-        println!("wrote {}", out.display());
-    }
-    Ok(())
-}
-
-/// The cloth–object lists on the CPU path (mirror of the GPU stages).
-fn cpu_cloth_object(
-    topo: &Topology,
-    mesh: &Mesh,
-    obstacles: &[&Mesh],
-    h: f32,
-) -> Res<selvedge::ClothObjectContacts> {
-    use selvedge::cpu::cloth_object::CpuObstacle;
-    let cpu = selvedge::cpu::CpuPipeline::new(topo, &mesh.positions, true);
-    let mut built = Vec::new();
-    for o in obstacles {
-        let t = Topology::new(o.num_vertices(), &o.triangles)?;
-        built.push(CpuObstacle::new(t, &o.positions, true));
-    }
-    let with: Vec<_> = built
-        .iter()
-        .zip(obstacles)
-        .map(|(b, o)| (b, &o.positions[..]))
-        .collect();
-    Ok(cpu.cloth_object(topo, &mesh.positions, &with, h))
-}
-
-/// `--check` for the cloth–object lists: the found ones and the CPU mirror's, each exact against
-/// the f64 brute force outside the band.
-fn check_cloth_object(
-    topo: &Topology,
-    mesh: &Mesh,
-    obstacles: &[&Mesh],
-    found: &Contacts,
-    h: f32,
-) -> Res<()> {
-    let mut all = mesh.positions.clone();
-    obstacles
-        .iter()
-        .for_each(|o| all.extend_from_slice(&o.positions));
-    let band = selvedge::validate::band(&all, h);
-    let oracle = selvedge::cpu::brute_force::cloth_object(mesh, obstacles, h as f64, band);
-    let mirror = cpu_cloth_object(topo, mesh, obstacles, h)?;
-    for (who, lists) in [("found", &found.cloth_object), ("CPU mirror", &mirror)] {
-        let cmp = selvedge::validate::compare_cloth_object(lists, &oracle, band);
-        println!(
-            "cloth-object, {who} vs brute force (f64): {} missing, {} extra, {} borderline within {band:.2e} of h ({} of them reported)",
-            cmp.missing.len(),
-            cmp.extra.len(),
-            cmp.borderline,
-            cmp.borderline_found
-        );
-        if !cmp.is_exact() || !lists.is_canonical() {
-            return Err(format!(
-                "cloth-object lists ({who}) differ from brute force or are not canonical: {:?} {:?}",
-                cmp.missing.first(),
-                cmp.extra.first()
-            )
-            .into());
-        }
-    }
-    Ok(())
 }
 
 fn write_scene(kind: &str, triangles: usize, seed: u64, out: &std::path::Path) -> Res<()> {
