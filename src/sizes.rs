@@ -406,6 +406,26 @@ impl OrderPlan {
     }
 }
 
+/// Bytes per output record (triangle pair; vertex-face and its CCD impact; edge-edge and its
+/// impact; cloth-object pair; cloth-object contact): the types in wgsl/shared/types.wgsl.
+pub const RECORD_BYTES: Records = Records {
+    pair: 8,
+    vertex_face: 24,
+    edge_edge: 32,
+    object_pair: 48,
+    object_contact: 32,
+};
+
+/// Bytes per record of each output list (see [`RECORD_BYTES`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Records {
+    pub pair: u64,
+    pub vertex_face: u64,
+    pub edge_edge: u64,
+    pub object_pair: u64,
+    pub object_contact: u64,
+}
+
 /// Output capacities, in records.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Capacities {
@@ -438,6 +458,27 @@ impl Capacities {
         }
     }
 
+    /// The same with every list cut to what one binding of `max_binding` bytes holds. For the
+    /// starting guess only: a guess past the device's limit would fail a mesh whose lists need
+    /// far less. A list that does need more still overflows and [`Detector::grow`] then reports
+    /// [`Error::DeviceLimit`](crate::Error::DeviceLimit) with what it needs.
+    ///
+    /// [`Detector::grow`]: crate::Detector::grow
+    pub fn fit_binding(self, max_binding: u64) -> Self {
+        let r = RECORD_BYTES;
+        let fit = |cap: u32, bytes: u64| cap.min(records_in(max_binding, bytes));
+        Self {
+            pairs: fit(self.pairs, r.pair),
+            vertex_face: fit(self.vertex_face, r.vertex_face),
+            edge_edge: fit(self.edge_edge, r.edge_edge),
+            ccd: fit(self.ccd, r.edge_edge),
+            cloth_object_pairs: fit(self.cloth_object_pairs, r.object_pair),
+            cloth_object_vf: fit(self.cloth_object_vf, r.object_contact),
+            cloth_object_fv: fit(self.cloth_object_fv, r.object_contact),
+            cloth_object_ee: fit(self.cloth_object_ee, r.object_contact),
+        }
+    }
+
     /// The same with room for CCD impacts when `ccd` (as given, or four per triangle when 0),
     /// none otherwise.
     pub fn with_ccd(self, ccd: bool, k: u32) -> Self {
@@ -467,10 +508,10 @@ impl ObjectSizes {
     pub fn new(caps: &Capacities, obstacles: u32) -> Self {
         let n = obstacles.max(1) as u64;
         Self {
-            pairs: nz(48 * caps.cloth_object_pairs as u64),
-            vf: nz(32 * caps.cloth_object_vf as u64),
-            fv: nz(32 * caps.cloth_object_fv as u64),
-            ee: nz(32 * caps.cloth_object_ee as u64),
+            pairs: nz(RECORD_BYTES.object_pair * caps.cloth_object_pairs as u64),
+            vf: nz(RECORD_BYTES.object_contact * caps.cloth_object_vf as u64),
+            fv: nz(RECORD_BYTES.object_contact * caps.cloth_object_fv as u64),
+            ee: nz(RECORD_BYTES.object_contact * caps.cloth_object_ee as u64),
             args: 16 * (n + 1),
             ranges: nz(8 * n),
         }
@@ -492,6 +533,11 @@ impl ObjectSizes {
         .max_by_key(|x| x.1)
         .unwrap()
     }
+}
+
+/// Records of `bytes` each that one binding of `max_binding` bytes holds.
+pub fn records_in(max_binding: u64, bytes: u64) -> u32 {
+    (max_binding / bytes).min(u32::MAX as u64) as u32
 }
 
 /// Never 0: wgpu bindings must not be empty.
@@ -533,15 +579,19 @@ impl BufferSizes {
             node_range: nz(8 * shape.nodes as u64),
             leaf_tri: nz(4 * k),
             nodes: nz(32 * shape.nodes as u64),
-            pairs: nz(8 * caps.pairs as u64),
-            vf: nz(24 * caps.vertex_face as u64),
-            ee: nz(32 * caps.edge_edge as u64),
-            pairs_sorted: nz(if sort_pairs { 8 * caps.pairs as u64 } else { 0 }),
-            vf_sorted: nz(24 * caps.vertex_face as u64),
-            ee_sorted: nz(32 * caps.edge_edge as u64),
+            pairs: nz(RECORD_BYTES.pair * caps.pairs as u64),
+            vf: nz(RECORD_BYTES.vertex_face * caps.vertex_face as u64),
+            ee: nz(RECORD_BYTES.edge_edge * caps.edge_edge as u64),
+            pairs_sorted: nz(if sort_pairs {
+                RECORD_BYTES.pair * caps.pairs as u64
+            } else {
+                0
+            }),
+            vf_sorted: nz(RECORD_BYTES.vertex_face * caps.vertex_face as u64),
+            ee_sorted: nz(RECORD_BYTES.edge_edge * caps.edge_edge as u64),
             end_positions: nz(if caps.ccd > 0 { 12 * v } else { 0 }),
-            vf_ccd: nz(24 * caps.ccd as u64),
-            ee_ccd: nz(32 * caps.ccd as u64),
+            vf_ccd: nz(RECORD_BYTES.vertex_face * caps.ccd as u64),
+            ee_ccd: nz(RECORD_BYTES.edge_edge * caps.ccd as u64),
             buckets: nz(4 * buckets),
             block_sums: nz(4 * buckets.div_ceil(SCAN_BLOCK as u64)),
             counters: (4 * NUM_COUNTERS as u64).next_multiple_of(16),

@@ -683,3 +683,70 @@ fn nearly_parallel_crossing_edges() {
     }
     check_against_oracle("nearly parallel crossing edges", &mesh, h);
 }
+
+/// A device whose binding limit holds everything a scene needs but not the starting guess sized
+/// from the mesh (four edge-edge records per triangle): the guess is cut to the limit, regrowth
+/// stays within it (the largest list fills its binding exactly), and the contacts equal the CPU
+/// path's. Without the cut the detector refused
+/// the mesh with `Error::DeviceLimit` although nothing it needed passed the limit.
+#[test]
+fn a_starting_guess_past_the_binding_limit_is_cut_to_it() {
+    use selvedge::low_level::sizes::{BufferSizes, Plan, TreeShape, RECORD_BYTES};
+    let mesh = scene::folded_cloth(6000, 1);
+    let h = 0.5 * scene::median_edge_length(&mesh);
+    let (_, cpu) = cpu_contacts(&mesh, h, true);
+    let topo = Topology::new(mesh.num_vertices(), &mesh.triangles).unwrap();
+    let k = mesh.num_triangles() as u32;
+    let shape = TreeShape::new(k);
+    let plan = Plan::new(shape, Config::new(h).schedule);
+    let tiny = Capacities {
+        pairs: 1,
+        vertex_face: 1,
+        edge_edge: 1,
+        ..Default::default()
+    };
+    let nv = topo.num_vertices;
+    let structure = BufferSizes::new(nv, topo.edges.len() as u32, &shape, &tiny, &plan, true);
+    let r = RECORD_BYTES;
+    let outputs = [
+        r.pair * cpu.triangle_pairs.len() as u64,
+        r.vertex_face * cpu.vertex_face.len() as u64,
+        r.edge_edge * cpu.edge_edge.len() as u64,
+    ];
+    // No headroom: regrowth must take what fits when a quarter more would not.
+    let need = *outputs.iter().max().unwrap();
+    let limit = structure.largest().1.max(need).next_multiple_of(256);
+    let guess = Capacities::for_triangles(k);
+    assert!(
+        r.edge_edge * guess.edge_edge as u64 > limit,
+        "the guess must pass the limit for this test to mean anything ({limit} bytes)"
+    );
+    let required_limits = wgpu::Limits {
+        max_storage_buffer_binding_size: limit,
+        ..wgpu::Limits::default()
+    };
+    let adapter = pollster::block_on(selvedge::gpu::select_adapter(Some(
+        &std::env::var("SELVEDGE_TEST_ADAPTER").unwrap_or_else(|_| "llvmpipe".into()),
+    )))
+    .unwrap();
+    let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+        required_limits,
+        ..Default::default()
+    }))
+    .unwrap();
+    assert_eq!(device.limits().max_storage_buffer_binding_size, limit);
+    let pipelines =
+        std::sync::Arc::new(pollster::block_on(selvedge::Pipelines::new(&device)).unwrap());
+    let mut det = selvedge::Detector::new(&device, &queue, pipelines, &mesh, Config::new(h))
+        .expect("a guess past the limit is cut, not refused");
+    let found = pollster::block_on(det.detect(&device, &queue)).unwrap();
+    assert!(found.is_canonical());
+    assert_eq!(found.vf_keys(), cpu.vf_keys());
+    assert_eq!(found.ee_keys(), cpu.ee_keys());
+    eprintln!(
+        "binding limit {limit} bytes; the edge-edge guess {} bytes; found {} VF, {} EE",
+        r.edge_edge * guess.edge_edge as u64,
+        found.vertex_face.len(),
+        found.edge_edge.len()
+    );
+}

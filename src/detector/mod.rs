@@ -127,10 +127,13 @@ impl Detector {
         check_thickness(config.thickness)?;
         let shape = TreeShape::new(topology.num_triangles());
         let plan = Plan::new(shape, config.schedule);
-        let capacities = config
-            .capacities
-            .unwrap_or_else(|| Capacities::for_triangles(shape.triangles))
-            .with_ccd(config.ccd, shape.triangles);
+        let capacities = match config.capacities {
+            Some(given) => given.with_ccd(config.ccd, shape.triangles),
+            // A guess: within the device's binding limit (regrowth finds what a frame needs).
+            None => Capacities::for_triangles(shape.triangles)
+                .with_ccd(config.ccd, shape.triangles)
+                .fit_binding(device.limits().max_storage_buffer_binding_size),
+        };
         let sizes = BufferSizes::new(
             topology.num_vertices,
             topology.edges.len() as u32,

@@ -3,7 +3,7 @@
 use super::Counts;
 use super::{bind, Detector};
 use crate::error::{Error, Result};
-use crate::sizes::{BufferSizes, Capacities, ObjectSizes};
+use crate::sizes::{records_in, BufferSizes, Capacities, ObjectSizes, RECORD_BYTES};
 use crate::types::FLAG_NONFINITE;
 
 impl Detector {
@@ -68,27 +68,32 @@ impl Detector {
     /// # Errors
     /// [`Error::DeviceLimit`] when the grown outputs would pass the device's limits.
     pub fn grow(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, c: &Counts) -> Result<bool> {
-        let grow = |need: u32, cap: u32| {
+        // The headroom only as far as a binding allows: what a frame needs may fit though a
+        // quarter more would not (past the limit, `check_limits` reports what it needs).
+        let max_binding = device.limits().max_storage_buffer_binding_size;
+        let grow = |need: u32, cap: u32, bytes: u64| {
             if need > cap {
-                need.saturating_add(need / 4).max(cap)
+                let room = records_in(max_binding, bytes);
+                need.saturating_add(need / 4).min(room).max(need).max(cap)
             } else {
                 cap
             }
         };
+        let (old, r) = (self.capacities, RECORD_BYTES);
+        let ccd_need = c.vertex_face_ccd.max(c.edge_edge_ccd);
         let caps = Capacities {
-            pairs: grow(c.pairs, self.capacities.pairs),
-            vertex_face: grow(c.vertex_face, self.capacities.vertex_face),
-            edge_edge: grow(c.edge_edge, self.capacities.edge_edge),
-            ccd: grow(c.vertex_face_ccd.max(c.edge_edge_ccd), self.capacities.ccd),
-            cloth_object_pairs: grow(c.cloth_object_pairs, self.capacities.cloth_object_pairs),
-            cloth_object_vf: grow(c.cloth_object_vf, self.capacities.cloth_object_vf),
-            cloth_object_fv: grow(c.cloth_object_fv, self.capacities.cloth_object_fv),
-            cloth_object_ee: grow(c.cloth_object_ee, self.capacities.cloth_object_ee),
+            pairs: grow(c.pairs, old.pairs, r.pair),
+            vertex_face: grow(c.vertex_face, old.vertex_face, r.vertex_face),
+            edge_edge: grow(c.edge_edge, old.edge_edge, r.edge_edge),
+            ccd: grow(ccd_need, old.ccd, r.edge_edge),
+            cloth_object_pairs: grow(c.cloth_object_pairs, old.cloth_object_pairs, r.object_pair),
+            cloth_object_vf: grow(c.cloth_object_vf, old.cloth_object_vf, r.object_contact),
+            cloth_object_fv: grow(c.cloth_object_fv, old.cloth_object_fv, r.object_contact),
+            cloth_object_ee: grow(c.cloth_object_ee, old.cloth_object_ee, r.object_contact),
         };
         if caps == self.capacities {
             return Ok(false);
         }
-        let old = self.capacities;
         let object_grew = (
             caps.cloth_object_pairs,
             caps.cloth_object_vf,
