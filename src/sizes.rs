@@ -22,7 +22,7 @@ pub const SCAN_BLOCK: u32 = 1024;
 /// Slots one `axis_split::flags` workgroup scans (keep in sync with WGSL SPLIT_BLOCK).
 pub const SPLIT_BLOCK: u32 = 1024;
 /// Default [`Schedule::axis_split_min_levels`].
-pub const AXIS_SPLIT_MIN_LEVELS: u32 = 5;
+pub const AXIS_SPLIT_MIN_LEVELS: u32 = 6;
 /// Deepest tree `axis_split` builds: 3 * 2^22 keys of 8 bytes fit a 128 MiB binding.
 pub const AXIS_SPLIT_MAX_LEVELS: u32 = 22;
 /// Depth bound of the traversal stack (keep in sync with traverse.wgsl STACK).
@@ -129,9 +129,10 @@ pub struct Schedule {
     /// else a sort per level. Needs `subtree`; meshes past 2^[`AXIS_SPLIT_MAX_LEVELS`]
     /// triangles sort per level (three arrays would pass the 128 MiB binding limit).
     pub axis_split: bool,
-    /// Fewest levels above `subtree` for `axis_split` to run (default 5, i.e. past 32k
+    /// Fewest levels above `subtree` for `axis_split` to run (default 6, i.e. more than 2^15
     /// triangles): with fewer, its three sorts cost more than the per-level sorts they replace
-    /// (2-3x the build on lavapipe at 2k-8k triangles).
+    /// on lavapipe (2-3x the build at 2k-8k triangles, 1.57x at 27k with 5 levels;
+    /// benches/results/lavapipe/compare_e4fe050.md).
     pub axis_split_min_levels: u32,
 }
 
