@@ -31,7 +31,9 @@ fn all_finite(p: vec3<f32>) -> bool {
     return is_finite_f32(p.x) && is_finite_f32(p.y) && is_finite_f32(p.z);
 }
 
-fn leaf(node: u32) -> Node {
+// `swept` is a literal at each call (the two entry points), so the static refit carries no CCD
+// branch: on lavapipe the untaken uniform branch cost 10-50% of the refit.
+fn leaf(node: u32, swept: bool) -> Node {
     let t = leaf_tri[node + 1u - params.num_tris];
     let a = vertex(triangles[3u * t]);
     let b = vertex(triangles[3u * t + 1u]);
@@ -41,7 +43,7 @@ fn leaf(node: u32) -> Node {
     }
     var lo0 = min(min(a, b), c);
     var hi0 = max(max(a, b), c);
-    if (params.cap_ccd != 0u) {
+    if (swept) {
         let a1 = end_vertex(triangles[3u * t]);
         let b1 = end_vertex(triangles[3u * t + 1u]);
         let c1 = end_vertex(triangles[3u * t + 2u]);
@@ -73,6 +75,20 @@ fn chunk(
     @builtin(workgroup_id) wid: vec3<u32>,
     @builtin(num_workgroups) nwg: vec3<u32>,
 ) {
+    refit_chunk(lid, wid, nwg, false);
+}
+
+// The same over swept boxes (with CCD: the step's start and end positions).
+@compute @workgroup_size(256)
+fn chunk_swept(
+    @builtin(local_invocation_id) lid: vec3<u32>,
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+) {
+    refit_chunk(lid, wid, nwg, true);
+}
+
+fn refit_chunk(lid: vec3<u32>, wid: vec3<u32>, nwg: vec3<u32>, swept: bool) {
     let w = linear_workgroup(wid, nwg);
     let k = params.num_tris;
     let last = 2u * k - 2u;
@@ -83,7 +99,7 @@ fn chunk(
         var out: Node;
         if (live) {
             if (node + 1u >= k) {
-                out = leaf(node);
+                out = leaf(node, swept);
             } else if (s == 0u) {
                 // Children of the chunk's deepest level: written by the previous dispatch.
                 out = union_of(nodes[2u * node + 1u], nodes[2u * node + 2u]);

@@ -85,7 +85,7 @@ impl Detector {
                 (&o.plan, &o.buffers, &o.kernels),
             );
             let mut pass = begin(encoder, "selvedge.refit", &mut profiler);
-            record_refit(&mut pass, &o.plan, &o.kernels);
+            record_refit(&mut pass, &o.plan, &o.kernels, false);
             o.built = true;
             o.dirty = false;
         }
@@ -116,7 +116,7 @@ impl Detector {
         if k > 0 {
             {
                 let mut pass = begin(encoder, "selvedge.refit", &mut profiler);
-                record_refit(&mut pass, &self.plan, kn);
+                record_refit(&mut pass, &self.plan, kn, self.params.cap_ccd != 0);
             }
             {
                 let mut pass = begin(encoder, "selvedge.traverse", &mut profiler);
@@ -183,7 +183,7 @@ impl Detector {
         if self.obstacles.iter().any(|o| o.moving || o.dirty) {
             let mut pass = begin(encoder, "selvedge.refit", profiler);
             for o in self.obstacles.iter_mut().filter(|o| o.moving || o.dirty) {
-                record_refit(&mut pass, &o.plan, &o.kernels);
+                record_refit(&mut pass, &o.plan, &o.kernels, false);
                 o.dirty = false;
             }
         }
@@ -332,9 +332,11 @@ fn record_tree(
 }
 
 /// Refit of one mesh's tree (chunks of levels, deepest first), into an open pass.
-fn record_refit(pass: &mut wgpu::ComputePass<'_>, plan: &Plan, kn: &Kernels<Bound>) {
+/// The refit's chunks, over swept boxes when `swept` (CCD).
+fn record_refit(pass: &mut wgpu::ComputePass<'_>, plan: &Plan, kn: &Kernels<Bound>, swept: bool) {
+    let kernel = if swept { &kn.refit_swept } else { &kn.refit };
     for &d in &plan.refit {
-        kn.refit.dispatch(pass, 0, d);
+        kernel.dispatch(pass, 0, d);
     }
 }
 
