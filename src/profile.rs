@@ -40,6 +40,22 @@ impl Profiler {
         })
     }
 
+    /// A compute pass labelled `label`, timestamped when a profiler is given and has room (the
+    /// detector's passes and those an engine or the cloth model records beside them).
+    pub fn begin_pass(
+        encoder: &mut wgpu::CommandEncoder,
+        label: &'static str,
+        profiler: &mut Option<&mut Profiler>,
+    ) -> wgpu::ComputePass<'static> {
+        let timestamp_writes = profiler.as_deref_mut().and_then(|p| p.pass(label));
+        encoder
+            .begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some(label),
+                timestamp_writes,
+            })
+            .forget_lifetime()
+    }
+
     /// Timestamp writes for the next pass (None once full: the pass runs untimed).
     pub fn pass(&mut self, label: &'static str) -> Option<wgpu::ComputePassTimestampWrites<'_>> {
         let i = 2 * self.labels.len() as u32;

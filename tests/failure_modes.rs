@@ -725,11 +725,7 @@ fn a_starting_guess_past_the_binding_limit_is_cut_to_it() {
         max_storage_buffer_binding_size: limit,
         ..wgpu::Limits::default()
     };
-    let adapter = pollster::block_on(selvedge::gpu::select_adapter(Some(
-        &std::env::var("SELVEDGE_TEST_ADAPTER").unwrap_or_else(|_| "llvmpipe".into()),
-    )))
-    .unwrap();
-    let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+    let (device, queue) = pollster::block_on(adapter().request_device(&wgpu::DeviceDescriptor {
         required_limits,
         ..Default::default()
     }))

@@ -12,21 +12,6 @@ use crate::stages::Kernels;
 /// Byte offset of `canonical_order`'s indirect grid in the args buffer (WGSL ARGS = word 4).
 const ORDER_ARGS: u64 = 16;
 
-/// A compute pass labelled `label`, timestamped when a profiler is given and has room.
-fn begin(
-    encoder: &mut wgpu::CommandEncoder,
-    label: &'static str,
-    profiler: &mut Option<&mut Profiler>,
-) -> wgpu::ComputePass<'static> {
-    let timestamp_writes = profiler.as_deref_mut().and_then(|p| p.pass(label));
-    encoder
-        .begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some(label),
-            timestamp_writes,
-        })
-        .forget_lifetime()
-}
-
 fn wide(threads: u32) -> Dispatch {
     Dispatch {
         slot: 0,
@@ -84,7 +69,7 @@ impl Detector {
                 None,
                 (&o.plan, &o.buffers, &o.kernels),
             );
-            let mut pass = begin(encoder, "selvedge.refit", &mut profiler);
+            let mut pass = Profiler::begin_pass(encoder, "selvedge.refit", &mut profiler);
             record_refit(&mut pass, &o.plan, &o.kernels, false);
             o.built = true;
             o.dirty = false;
@@ -115,17 +100,18 @@ impl Detector {
         encoder.clear_buffer(&b.counters, 0, None);
         if k > 0 {
             {
-                let mut pass = begin(encoder, "selvedge.refit", &mut profiler);
+                let mut pass = Profiler::begin_pass(encoder, "selvedge.refit", &mut profiler);
                 record_refit(&mut pass, &self.plan, kn, self.params.cap_ccd != 0);
             }
             {
-                let mut pass = begin(encoder, "selvedge.traverse", &mut profiler);
+                let mut pass = Profiler::begin_pass(encoder, "selvedge.traverse", &mut profiler);
                 let groups = fold_groups(k, WG_TRAVERSE);
                 kn.traverse
                     .dispatch(&mut pass, 0, Dispatch { slot: 0, groups });
             }
             {
-                let mut pass = begin(encoder, "selvedge.narrow_phase", &mut profiler);
+                let mut pass =
+                    Profiler::begin_pass(encoder, "selvedge.narrow_phase", &mut profiler);
                 // One thread turns the pair count into the indirect grid.
                 let one = Dispatch {
                     slot: 0,
@@ -136,13 +122,14 @@ impl Detector {
             }
             if self.config.ccd {
                 // The same pairs, on the grid narrow_prepare wrote.
-                let mut pass = begin(encoder, "selvedge.ccd", &mut profiler);
+                let mut pass = Profiler::begin_pass(encoder, "selvedge.ccd", &mut profiler);
                 kn.ccd.dispatch_indirect(&mut pass, &b.args, 0);
             }
             let order = &self.order;
             encoder.clear_buffer(&b.buckets, 0, None);
             {
-                let mut pass = begin(encoder, "selvedge.canonical_order", &mut profiler);
+                let mut pass =
+                    Profiler::begin_pass(encoder, "selvedge.canonical_order", &mut profiler);
                 let one = Dispatch {
                     slot: 0,
                     groups: [1, 1],
@@ -181,14 +168,14 @@ impl Detector {
     ) {
         self.record_obstacle_builds(encoder, PassMode::Fused, profiler.as_deref_mut());
         if self.obstacles.iter().any(|o| o.moving || o.dirty) {
-            let mut pass = begin(encoder, "selvedge.refit", profiler);
+            let mut pass = Profiler::begin_pass(encoder, "selvedge.refit", profiler);
             for o in self.obstacles.iter_mut().filter(|o| o.moving || o.dirty) {
                 record_refit(&mut pass, &o.plan, &o.kernels, false);
                 o.dirty = false;
             }
         }
         let k = self.plan.shape.triangles;
-        let mut pass = begin(encoder, "selvedge.cloth_object", profiler);
+        let mut pass = Profiler::begin_pass(encoder, "selvedge.cloth_object", profiler);
         let one = Dispatch {
             slot: 0,
             groups: [1, 1],
@@ -210,7 +197,7 @@ impl Detector {
             .as_ref()
             .expect("cloth_object bound");
         encoder.clear_buffer(&b.buckets, 0, None);
-        let mut pass = begin(encoder, "selvedge.cloth_object_order", profiler);
+        let mut pass = Profiler::begin_pass(encoder, "selvedge.cloth_object_order", profiler);
         let args = &self.object.args;
         kn.order_prepare.dispatch(&mut pass, 0, one);
         kn.order_count.dispatch_indirect(&mut pass, args, 0);
@@ -244,18 +231,18 @@ fn record_tree(
         return;
     }
     {
-        let mut pass = begin(encoder, "selvedge.centroid_aabb", profiler);
+        let mut pass = Profiler::begin_pass(encoder, "selvedge.centroid_aabb", profiler);
         let groups = [fold_groups(plan.shape.virtual_len, WG_WIDE)[0], 1];
         kn.centroids
             .dispatch(&mut pass, 0, Dispatch { slot: 0, groups });
     }
     {
-        let mut pass = begin(encoder, "selvedge.r_triangle", profiler);
+        let mut pass = Profiler::begin_pass(encoder, "selvedge.r_triangle", profiler);
         kn.r_triangle_claim.dispatch(&mut pass, 0, wide(k));
         kn.r_triangle_mark.dispatch(&mut pass, 0, wide(k));
     }
-    let mut fused =
-        (mode == PassMode::Fused).then(|| begin(encoder, "selvedge.build_levels", profiler));
+    let mut fused = (mode == PassMode::Fused)
+        .then(|| Profiler::begin_pass(encoder, "selvedge.build_levels", profiler));
     // In PerStage mode each stage of each level gets its own timestamped pass.
     let mut pass_for = |label: &'static str,
                         encoder: &mut wgpu::CommandEncoder,
@@ -263,7 +250,7 @@ fn record_tree(
                         f: &mut dyn FnMut(&mut wgpu::ComputePass<'_>)| {
         match fused {
             Some(pass) => f(pass),
-            None => f(&mut begin(encoder, label, profiler)),
+            None => f(&mut Profiler::begin_pass(encoder, label, profiler)),
         }
     };
     // The bottom levels go to one `subtree` dispatch, except for stage tests that stop

@@ -18,12 +18,17 @@ pub struct Gpu {
     pub info: wgpu::AdapterInfo,
 }
 
+/// The tests' adapter: lavapipe, or the one `SELVEDGE_TEST_ADAPTER` names.
+pub fn adapter() -> wgpu::Adapter {
+    let filter = std::env::var("SELVEDGE_TEST_ADAPTER").unwrap_or_else(|_| "llvmpipe".into());
+    pollster::block_on(selvedge::gpu::select_adapter(Some(&filter)))
+        .unwrap_or_else(|e| panic!("{e}"))
+}
+
 pub fn gpu() -> &'static Gpu {
     static GPU: OnceLock<Gpu> = OnceLock::new();
     GPU.get_or_init(|| {
-        let filter = std::env::var("SELVEDGE_TEST_ADAPTER").unwrap_or_else(|_| "llvmpipe".into());
-        let adapter = pollster::block_on(selvedge::gpu::select_adapter(Some(&filter)))
-            .unwrap_or_else(|e| panic!("{e}"));
+        let adapter = adapter();
         let info = adapter.get_info();
         eprintln!("selvedge tests on {}", selvedge::gpu::describe(&info));
         let (device, queue) = pollster::block_on(selvedge::gpu::request_device(

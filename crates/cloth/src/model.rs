@@ -312,13 +312,13 @@ impl Cloth {
         let vg = groups(self.num_verts);
         encoder.clear_buffer(&self.touched, 0, None);
         {
-            let mut pass = begin(encoder, "cloth.integrate", &mut profiler);
+            let mut pass = Profiler::begin_pass(encoder, "cloth.integrate", &mut profiler);
             pass.set_pipeline(&k.integrate);
             pass.set_bind_group(0, &self.integrate, &[]);
             pass.dispatch_workgroups(vg, 1, 1);
         }
         {
-            let mut pass = begin(encoder, "cloth.stretch", &mut profiler);
+            let mut pass = Profiler::begin_pass(encoder, "cloth.stretch", &mut profiler);
             pass.set_pipeline(&k.stretch);
             for _ in 0..self.iterations.stretch {
                 for (bg, &(_, count)) in self.stretch.iter().zip(&self.coloured.colours) {
@@ -328,7 +328,7 @@ impl Cloth {
             }
         }
         {
-            let mut pass = begin(encoder, "cloth.shapes", &mut profiler);
+            let mut pass = Profiler::begin_pass(encoder, "cloth.shapes", &mut profiler);
             pass.set_pipeline(&k.shapes);
             pass.set_bind_group(0, &self.shapes, &[]);
             pass.dispatch_workgroups(vg, 1, 1);
@@ -356,10 +356,10 @@ impl Cloth {
             let with_self = round < self.iterations.respond;
             encoder.clear_buffer(&self.accum, 0, None);
             {
-                let mut pass = begin(encoder, "cloth.respond", &mut profiler);
+                let mut pass = Profiler::begin_pass(encoder, "cloth.respond", &mut profiler);
                 self.dispatch_respond(&mut pass, with_self);
             }
-            let mut pass = begin(encoder, "cloth.apply", &mut profiler);
+            let mut pass = Profiler::begin_pass(encoder, "cloth.apply", &mut profiler);
             pass.set_pipeline(&self.kernels.apply);
             pass.set_bind_group(0, &self.apply, &[]);
             pass.dispatch_workgroups(groups(self.num_verts), 1, 1);
@@ -390,19 +390,4 @@ impl Cloth {
             }
         }
     }
-}
-
-/// A compute pass labelled `label`, timestamped when a profiler is given and has room.
-fn begin(
-    encoder: &mut wgpu::CommandEncoder,
-    label: &'static str,
-    profiler: &mut Option<&mut Profiler>,
-) -> wgpu::ComputePass<'static> {
-    let timestamp_writes = profiler.as_deref_mut().and_then(|p| p.pass(label));
-    encoder
-        .begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some(label),
-            timestamp_writes,
-        })
-        .forget_lifetime()
 }
