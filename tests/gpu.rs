@@ -176,6 +176,25 @@ fn traversal_and_narrow_phase_match_cpu() {
     }
 }
 
+/// The narrow phase stages each workgroup's records (128 VF, 256 EE) and sends the rest straight
+/// to the global lists. A soup whose every pair is in contact in all 15 tests (h past the unit
+/// cube's diagonal; isolated triangles own all their features) gives 64 pairs a workgroup
+/// 384 VF and 576 EE: every group fills its stage and overflows it, and the result must still
+/// be the CPU path's, each contact once.
+#[test]
+fn narrow_phase_past_the_workgroup_stage_matches_cpu() {
+    let mesh = scene::random_triangles(300, 0.2, 11);
+    let h = 2.0;
+    let (raw, g) = gpu_contacts(&mesh, Config::new(h));
+    let (_, c) = cpu_contacts(&mesh, h, true);
+    let pairs = 300 * 299 / 2;
+    assert_eq!(raw.pairs.len(), pairs);
+    assert_eq!(g.vertex_face.len(), 6 * pairs);
+    assert_eq!(g.edge_edge.len(), 9 * pairs);
+    assert_eq!(g.vf_keys(), c.vf_keys());
+    assert_eq!(g.ee_keys(), c.ee_keys());
+}
+
 #[test]
 fn end_to_end_sizes_and_thicknesses() {
     check_against_oracle("empty", &Mesh::default(), 0.1);

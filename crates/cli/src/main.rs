@@ -57,9 +57,9 @@ enum Command {
     },
     /// Run a cloth scene (drape, fold, crumple, twist) and write its pictures, OBJ frames, a
     /// per-frame CSV and a plot into --out; or write a static generated mesh (folded, crumpled,
-    /// pleated, random) as one OBJ file --out.
+    /// pleated, random, newton) as one OBJ file --out.
     Scene {
-        /// drape, fold, crumple, twist; or folded, crumpled, pleated, random (static OBJ).
+        /// drape, fold, crumple, twist; or folded, crumpled, pleated, random, newton (static OBJ).
         kind: String,
         /// About this many triangles (default: 2244 for cloth scenes, 36000 for static meshes).
         #[arg(long)]
@@ -341,9 +341,15 @@ fn write_scene(kind: &str, triangles: usize, seed: u64, out: &std::path::Path) -
         "crumpled" => scene::crumpled_cloth(triangles, seed),
         "pleated" => scene::pleated_cloth(triangles, seed),
         "random" => scene::random_triangles(triangles, 0.02, seed),
+        // Newton's benchmark: two sheets 0.006 apart, cell 0.01 (h = 0.012 there); 260,100
+        // triangles (256 x 256 vertices a sheet) for --triangles 260100.
+        "newton" => {
+            let n = ((triangles as f64 / 4.0).sqrt().round() as usize + 1).max(2);
+            selvedge_scenes::newton::two_sheets(n, 0.01, 0.006)
+        }
         other => {
             return Err(format!(
-                "unknown scene {other:?} (drape, fold, crumple, twist; static: folded, crumpled, pleated, random)"
+                "unknown scene {other:?} (drape, fold, crumple, twist; static: folded, crumpled, pleated, random, newton)"
             )
             .into())
         }
