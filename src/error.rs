@@ -41,6 +41,8 @@ pub enum Error {
         needed: u64,
         capacity: u64,
     },
+    #[error("the adapter ended a traversal loop early (lavapipe stops an invocation after 65,535 loop iterations; here a triangle's box overlaps about 32,000 others or more): this frame's pairs and contacts are incomplete (use a hardware adapter or the CPU path, or lower the thickness)")]
+    LoopCut,
     #[error("a record counter passed 2^32 - 1 in one frame: the scene is past what one detector counts (lower the thickness or split the mesh)")]
     CountOverflow,
     #[error("no GPU adapter found{0}. On Debian/Ubuntu install the software Vulkan driver: apt-get install mesa-vulkan-drivers")]

@@ -206,6 +206,9 @@ pub const FLAG_VISITS_WRAPPED: u32 = 4;
 /// `canonical_order` left a list out of order (an adapter ended its loops early): the host
 /// sorts what it read.
 pub const FLAG_UNORDERED: u32 = 8;
+/// A traversal ended before its stack emptied: the adapter cut the loop short (lavapipe stops
+/// an invocation's loops after 65,535 iterations in all). The frame's pairs are incomplete.
+pub const FLAG_LOOP_CUT: u32 = 16;
 
 /// Box pad relative to |coordinate| + h/2: 16 f32 ulps, so rounding in the box and in the
 /// narrow phase's distances never drops a pair the exact test would keep.

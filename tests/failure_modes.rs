@@ -746,3 +746,67 @@ fn a_starting_guess_past_the_binding_limit_is_cut_to_it() {
         found.edge_edge.len()
     );
 }
+
+/// One large tilted triangle whose box covers `n` tiny, far-apart ones along x, its centroid
+/// first on that axis (so it is leaf rank 0 and its thread tests every other leaf).
+fn one_box_over_many(n: usize) -> Mesh {
+    let mut positions = vec![[-2.0, -1.0, -1.0], [1.2, 0.5, 2.0], [-2.0, 2.0, 0.0]];
+    let mut triangles = vec![[0, 1, 2]];
+    for i in 0..n {
+        let x = i as f32 / n as f32;
+        let b = positions.len() as u32;
+        positions.extend([[x, 0.5, 1.5], [x + 5e-6, 0.5, 1.5], [x, 0.5 + 5e-6, 1.5]]);
+        triangles.push([b, b + 1, b + 2]);
+    }
+    Mesh::new(positions, triangles)
+}
+
+/// lavapipe ends an invocation's loops after 65,535 iterations in all; the traversal thread
+/// of a leaf whose box overlaps 40,000 others needs about 80,000. Cut short, it would return
+/// half the pairs as if complete; the cut is flagged and `detect` returns `Error::LoopCut`.
+/// An adapter without the limit must give the CPU path's pairs.
+#[test]
+fn a_traversal_the_adapter_cuts_short_is_an_error() {
+    let mesh = one_box_over_many(40_000);
+    let h = 1e-6;
+    let g = gpu();
+    let mut det = detector(&mesh, Config::new(h));
+    let got = pollster::block_on(det.detect(&g.device, &g.queue));
+    if g.info.device_type == wgpu::DeviceType::Cpu {
+        assert!(matches!(got, Err(Error::LoopCut)), "{got:?}");
+    } else {
+        let (_, c) = cpu_contacts(&mesh, h, true);
+        assert_eq!(got.unwrap().pair_keys(), c.pair_keys());
+    }
+    // The CPU path has no such limit: every tiny triangle pairs with the large one.
+    let (_, c) = cpu_contacts(&mesh, h, true);
+    assert!(
+        c.triangle_pairs.len() >= 40_000,
+        "{}",
+        c.triangle_pairs.len()
+    );
+}
+
+/// The same cut in the cloth–object traversal: the large triangle is the cloth, the 40,000
+/// tiny ones an obstacle; its one thread walks the obstacle's whole tree.
+#[test]
+fn a_cloth_object_traversal_cut_short_is_an_error() {
+    let both = one_box_over_many(40_000);
+    let cloth = Mesh::new(both.positions[..3].to_vec(), vec![[0, 1, 2]]);
+    let obstacle = Mesh::new(
+        both.positions[3..].to_vec(),
+        both.triangles[1..]
+            .iter()
+            .map(|t| t.map(|v| v - 3))
+            .collect(),
+    );
+    let g = gpu();
+    let mut det = detector(&cloth, Config::new(1e-6));
+    det.add_obstacle(&g.queue, &obstacle).unwrap();
+    let got = pollster::block_on(det.detect(&g.device, &g.queue));
+    if g.info.device_type == wgpu::DeviceType::Cpu {
+        assert!(matches!(got, Err(Error::LoopCut)), "{got:?}");
+    } else {
+        got.unwrap();
+    }
+}

@@ -67,6 +67,7 @@ fn traverse(
     var stack: array<u32, STACK>;
     var sp = 0u;
     var n = 0u;
+    var finished = false;  // see FLAG_LOOP_CUT in traverse
     loop {
         let nd = obstacle_nodes[n];
         if (overlaps(nd.lo, nd.hi, me.lo, me.hi)) {
@@ -86,10 +87,14 @@ fn traverse(
             }
         }
         if (sp == 0u) {
+            finished = true;
             break;
         }
         sp -= 1u;
         n = stack[sp];
+    }
+    if (!finished) {
+        atomicOr(&counters[C_FLAGS], FLAG_LOOP_CUT);
     }
 }
 

@@ -4,7 +4,10 @@
 // rank. Writes pairs (min triangle, max triangle | ADJACENT_BIT if they share a vertex) and
 // keeps counting past cap_pairs so the host learns the exact size needed (slots are reserved
 // BATCH pairs at a time). Adds the nodes it tested to counters[C_VISITS] (one atomic per
-// thread): the tree's cost, for the rebuild policy.
+// thread): the tree's cost, for the rebuild policy. A thread whose loop ends other than on an
+// empty stack flags FLAG_LOOP_CUT: some adapters end long loops early (lavapipe after 65,535
+// iterations per invocation, reached by a leaf whose box overlaps ~32k others), and a pair
+// list cut short must be an error, not a smaller answer.
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> nodes: array<Node>;
@@ -70,6 +73,7 @@ fn main(
     var visits = 0u;
     var batch: array<vec2<u32>, BATCH>;
     var nb = 0u;
+    var finished = false;
     loop {
         let nd = nodes[n];
         visits += 1u;
@@ -89,6 +93,7 @@ fn main(
             }
         }
         if (sp == 0u) {
+            finished = true;
             break;
         }
         sp -= 1u;
@@ -96,4 +101,7 @@ fn main(
     }
     flush(&batch, nb);
     count_add(C_VISITS, visits, FLAG_VISITS_WRAPPED);
+    if (!finished) {
+        atomicOr(&counters[C_FLAGS], FLAG_LOOP_CUT);
+    }
 }

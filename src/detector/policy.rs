@@ -4,7 +4,7 @@ use super::Counts;
 use super::{bind, Detector};
 use crate::error::{Error, Result};
 use crate::sizes::{records_in, BufferSizes, Capacities, ObjectSizes, RECORD_BYTES};
-use crate::types::FLAG_NONFINITE;
+use crate::types::{FLAG_LOOP_CUT, FLAG_NONFINITE};
 
 impl Detector {
     /// The error a frame's counts amount to, if any: non-finite positions, a counter wrap,
@@ -12,10 +12,14 @@ impl Detector {
     /// counts are only lower bounds, [`Counts::contacts_exact`]).
     ///
     /// # Errors
-    /// [`Error::NonFiniteOnGpu`], [`Error::CountOverflow`], [`Error::Overflow`].
+    /// [`Error::NonFiniteOnGpu`], [`Error::LoopCut`], [`Error::CountOverflow`],
+    /// [`Error::Overflow`].
     pub fn check(&self, c: &Counts) -> Result<()> {
         if c.flags & FLAG_NONFINITE != 0 {
             return Err(Error::NonFiniteOnGpu);
+        }
+        if c.flags & FLAG_LOOP_CUT != 0 {
+            return Err(Error::LoopCut);
         }
         if c.wrapped() {
             return Err(Error::CountOverflow);

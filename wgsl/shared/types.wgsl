@@ -158,6 +158,7 @@ const FLAG_NONFINITE: u32 = 1u;
 const FLAG_WRAPPED: u32 = 2u;         // a record counter passed 2^32 - 1: its count is wrong
 const FLAG_VISITS_WRAPPED: u32 = 4u;  // the visit counter passed 2^32 - 1
 const FLAG_UNORDERED: u32 = 8u;       // canonical_order left a list out of order (see there)
+const FLAG_LOOP_CUT: u32 = 16u;       // a traversal loop ended before its stack did (see traverse)
 
 // bit of a pair's second index: the two triangles share a vertex
 const ADJACENT_BIT: u32 = 0x80000000u;
