@@ -66,7 +66,7 @@ pub struct Buffers {
     pub pairs_sorted: Buffer,
     pub vertex_face_sorted: Buffer,
     pub edge_edge_sorted: Buffer,
-    /// CCD impacts as `ccd` writes them (unordered; the host sorts what it reads).
+    /// CCD impacts: `ccd` writes them, `canonical_order`'s `*_ccd` pass puts them in order.
     pub vertex_face_ccd: Buffer,
     pub edge_edge_ccd: Buffer,
     pub buckets: Buffer,

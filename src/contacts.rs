@@ -313,19 +313,16 @@ impl RawContacts {
 }
 
 impl Contacts {
-    /// Lists already in canonical order on the GPU, converted as they are (no sort, no dedup);
-    /// the CCD lists, which the GPU leaves unordered, sorted here.
+    /// Lists already in canonical order on the GPU, converted as they are (no sort, no dedup).
     pub fn from_gpu_bytes(bytes: ListBytes<'_>) -> Self {
-        let mut c = Self {
+        Self {
             triangle_pairs: records(bytes[0], pair),
             vertex_face: records(bytes[1], |c: GpuVertexFace| vertex_face(&c)),
             edge_edge: records(bytes[2], |c: GpuEdgeEdge| edge_edge(&c)),
             vertex_face_ccd: records(bytes[3], vertex_face_ccd),
             edge_edge_ccd: records(bytes[4], edge_edge_ccd),
             ..Default::default()
-        };
-        c.sort_ccd();
-        c
+        }
     }
 
     /// Sorts the CCD lists into canonical order (by indices, as the proximity lists).

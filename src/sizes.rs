@@ -588,8 +588,9 @@ impl BufferSizes {
             } else {
                 0
             }),
-            vf_sorted: nz(RECORD_BYTES.vertex_face * caps.vertex_face as u64),
-            ee_sorted: nz(RECORD_BYTES.edge_edge * caps.edge_edge as u64),
+            // Scratch for the contact lists, then (with CCD) the impact lists.
+            vf_sorted: nz(RECORD_BYTES.vertex_face * caps.vertex_face.max(caps.ccd) as u64),
+            ee_sorted: nz(RECORD_BYTES.edge_edge * caps.edge_edge.max(caps.ccd) as u64),
             end_positions: nz(if caps.ccd > 0 { 12 * v } else { 0 }),
             vf_ccd: nz(RECORD_BYTES.vertex_face * caps.ccd as u64),
             ee_ccd: nz(RECORD_BYTES.edge_edge * caps.ccd as u64),

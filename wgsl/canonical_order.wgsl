@@ -24,6 +24,9 @@
 // Keys are unique (R-triangle ownership reports each contact once), so the order is total and
 // the result deterministic; without ownership equal keys rank by slot. Mirrored in
 // src/cpu/canonical_order.rs.
+// With CCD the same steps run a second time over the impact lists (`*_ccd` entry points, bound
+// with the impact lists in place of the contact lists: their records have the same sizes and
+// keys, (v, f) and (a0, a1, b0, b1), at the same offsets; no pairs).
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read_write> counters: array<atomic<u32>>;
@@ -48,11 +51,17 @@ const ARGS: u32 = 4u;
 const RANK_MAX: u32 = 8192u;
 
 // Records of each list this frame (clamped to capacity: past it nothing was written).
-fn record_counts() -> vec3<u32> {
+fn contact_counts() -> vec3<u32> {
     let np = select(0u, min(atomicLoad(&counters[C_PAIRS]), params.cap_pairs), params.sort_pairs != 0u);
     let nvf = min(atomicLoad(&counters[C_VF]), params.cap_vf);
     let nee = min(atomicLoad(&counters[C_EE]), params.cap_ee);
     return vec3<u32>(np, nvf, nee);
+}
+
+// The impact lists' counts, in the contact lists' places (no pairs).
+fn impact_counts() -> vec3<u32> {
+    return vec3<u32>(0u, min(atomicLoad(&counters[C_VF_CCD]), params.cap_ccd),
+        min(atomicLoad(&counters[C_EE_CCD]), params.cap_ccd));
 }
 
 fn num_buckets() -> u32 {
@@ -65,7 +74,15 @@ fn num_blocks() -> u32 {
 
 @compute @workgroup_size(1)
 fn prepare() {
-    let n = record_counts();
+    prepare_for(contact_counts());
+}
+
+@compute @workgroup_size(1)
+fn prepare_ccd() {
+    prepare_for(impact_counts());
+}
+
+fn prepare_for(n: vec3<u32>) {
     let groups = (n.x + n.y + n.z + WG - 1u) / WG;
     args[ARGS] = min(groups, MAX_X);
     args[ARGS + 1u] = select(0u, (groups + MAX_X - 1u) / MAX_X, groups > 0u);
@@ -103,12 +120,22 @@ fn count(
     @builtin(workgroup_id) wid: vec3<u32>,
     @builtin(num_workgroups) nwg: vec3<u32>,
 ) {
-    let i = linear_workgroup(wid, nwg) * WG + lid.x;
-    let n = record_counts();
-    if (i >= n.x + n.y + n.z) {
-        return;
+    count_for(linear_workgroup(wid, nwg) * WG + lid.x, contact_counts());
+}
+
+@compute @workgroup_size(256)
+fn count_ccd(
+    @builtin(local_invocation_id) lid: vec3<u32>,
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+) {
+    count_for(linear_workgroup(wid, nwg) * WG + lid.x, impact_counts());
+}
+
+fn count_for(i: u32, n: vec3<u32>) {
+    if (i < n.x + n.y + n.z) {
+        atomicAdd(&buckets[locate(i, n).x], 1u);
     }
-    atomicAdd(&buckets[locate(i, n).x], 1u);
 }
 
 var<workgroup> wg_sums: array<u32, 256>;
@@ -217,8 +244,19 @@ fn scatter(
     @builtin(workgroup_id) wid: vec3<u32>,
     @builtin(num_workgroups) nwg: vec3<u32>,
 ) {
-    let i = linear_workgroup(wid, nwg) * WG + lid.x;
-    let n = record_counts();
+    scatter_for(linear_workgroup(wid, nwg) * WG + lid.x, contact_counts());
+}
+
+@compute @workgroup_size(256)
+fn scatter_ccd(
+    @builtin(local_invocation_id) lid: vec3<u32>,
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+) {
+    scatter_for(linear_workgroup(wid, nwg) * WG + lid.x, impact_counts());
+}
+
+fn scatter_for(i: u32, n: vec3<u32>) {
     if (i >= n.x + n.y + n.z) {
         return;
     }
@@ -347,8 +385,20 @@ fn check_order(
     @builtin(workgroup_id) wid: vec3<u32>,
     @builtin(num_workgroups) nwg: vec3<u32>,
 ) {
-    let i = linear_workgroup(wid, nwg) * WG + lid.x;
-    let at = list_of(i, record_counts());
+    check_for(linear_workgroup(wid, nwg) * WG + lid.x, contact_counts());
+}
+
+@compute @workgroup_size(256)
+fn check_order_ccd(
+    @builtin(local_invocation_id) lid: vec3<u32>,
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+) {
+    check_for(linear_workgroup(wid, nwg) * WG + lid.x, impact_counts());
+}
+
+fn check_for(i: u32, n: vec3<u32>) {
+    let at = list_of(i, n);
     if (at.y + 1u < at.z && !in_order(at.x, at.y)) {
         atomicOr(&counters[C_FLAGS], FLAG_UNORDERED);
     }

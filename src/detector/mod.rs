@@ -35,13 +35,13 @@ use policy::check_limits;
 /// vertex_face_ccd, edge_edge_ccd: see `types::C_*`); records past capacity were not
 /// written. The contact lists are in canonical order; `pairs` is the traversal's candidate
 /// list (in canonical order too with [`Config::read_pairs`], else unordered); the CCD lists are
-/// unordered. Bind groups over these buffers stay valid while `generation` does not
+/// in canonical order too. Bind groups over these buffers stay valid while `generation` does not
 /// change ([`Detector::grow`] replaces them).
 pub struct OutputBuffers<'a> {
     pub pairs: &'a wgpu::Buffer,
     pub vertex_face: &'a wgpu::Buffer,
     pub edge_edge: &'a wgpu::Buffer,
-    /// CCD impacts (unordered), [`crate::types::GpuVertexFaceCcd`] and
+    /// CCD impacts (canonical order), [`crate::types::GpuVertexFaceCcd`] and
     /// [`crate::types::GpuEdgeEdgeCcd`] records.
     pub vertex_face_ccd: &'a wgpu::Buffer,
     pub edge_edge_ccd: &'a wgpu::Buffer,

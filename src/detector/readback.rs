@@ -151,7 +151,7 @@ impl Detector {
 
     /// Everything in one call: builds if needed, runs a frame, and reads back the contacts
     /// (and the triangle pairs with [`Config::read_pairs`](crate::Config::read_pairs)) in
-    /// canonical order, as the GPU ordered them (the CCD lists sorted on the host). On overflow grows and reruns (or errors, per
+    /// canonical order, as the GPU ordered them (the CCD impacts too). On overflow grows and reruns (or errors, per
     /// [`OverflowPolicy`]).
     ///
     /// # Performance

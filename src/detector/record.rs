@@ -147,6 +147,27 @@ impl Detector {
                 kn.check_order
                     .dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
             }
+            if self.config.ccd {
+                // The impact lists, the same way, over the buckets cleared again.
+                encoder.clear_buffer(&b.buckets, 0, None);
+                let mut pass = Profiler::begin_pass(encoder, "selvedge.ccd_order", &mut profiler);
+                let one = Dispatch {
+                    slot: 0,
+                    groups: [1, 1],
+                };
+                kn.ccd_order_prepare.dispatch(&mut pass, 0, one);
+                kn.ccd_order_count
+                    .dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
+                kn.scan_blocks.dispatch(&mut pass, 0, order.blocks);
+                kn.scan_sums.dispatch(&mut pass, 0, one);
+                kn.scan_add.dispatch(&mut pass, 0, order.blocks);
+                kn.ccd_order_scatter
+                    .dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
+                kn.ccd_order_rank
+                    .dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
+                kn.ccd_check_order
+                    .dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
+            }
         }
         if k > 0 && !self.obstacles.is_empty() {
             self.record_cloth_object(encoder, &mut profiler);

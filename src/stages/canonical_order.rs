@@ -106,3 +106,66 @@ pub const RANK: Entry = Entry {
         b(9, EdgeEdgeSorted, ReadWrite),
     ],
 };
+
+// The same steps over the CCD impact lists, bound where the contact lists are (see the WGSL;
+// the pair lists stay bound, as the shader names them, and are not touched: no pairs there).
+
+pub const PREPARE_CCD: Entry = Entry {
+    function: "prepare_ccd",
+    ..PREPARE
+};
+
+pub const COUNT_CCD: Entry = Entry {
+    function: "count_ccd",
+    bindings: &[
+        b(0, Params, Uniform),
+        b(1, Counters, ReadWrite),
+        b(2, Pairs, ReadWrite),
+        b(3, VertexFaceCcd, ReadWrite),
+        b(4, EdgeEdgeCcd, ReadWrite),
+        b(5, Buckets, ReadWrite),
+    ],
+    ..COUNT
+};
+
+pub const SCATTER_CCD: Entry = Entry {
+    function: "scatter_ccd",
+    bindings: &[
+        b(0, Params, Uniform),
+        b(1, Counters, ReadWrite),
+        b(2, Pairs, ReadWrite),
+        b(3, VertexFaceCcd, ReadWrite),
+        b(4, EdgeEdgeCcd, ReadWrite),
+        b(5, Buckets, ReadWrite),
+        b(7, PairsSorted, ReadWrite),
+        b(8, VertexFaceSorted, ReadWrite),
+        b(9, EdgeEdgeSorted, ReadWrite),
+    ],
+    ..SCATTER
+};
+
+pub const RANK_CCD: Entry = Entry {
+    bindings: &[
+        b(0, Params, Uniform),
+        b(2, Pairs, ReadWrite),
+        b(3, VertexFaceCcd, ReadWrite),
+        b(4, EdgeEdgeCcd, ReadWrite),
+        b(5, Buckets, ReadWrite),
+        b(7, PairsSorted, ReadWrite),
+        b(8, VertexFaceSorted, ReadWrite),
+        b(9, EdgeEdgeSorted, ReadWrite),
+    ],
+    ..RANK
+};
+
+pub const CHECK_ORDER_CCD: Entry = Entry {
+    function: "check_order_ccd",
+    bindings: &[
+        b(0, Params, Uniform),
+        b(1, Counters, ReadWrite),
+        b(2, Pairs, ReadWrite),
+        b(3, VertexFaceCcd, ReadWrite),
+        b(4, EdgeEdgeCcd, ReadWrite),
+    ],
+    ..CHECK_ORDER
+};

@@ -160,6 +160,12 @@ pub struct Kernels<T> {
     pub order_scatter: T,
     pub order_rank: T,
     pub check_order: T,
+    /// `canonical_order` again over the CCD impact lists.
+    pub ccd_order_prepare: T,
+    pub ccd_order_count: T,
+    pub ccd_order_scatter: T,
+    pub ccd_order_rank: T,
+    pub ccd_check_order: T,
 }
 
 impl<T> Kernels<T> {
@@ -193,6 +199,11 @@ impl<T> Kernels<T> {
             &self.order_scatter,
             &self.order_rank,
             &self.check_order,
+            &self.ccd_order_prepare,
+            &self.ccd_order_count,
+            &self.ccd_order_scatter,
+            &self.ccd_order_rank,
+            &self.ccd_check_order,
         ]
         .into_iter()
     }
@@ -227,6 +238,11 @@ impl<T> Kernels<T> {
             order_scatter: f(&self.order_scatter),
             order_rank: f(&self.order_rank),
             check_order: f(&self.check_order),
+            ccd_order_prepare: f(&self.ccd_order_prepare),
+            ccd_order_count: f(&self.ccd_order_count),
+            ccd_order_scatter: f(&self.ccd_order_scatter),
+            ccd_order_rank: f(&self.ccd_order_rank),
+            ccd_check_order: f(&self.ccd_check_order),
         }
     }
 }
@@ -316,4 +332,9 @@ pub const KERNELS: Kernels<&'static Entry> = Kernels {
     order_scatter: &canonical_order::SCATTER,
     order_rank: &canonical_order::RANK,
     check_order: &canonical_order::CHECK_ORDER,
+    ccd_order_prepare: &canonical_order::PREPARE_CCD,
+    ccd_order_count: &canonical_order::COUNT_CCD,
+    ccd_order_scatter: &canonical_order::SCATTER_CCD,
+    ccd_order_rank: &canonical_order::RANK_CCD,
+    ccd_check_order: &canonical_order::CHECK_ORDER_CCD,
 };

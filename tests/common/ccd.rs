@@ -28,6 +28,8 @@ pub fn gpu_ccd(start: &Mesh, end: &[[f32; 3]], h: f32) -> Contacts {
     det.write_end_positions(&g.queue, end).unwrap();
     let c = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
     assert!(c.is_canonical(), "CCD lists not canonical");
+    // Ordered on the GPU (canonical_order's `*_ccd` pass), not by a host sort.
+    assert_eq!(det.host_sorts(), 0, "detect ordered the lists on the host");
     c
 }
 
