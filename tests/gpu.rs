@@ -176,13 +176,12 @@ fn traversal_and_narrow_phase_match_cpu() {
     }
 }
 
-/// The narrow phase stages each workgroup's records (128 VF, 256 EE) and sends the rest straight
-/// to the global lists. A soup whose every pair is in contact in all 15 tests (h past the unit
-/// cube's diagonal; isolated triangles own all their features) gives 64 pairs a workgroup
-/// 384 VF and 576 EE: every group fills its stage and overflows it, and the result must still
-/// be the CPU path's, each contact once.
+/// The densest output a pair list can give: a soup whose every pair is in contact in all 15
+/// tests (h past the unit cube's diagonal; isolated triangles own all their features), 6 VF and
+/// 9 EE per pair, 384 VF and 576 EE per 64-pair workgroup (what a narrow phase that stages or
+/// aggregates its records per workgroup must survive): the CPU path's, each contact once.
 #[test]
-fn narrow_phase_past_the_workgroup_stage_matches_cpu() {
+fn narrow_phase_with_every_test_a_hit_matches_cpu() {
     let mesh = scene::random_triangles(300, 0.2, 11);
     let h = 2.0;
     let (raw, g) = gpu_contacts(&mesh, Config::new(h));
