@@ -772,12 +772,6 @@ fn a_traversal_the_adapter_cuts_short_is_an_error() {
     let g = gpu();
     let mut det = detector(&mesh, Config::new(h));
     let got = pollster::block_on(det.detect(&g.device, &g.queue));
-    if g.info.device_type == wgpu::DeviceType::Cpu {
-        assert!(matches!(got, Err(Error::LoopCut)), "{got:?}");
-    } else {
-        let (_, c) = cpu_contacts(&mesh, h, true);
-        assert_eq!(got.unwrap().pair_keys(), c.pair_keys());
-    }
     // The CPU path has no such limit: every tiny triangle pairs with the large one.
     let (_, c) = cpu_contacts(&mesh, h, true);
     assert!(
@@ -785,6 +779,18 @@ fn a_traversal_the_adapter_cuts_short_is_an_error() {
         "{}",
         c.triangle_pairs.len()
     );
+    match got {
+        Err(Error::LoopCut) if g.info.device_type == wgpu::DeviceType::Cpu => {
+            println!(
+                "one box over 40,000: CPU path {} pairs; GPU: Error::LoopCut",
+                c.triangle_pairs.len()
+            );
+        }
+        Ok(found) if g.info.device_type != wgpu::DeviceType::Cpu => {
+            assert_eq!(found.pair_keys(), c.pair_keys());
+        }
+        other => panic!("{other:?}"),
+    }
 }
 
 /// The same cut in the cloth–object traversal: the large triangle is the cloth, the 40,000
@@ -806,6 +812,7 @@ fn a_cloth_object_traversal_cut_short_is_an_error() {
     let got = pollster::block_on(det.detect(&g.device, &g.queue));
     if g.info.device_type == wgpu::DeviceType::Cpu {
         assert!(matches!(got, Err(Error::LoopCut)), "{got:?}");
+        println!("cloth over an obstacle of 40,000: GPU: Error::LoopCut");
     } else {
         got.unwrap();
     }
