@@ -399,3 +399,39 @@ fn ccd_lists_overflow_with_exact_counts_and_regrow() {
     assert_eq!(grown.vf_ccd_keys(), want.vf_ccd_keys());
     assert_eq!(grown.ee_ccd_keys(), want.ee_ccd_keys());
 }
+
+/// The impact lists past `canonical_order`'s RANK_MAX: the fan of the engine-path test (over
+/// 100,000 edge–edge records under one vertex), not moving, so every static contact is an
+/// impact at t = 0. The bucket is copied unordered and flagged, `detect` sorts on the host
+/// once, and the impacts still come back canonical and equal to the CPU mirror's.
+#[test]
+fn impacts_past_the_rank_limit_are_ordered_on_the_host() {
+    let g = common::gpu();
+    let n = 400u32;
+    let mut positions = vec![[0.0f32, 0.0, 0.0]];
+    for i in 0..n {
+        let a = i as f32 / n as f32 * std::f32::consts::TAU;
+        positions.push([1e-3 * a.cos(), 1e-3 * a.sin(), 1e-4 * (3.0 * a).sin()]);
+    }
+    let triangles: Vec<[u32; 3]> = (0..n).map(|i| [0, 1 + i, 1 + (i + 1) % n]).collect();
+    let mesh = Mesh::new(positions, triangles);
+    let h = 0.01;
+    let config = selvedge::Config {
+        ccd: true,
+        ..selvedge::Config::new(h)
+    };
+    let mut det =
+        selvedge::Detector::new(&g.device, &g.queue, g.pipelines.clone(), &mesh, config).unwrap();
+    det.write_end_positions(&g.queue, &mesh.positions).unwrap();
+    let found = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+    let cpu = cpu_ccd(&mesh, &mesh.positions, h);
+    assert!(
+        cpu.edge_edge_ccd.len() > 100_000,
+        "{}",
+        cpu.edge_edge_ccd.len()
+    );
+    assert!(found.is_canonical());
+    assert_eq!(found.vf_ccd_keys(), cpu.vf_ccd_keys());
+    assert_eq!(found.ee_ccd_keys(), cpu.ee_ccd_keys());
+    assert_eq!(det.host_sorts(), 1);
+}
