@@ -325,20 +325,15 @@ impl Contacts {
         }
     }
 
-    /// Sorts the CCD lists into canonical order (by indices, as the proximity lists).
-    pub fn sort_ccd(&mut self) {
-        self.vertex_face_ccd
-            .sort_unstable_by_key(|c| (c.vertex, c.face));
-        self.edge_edge_ccd.sort_unstable_by_key(|c| (c.a, c.b));
-    }
-
     /// Sorts every list into canonical order on the host (duplicates kept).
     pub fn sort(&mut self) {
         self.triangle_pairs.sort_unstable_by_key(|p| (p.a, p.b));
         self.vertex_face
             .sort_unstable_by_key(|c| (c.vertex, c.face));
         self.edge_edge.sort_unstable_by_key(|c| (c.a, c.b));
-        self.sort_ccd();
+        self.vertex_face_ccd
+            .sort_unstable_by_key(|c| (c.vertex, c.face));
+        self.edge_edge_ccd.sort_unstable_by_key(|c| (c.a, c.b));
         self.cloth_object.sort();
     }
 

@@ -407,14 +407,7 @@ fn ccd_lists_overflow_with_exact_counts_and_regrow() {
 #[test]
 fn impacts_past_the_rank_limit_are_ordered_on_the_host() {
     let g = common::gpu();
-    let n = 400u32;
-    let mut positions = vec![[0.0f32, 0.0, 0.0]];
-    for i in 0..n {
-        let a = i as f32 / n as f32 * std::f32::consts::TAU;
-        positions.push([1e-3 * a.cos(), 1e-3 * a.sin(), 1e-4 * (3.0 * a).sin()]);
-    }
-    let triangles: Vec<[u32; 3]> = (0..n).map(|i| [0, 1 + i, 1 + (i + 1) % n]).collect();
-    let mesh = Mesh::new(positions, triangles);
+    let mesh = common::fan(400);
     let h = 0.01;
     let config = selvedge::Config {
         ccd: true,

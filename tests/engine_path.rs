@@ -237,14 +237,7 @@ fn engine_buffers_past_the_binding_limit() {
 #[test]
 fn a_bucket_too_long_for_the_adapter_is_ordered_on_the_host() {
     let g = gpu();
-    let n = 400u32;
-    let mut positions = vec![[0.0f32, 0.0, 0.0]];
-    for i in 0..n {
-        let a = i as f32 / n as f32 * std::f32::consts::TAU;
-        positions.push([1e-3 * a.cos(), 1e-3 * a.sin(), 1e-4 * (3.0 * a).sin()]);
-    }
-    let triangles: Vec<[u32; 3]> = (0..n).map(|i| [0, 1 + i, 1 + (i + 1) % n]).collect();
-    let mesh = selvedge::Mesh::new(positions, triangles);
+    let mesh = fan(400);
     let h = 0.01;
     let mut det = default_detector(&mesh, Config::new(h));
     let found = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();

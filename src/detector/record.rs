@@ -6,11 +6,40 @@ use super::Detector;
 use crate::buffers::Buffers;
 use crate::config::PassMode;
 use crate::profile::Profiler;
-use crate::sizes::{fold_groups, Dispatch, Plan, SortStep, WG_TRAVERSE, WG_WIDE};
+use crate::sizes::{fold_groups, Dispatch, OrderPlan, Plan, SortStep, WG_TRAVERSE, WG_WIDE};
 use crate::stages::Kernels;
 
 /// Byte offset of `canonical_order`'s indirect grid in the args buffer (WGSL ARGS = word 4).
 const ORDER_ARGS: u64 = 16;
+
+/// `canonical_order` over one set of lists in its own pass, its buckets cleared first: `steps`
+/// are that set's `prepare`, `count`, `scatter`, `rank` and `check_order` (the contacts', or
+/// with CCD the impacts'); the bucket scan is the same for both.
+fn record_order(
+    encoder: &mut wgpu::CommandEncoder,
+    label: &'static str,
+    profiler: &mut Option<&mut Profiler>,
+    kn: &Kernels<Bound>,
+    steps: [&Bound; 5],
+    b: &Buffers,
+    order: &OrderPlan,
+) {
+    let [prepare, count, scatter, rank, check] = steps;
+    encoder.clear_buffer(&b.buckets, 0, None);
+    let mut pass = Profiler::begin_pass(encoder, label, profiler);
+    let one = Dispatch {
+        slot: 0,
+        groups: [1, 1],
+    };
+    prepare.dispatch(&mut pass, 0, one);
+    count.dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
+    kn.scan_blocks.dispatch(&mut pass, 0, order.blocks);
+    kn.scan_sums.dispatch(&mut pass, 0, one);
+    kn.scan_add.dispatch(&mut pass, 0, order.blocks);
+    scatter.dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
+    rank.dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
+    check.dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
+}
 
 fn wide(threads: u32) -> Dispatch {
     Dispatch {
@@ -126,47 +155,26 @@ impl Detector {
                 kn.ccd.dispatch_indirect(&mut pass, &b.args, 0);
             }
             let order = &self.order;
-            encoder.clear_buffer(&b.buckets, 0, None);
-            {
-                let mut pass =
-                    Profiler::begin_pass(encoder, "selvedge.canonical_order", &mut profiler);
-                let one = Dispatch {
-                    slot: 0,
-                    groups: [1, 1],
-                };
-                kn.order_prepare.dispatch(&mut pass, 0, one);
-                kn.order_count
-                    .dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
-                kn.scan_blocks.dispatch(&mut pass, 0, order.blocks);
-                kn.scan_sums.dispatch(&mut pass, 0, one);
-                kn.scan_add.dispatch(&mut pass, 0, order.blocks);
-                kn.order_scatter
-                    .dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
-                kn.order_rank
-                    .dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
-                kn.check_order
-                    .dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
-            }
+            let contacts = [
+                &kn.order_prepare,
+                &kn.order_count,
+                &kn.order_scatter,
+                &kn.order_rank,
+                &kn.check_order,
+            ];
+            let label = "selvedge.canonical_order";
+            record_order(encoder, label, &mut profiler, kn, contacts, b, order);
             if self.config.ccd {
-                // The impact lists, the same way, over the buckets cleared again.
-                encoder.clear_buffer(&b.buckets, 0, None);
-                let mut pass = Profiler::begin_pass(encoder, "selvedge.ccd_order", &mut profiler);
-                let one = Dispatch {
-                    slot: 0,
-                    groups: [1, 1],
-                };
-                kn.ccd_order_prepare.dispatch(&mut pass, 0, one);
-                kn.ccd_order_count
-                    .dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
-                kn.scan_blocks.dispatch(&mut pass, 0, order.blocks);
-                kn.scan_sums.dispatch(&mut pass, 0, one);
-                kn.scan_add.dispatch(&mut pass, 0, order.blocks);
-                kn.ccd_order_scatter
-                    .dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
-                kn.ccd_order_rank
-                    .dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
-                kn.ccd_check_order
-                    .dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
+                // The impact lists, the same way.
+                let impacts = [
+                    &kn.ccd_order_prepare,
+                    &kn.ccd_order_count,
+                    &kn.ccd_order_scatter,
+                    &kn.ccd_order_rank,
+                    &kn.ccd_check_order,
+                ];
+                let label = "selvedge.ccd_order";
+                record_order(encoder, label, &mut profiler, kn, impacts, b, order);
             }
         }
         if k > 0 && !self.obstacles.is_empty() {

@@ -25,18 +25,20 @@ pub const PREPARE: Entry = Entry {
     ],
 };
 
+const COUNT_BINDINGS: [Binding; 6] = [
+    b(0, Params, Uniform),
+    b(1, Counters, ReadWrite),
+    b(2, Pairs, ReadWrite),
+    b(3, VertexFace, ReadWrite),
+    b(4, EdgeEdge, ReadWrite),
+    b(5, Buckets, ReadWrite),
+];
+
 pub const COUNT: Entry = Entry {
     shader: &SHADER,
     function: "count",
     workgroup_size: WG_WIDE,
-    bindings: &[
-        b(0, Params, Uniform),
-        b(1, Counters, ReadWrite),
-        b(2, Pairs, ReadWrite),
-        b(3, VertexFace, ReadWrite),
-        b(4, EdgeEdge, ReadWrite),
-        b(5, Buckets, ReadWrite),
-    ],
+    bindings: &COUNT_BINDINGS,
 };
 
 pub const SCAN_BLOCKS: Entry = Entry {
@@ -60,55 +62,75 @@ pub const SCAN_ADD: Entry = Entry {
     bindings: SCAN,
 };
 
+const SCATTER_BINDINGS: [Binding; 9] = [
+    b(0, Params, Uniform),
+    b(1, Counters, ReadWrite),
+    b(2, Pairs, ReadWrite),
+    b(3, VertexFace, ReadWrite),
+    b(4, EdgeEdge, ReadWrite),
+    b(5, Buckets, ReadWrite),
+    b(7, PairsSorted, ReadWrite),
+    b(8, VertexFaceSorted, ReadWrite),
+    b(9, EdgeEdgeSorted, ReadWrite),
+];
+
 pub const SCATTER: Entry = Entry {
     shader: &SHADER,
     function: "scatter",
     workgroup_size: WG_WIDE,
-    bindings: &[
-        b(0, Params, Uniform),
-        b(1, Counters, ReadWrite),
-        b(2, Pairs, ReadWrite),
-        b(3, VertexFace, ReadWrite),
-        b(4, EdgeEdge, ReadWrite),
-        b(5, Buckets, ReadWrite),
-        b(7, PairsSorted, ReadWrite),
-        b(8, VertexFaceSorted, ReadWrite),
-        b(9, EdgeEdgeSorted, ReadWrite),
-    ],
+    bindings: &SCATTER_BINDINGS,
 };
+
+const CHECK_BINDINGS: [Binding; 5] = [
+    b(0, Params, Uniform),
+    b(1, Counters, ReadWrite),
+    b(2, Pairs, ReadWrite),
+    b(3, VertexFace, ReadWrite),
+    b(4, EdgeEdge, ReadWrite),
+];
 
 pub const CHECK_ORDER: Entry = Entry {
     shader: &SHADER,
     function: "check_order",
     workgroup_size: WG_WIDE,
-    bindings: &[
-        b(0, Params, Uniform),
-        b(1, Counters, ReadWrite),
-        b(2, Pairs, ReadWrite),
-        b(3, VertexFace, ReadWrite),
-        b(4, EdgeEdge, ReadWrite),
-    ],
+    bindings: &CHECK_BINDINGS,
 };
+
+const RANK_BINDINGS: [Binding; 8] = [
+    b(0, Params, Uniform),
+    b(2, Pairs, ReadWrite),
+    b(3, VertexFace, ReadWrite),
+    b(4, EdgeEdge, ReadWrite),
+    b(5, Buckets, ReadWrite),
+    b(7, PairsSorted, ReadWrite),
+    b(8, VertexFaceSorted, ReadWrite),
+    b(9, EdgeEdgeSorted, ReadWrite),
+];
 
 /// Reads the scratch lists `scatter` grouped by segment, writes the outputs in order.
 pub const RANK: Entry = Entry {
     shader: &SHADER,
     function: "rank",
     workgroup_size: WG_WIDE,
-    bindings: &[
-        b(0, Params, Uniform),
-        b(2, Pairs, ReadWrite),
-        b(3, VertexFace, ReadWrite),
-        b(4, EdgeEdge, ReadWrite),
-        b(5, Buckets, ReadWrite),
-        b(7, PairsSorted, ReadWrite),
-        b(8, VertexFaceSorted, ReadWrite),
-        b(9, EdgeEdgeSorted, ReadWrite),
-    ],
+    bindings: &RANK_BINDINGS,
 };
 
 // The same steps over the CCD impact lists, bound where the contact lists are (see the WGSL;
 // the pair lists stay bound, as the shader names them, and are not touched: no pairs there).
+
+/// `bindings` with the impact lists in the contact lists' places.
+const fn impacts<const N: usize>(mut bindings: [Binding; N]) -> [Binding; N] {
+    let mut i = 0;
+    while i < N {
+        bindings[i].res = match bindings[i].res {
+            VertexFace => VertexFaceCcd,
+            EdgeEdge => EdgeEdgeCcd,
+            other => other,
+        };
+        i += 1;
+    }
+    bindings
+}
 
 pub const PREPARE_CCD: Entry = Entry {
     function: "prepare_ccd",
@@ -117,55 +139,23 @@ pub const PREPARE_CCD: Entry = Entry {
 
 pub const COUNT_CCD: Entry = Entry {
     function: "count_ccd",
-    bindings: &[
-        b(0, Params, Uniform),
-        b(1, Counters, ReadWrite),
-        b(2, Pairs, ReadWrite),
-        b(3, VertexFaceCcd, ReadWrite),
-        b(4, EdgeEdgeCcd, ReadWrite),
-        b(5, Buckets, ReadWrite),
-    ],
+    bindings: &impacts(COUNT_BINDINGS),
     ..COUNT
 };
 
 pub const SCATTER_CCD: Entry = Entry {
     function: "scatter_ccd",
-    bindings: &[
-        b(0, Params, Uniform),
-        b(1, Counters, ReadWrite),
-        b(2, Pairs, ReadWrite),
-        b(3, VertexFaceCcd, ReadWrite),
-        b(4, EdgeEdgeCcd, ReadWrite),
-        b(5, Buckets, ReadWrite),
-        b(7, PairsSorted, ReadWrite),
-        b(8, VertexFaceSorted, ReadWrite),
-        b(9, EdgeEdgeSorted, ReadWrite),
-    ],
+    bindings: &impacts(SCATTER_BINDINGS),
     ..SCATTER
 };
 
 pub const RANK_CCD: Entry = Entry {
-    bindings: &[
-        b(0, Params, Uniform),
-        b(2, Pairs, ReadWrite),
-        b(3, VertexFaceCcd, ReadWrite),
-        b(4, EdgeEdgeCcd, ReadWrite),
-        b(5, Buckets, ReadWrite),
-        b(7, PairsSorted, ReadWrite),
-        b(8, VertexFaceSorted, ReadWrite),
-        b(9, EdgeEdgeSorted, ReadWrite),
-    ],
+    bindings: &impacts(RANK_BINDINGS),
     ..RANK
 };
 
 pub const CHECK_ORDER_CCD: Entry = Entry {
     function: "check_order_ccd",
-    bindings: &[
-        b(0, Params, Uniform),
-        b(1, Counters, ReadWrite),
-        b(2, Pairs, ReadWrite),
-        b(3, VertexFaceCcd, ReadWrite),
-        b(4, EdgeEdgeCcd, ReadWrite),
-    ],
+    bindings: &impacts(CHECK_BINDINGS),
     ..CHECK_ORDER
 };

@@ -46,6 +46,19 @@ pub fn gpu() -> &'static Gpu {
     })
 }
 
+/// `n` triangles round one shared vertex 0, a ring of radius 1e-3 slightly waved in z: at
+/// h = 0.01 (far past its size) every edge pair is in contact, over 100,000 edge–edge records
+/// at n = 400 under one vertex, past `canonical_order`'s 8,192 per bucket.
+pub fn fan(n: u32) -> Mesh {
+    let mut positions = vec![[0.0f32, 0.0, 0.0]];
+    for i in 0..n {
+        let a = i as f32 / n as f32 * std::f32::consts::TAU;
+        positions.push([1e-3 * a.cos(), 1e-3 * a.sin(), 1e-4 * (3.0 * a).sin()]);
+    }
+    let triangles = (0..n).map(|i| [0, 1 + i, 1 + (i + 1) % n]).collect();
+    Mesh::new(positions, triangles)
+}
+
 /// A detector that also reads the triangle pairs back (the tests compare them); the
 /// contacts-only default path has tests of its own in tests/gpu.rs.
 pub fn detector(mesh: &Mesh, config: Config) -> Detector {
