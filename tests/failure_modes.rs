@@ -781,6 +781,9 @@ fn a_traversal_the_adapter_cuts_short_is_an_error() {
     );
     match got {
         Err(Error::LoopCut) if g.info.device_type == wgpu::DeviceType::Cpu => {
+            // An engine reading the counts itself learns the same: not exact.
+            let counts = pollster::block_on(det.counts(&g.device)).unwrap();
+            assert!(!counts.contacts_exact());
             println!(
                 "one box over 40,000: CPU path {} pairs; GPU: Error::LoopCut",
                 c.triangle_pairs.len()

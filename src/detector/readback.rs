@@ -7,7 +7,7 @@ use crate::contacts::{ClothObjectContacts, Contacts, RawContacts};
 use crate::error::{Error, Result};
 use crate::gpu::map_read;
 use crate::sizes::Capacities;
-use crate::types::{FLAG_UNORDERED, FLAG_VISITS_WRAPPED, FLAG_WRAPPED};
+use crate::types::{FLAG_LOOP_CUT, FLAG_UNORDERED, FLAG_VISITS_WRAPPED, FLAG_WRAPPED};
 
 /// Counter values after a frame, with the capacities it ran with.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -60,10 +60,12 @@ impl Counts {
     }
 
     /// Whether `vertex_face` and `edge_edge` are exact. After a pair overflow the narrow phase
-    /// saw only the pairs that fit, so they are lower bounds; after a counter wrap nothing is.
+    /// saw only the pairs that fit, and after a traversal cut short (`FLAG_LOOP_CUT`) only the
+    /// pairs found, so they are lower bounds; after a counter wrap nothing is.
     pub fn contacts_exact(&self) -> bool {
         self.pairs <= self.capacities.pairs
             && self.cloth_object_pairs <= self.capacities.cloth_object_pairs
+            && self.flags & FLAG_LOOP_CUT == 0
             && !self.wrapped()
     }
 
