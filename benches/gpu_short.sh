@@ -6,7 +6,7 @@
 # two, twice each, for a like-for-like A/B in one process's clock regime per run. Then: the
 # folded 1M cloth (GPU frame, detect() end to end, round trips), the 36k timings, and the bench
 # at 36k and 1M under what is left. Everything into $OUT/results.tgz (ab.txt, clocks.csv,
-# bench/report.*).
+# bench/report.*). BENCH=0 (or too little time left) skips the bench, after a full gpu_run.sh.
 set -u
 START=$SECONDS
 TOTAL=${TOTAL:-400}
@@ -36,9 +36,11 @@ timeout 60 ./.gpu/selvedge contacts /tmp/folded1m.obj --thickness $H --adapter n
 at "timings 36k"
 timeout 40 ./.gpu/selvedge timings --adapter nvidia >> $A 2>&1
 LEFT=$((TOTAL - (SECONDS - START) - 15))
-at "bench (budget $((LEFT - 40)) s, timeout $LEFT s)"
-timeout $LEFT ./.gpu/selvedge bench --adapter nvidia --sizes 36000,1000000 \
-    --budget-s $((LEFT - 40)) --out $R/bench 2>&1 | tr '\r' '\n' | tail -3 >> $A
+if [ "${BENCH:-1}" = 1 ] && [ $LEFT -gt 80 ]; then
+    at "bench (budget $((LEFT - 40)) s, timeout $LEFT s)"
+    timeout $LEFT ./.gpu/selvedge bench --adapter nvidia --sizes 36000,1000000 \
+        --budget-s $((LEFT - 40)) --out $R/bench 2>&1 | tr '\r' '\n' | tail -3 >> $A
+fi
 at "done"
 kill $C
 (cd /tmp && tar czf $OUT/results.tgz r)
