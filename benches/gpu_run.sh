@@ -34,7 +34,9 @@ mark "bench starts"
 LEFT=$((TOTAL - (SECONDS - START) - SOAK_S))
 BUDGET=$((LEFT - LAST_ITEM))
 echo "# bench budget ${BUDGET} s, timeout ${LEFT} s" >> $OUT/frames/gpu.txt
-timeout $LEFT $B bench --adapter nvidia --data .gpu --budget-s $BUDGET --out $OUT/bench 2>&1 \
+# SIZES (e.g. 2000,36000,1000000) replaces the adapter's default scaling sizes, for a short call.
+timeout $LEFT $B bench --adapter nvidia --data .gpu --budget-s $BUDGET ${SIZES:+--sizes $SIZES} \
+    --out $OUT/bench 2>&1 \
     | tr '\r' '\n' | tail -3
 mark "soak starts"
 timeout $SOAK_S $B soak --adapter nvidia --frames 10000 --triangles 4000 > $OUT/frames/soak.txt 2>&1

@@ -53,6 +53,8 @@ pub enum Error {
     Wgpu { context: String, message: String },
     #[error("shader {path}: {message}")]
     Shader { path: &'static str, message: String },
+    #[error("the {0} stages were not compiled: make the pipelines with Pipelines::new, or Pipelines::with naming them in the StageSet")]
+    NotCompiled(&'static str),
     #[error("waiting for the GPU failed: {0}")]
     Poll(String),
     #[error("reading back a GPU buffer failed: {0}")]

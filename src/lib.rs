@@ -57,7 +57,7 @@ pub use detector::{
 };
 pub use error::{Error, Result};
 pub use mesh::Mesh;
-pub use pipelines::Pipelines;
+pub use pipelines::{Pipelines, StageSet};
 pub use profile::Profiler;
 pub use sizes::{Capacities, Schedule};
 pub use topology::{check_positions, check_thickness, Topology};

@@ -1,7 +1,10 @@
 //! Every entry point compiled for one device: build once, share (`Arc`) between detectors.
 
 use crate::error::{Error, Result};
-use crate::stages::{Access, Binding, Entry, Kernels, ObjectKernels, KERNELS, OBJECT_KERNELS};
+use crate::stages::{
+    Access, Binding, CcdKernels, Entry, Kernels, ObjectKernels, CCD_KERNELS, KERNELS,
+    OBJECT_KERNELS,
+};
 
 /// One compiled entry point.
 #[derive(Debug)]
@@ -15,7 +18,32 @@ pub struct Compiled {
 #[derive(Debug)]
 pub struct Pipelines {
     pub(crate) kernels: Kernels<Compiled>,
-    pub(crate) object: ObjectKernels<Compiled>,
+    pub(crate) ccd: Option<CcdKernels<Compiled>>,
+    pub(crate) object: Option<ObjectKernels<Compiled>>,
+}
+
+/// Which optional stage groups [`Pipelines::with`] compiles beside the self-collision pipeline
+/// (shader compilation is most of a detector's start-up, on the web above all: compile only what
+/// the detectors will use).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct StageSet {
+    /// The continuous stages ([`crate::Config::ccd`]).
+    pub ccd: bool,
+    /// The cloth–object stages ([`crate::Detector::add_obstacle`]).
+    pub obstacles: bool,
+}
+
+impl StageSet {
+    /// Every stage.
+    pub const ALL: Self = Self {
+        ccd: true,
+        obstacles: true,
+    };
+    /// Self-collision (proximity) only.
+    pub const SELF_ONLY: Self = Self {
+        ccd: false,
+        obstacles: false,
+    };
 }
 
 fn layout_entry(binding: &Binding) -> wgpu::BindGroupLayoutEntry {
@@ -37,11 +65,21 @@ fn layout_entry(binding: &Binding) -> wgpu::BindGroupLayoutEntry {
 }
 
 impl Pipelines {
-    /// Compiles every stage (one shader module per WGSL file).
+    /// Compiles every stage (one shader module per WGSL file): [`Pipelines::with`] and
+    /// [`StageSet::ALL`].
     ///
     /// # Errors
     /// [`Error::Wgpu`] naming the stage's file, for a shader or pipeline the device rejects.
     pub async fn new(device: &wgpu::Device) -> Result<Self> {
+        Self::with(device, StageSet::ALL).await
+    }
+
+    /// Compiles the self-collision stages and the optional groups `stages` names. A detector
+    /// that needs a group left out is refused ([`Error::NotCompiled`]).
+    ///
+    /// # Errors
+    /// [`Error::Wgpu`] naming the stage's file, for a shader or pipeline the device rejects.
+    pub async fn with(device: &wgpu::Device, stages: StageSet) -> Result<Self> {
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let mut modules: Vec<(&str, wgpu::ShaderModule)> = Vec::new();
         let mut build = |entry: &&'static Entry| {
@@ -61,14 +99,29 @@ impl Pipelines {
             compile(device, entry, &module)
         };
         let kernels = KERNELS.map(&mut build);
-        let object = OBJECT_KERNELS.map(&mut build);
+        let ccd = stages.ccd.then(|| CCD_KERNELS.map(&mut build));
+        let object = stages.obstacles.then(|| OBJECT_KERNELS.map(&mut build));
         if let Some(e) = scope.pop().await {
             return Err(Error::Wgpu {
                 context: "compiling the stages' shaders".into(),
                 message: e.to_string(),
             });
         }
-        Ok(Self { kernels, object })
+        Ok(Self {
+            kernels,
+            ccd,
+            object,
+        })
+    }
+}
+
+impl Pipelines {
+    /// The optional groups compiled here.
+    pub fn stages(&self) -> StageSet {
+        StageSet {
+            ccd: self.ccd.is_some(),
+            obstacles: self.object.is_some(),
+        }
     }
 }
 

@@ -258,3 +258,37 @@ fn a_bucket_too_long_for_the_adapter_is_ordered_on_the_host() {
         "a segment past RANK_MAX is unordered: the fallback must fire"
     );
 }
+
+#[test]
+fn self_only_pipelines_detect_the_same_and_refuse_what_they_lack() {
+    let g = gpu();
+    let lean = std::sync::Arc::new(
+        pollster::block_on(selvedge::Pipelines::with(
+            &g.device,
+            selvedge::StageSet::SELF_ONLY,
+        ))
+        .unwrap(),
+    );
+    assert_eq!(lean.stages(), selvedge::StageSet::SELF_ONLY);
+    assert_eq!(g.pipelines.stages(), selvedge::StageSet::ALL);
+    let (mesh, h) = fold(2_000);
+    let mut det =
+        selvedge::Detector::new(&g.device, &g.queue, lean.clone(), &mesh, Config::new(h)).unwrap();
+    let got = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+    let (_, cpu) = cpu_contacts(&mesh, h, true);
+    assert_eq!(got.vf_keys(), cpu.vf_keys());
+    assert_eq!(got.ee_keys(), cpu.ee_keys());
+    assert!(!got.vertex_face.is_empty());
+    // A group left out is a typed error when a detector needs it, not a panic at record time.
+    let ccd = Config {
+        ccd: true,
+        ..Config::new(h)
+    };
+    let refused = selvedge::Detector::new(&g.device, &g.queue, lean.clone(), &mesh, ccd);
+    assert!(matches!(refused, Err(Error::NotCompiled("ccd"))));
+    let ball = scene::folded_cloth(200, 2);
+    assert!(matches!(
+        det.add_obstacle(&g.queue, &ball),
+        Err(Error::NotCompiled("cloth-object"))
+    ));
+}

@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 use naga::valid::GlobalUse;
 use naga::{AddressSpace, StorageAccess};
 use selvedge::low_level::shaders::Shader;
-use selvedge::low_level::stages::{self, Access, Entry, KERNELS, OBJECT_KERNELS};
+use selvedge::low_level::stages::{self, Access, Entry, CCD_KERNELS, KERNELS, OBJECT_KERNELS};
 use selvedge::low_level::types::{
     GpuEdgeEdge, GpuObstacleEdgeEdge, GpuObstacleFaceVertex, GpuObstacleVertexFace, GpuVertexFace,
     Node, ObjectPair, ObjectParams, Params, PassParams,
@@ -34,11 +34,12 @@ const MAX_DYNAMIC_UNIFORM_BUFFERS: usize = 8;
 const MAX_WORKGROUP_STORAGE: u32 = 16_384;
 const MAX_INVOCATIONS: u32 = 256;
 
-/// Every entry point: the one-mesh stages, then the two-mesh ones.
+/// Every entry point: the one-mesh stages, the continuous ones, then the two-mesh ones.
 fn entries() -> impl Iterator<Item = &'static Entry> {
     KERNELS
         .iter()
         .copied()
+        .chain(CCD_KERNELS.iter().copied())
         .chain(OBJECT_KERNELS.iter().copied())
         .collect::<Vec<_>>()
         .into_iter()
@@ -78,8 +79,8 @@ fn every_stage_file_is_named_after_its_stage() {
             "refit",
             "traverse",
             "narrow_phase",
-            "ccd",
             "canonical_order",
+            "ccd",
             "cloth_object",
             "cloth_object_order"
         ]

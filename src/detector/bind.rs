@@ -2,9 +2,10 @@
 //! dispatched: a stage is called as `kernels.subdivide.dispatch(pass, parity, d)`.
 
 use crate::buffers::Buffers;
+use crate::pipelines::Compiled;
 use crate::pipelines::Pipelines;
 use crate::sizes::Dispatch;
-use crate::stages::{Entry, Kernels, ObjectKernels, Res};
+use crate::stages::{CcdKernels, Entry, Kernels, ObjectKernels, Res};
 
 use super::obstacle::ObjectBuffers;
 
@@ -59,7 +60,11 @@ pub(super) fn bind_object(
     uniform: &wgpu::Buffer,
     object: &ObjectBuffers,
 ) -> ObjectKernels<Bound> {
-    pipelines.object.map(|k| {
+    let compiled = pipelines
+        .object
+        .as_ref()
+        .expect("add_obstacle checks the stages");
+    compiled.map(|k| {
         let resolve = |res: Res| match res {
             Res::ObjectParams => whole(uniform),
             Res::ObstacleNodes => obstacle.resolve(Res::Nodes, 0),
@@ -125,17 +130,36 @@ pub(super) fn bind_all_counting_into(
     buffers: &Buffers,
     counters: &wgpu::Buffer,
 ) -> Kernels<Bound> {
-    pipelines.kernels.map(|k| {
-        let groups = std::array::from_fn(|parity| {
-            make_group(device, k.entry, &k.layout, parity, |res| match res {
-                Res::Counters => whole(counters),
-                other => buffers.resolve(other, parity),
-            })
-        });
-        Bound {
-            pipeline: k.pipeline.clone(),
-            groups,
-            dynamic: k.entry.dynamic(),
-        }
-    })
+    pipelines
+        .kernels
+        .map(|k| bind_entry(device, k, buffers, counters))
+}
+
+/// The CCD entry points' bind groups over `buffers`, when the pipelines have them.
+pub(super) fn bind_ccd(
+    device: &wgpu::Device,
+    pipelines: &Pipelines,
+    buffers: &Buffers,
+) -> Option<CcdKernels<Bound>> {
+    let ccd = pipelines.ccd.as_ref()?;
+    Some(ccd.map(|k| bind_entry(device, k, buffers, &buffers.counters)))
+}
+
+fn bind_entry(
+    device: &wgpu::Device,
+    k: &Compiled,
+    buffers: &Buffers,
+    counters: &wgpu::Buffer,
+) -> Bound {
+    let groups = std::array::from_fn(|parity| {
+        make_group(device, k.entry, &k.layout, parity, |res| match res {
+            Res::Counters => whole(counters),
+            other => buffers.resolve(other, parity),
+        })
+    });
+    Bound {
+        pipeline: k.pipeline.clone(),
+        groups,
+        dynamic: k.entry.dynamic(),
+    }
 }

@@ -24,7 +24,7 @@ use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::pipelines::Pipelines;
 use crate::sizes::{BufferSizes, Capacities, OrderPlan, Plan, TreeShape};
-use crate::stages::Kernels;
+use crate::stages::{CcdKernels, Kernels};
 use crate::topology::{check_positions, check_thickness, Topology};
 use crate::types::{Params, PAD_REL};
 use bind::Bound;
@@ -64,6 +64,8 @@ pub struct Detector {
     buffers: Buffers,
     /// Every entry point with this detector's bind groups.
     kernels: Kernels<Bound>,
+    /// The CCD entry points' (with [`Config::ccd`] only).
+    ccd_kernels: Option<CcdKernels<Bound>>,
     built: bool,
     /// The device, for buffers the per-frame path may need to add (the counters ring).
     device: wgpu::Device,
@@ -125,6 +127,9 @@ impl Detector {
         config: Config,
     ) -> Result<Self> {
         check_thickness(config.thickness)?;
+        if config.ccd && pipelines.ccd.is_none() {
+            return Err(Error::NotCompiled("ccd"));
+        }
         let shape = TreeShape::new(topology.num_triangles());
         let plan = Plan::new(shape, config.schedule);
         let capacities = match config.capacities {
@@ -153,6 +158,10 @@ impl Detector {
             &plan.table_bytes(),
         );
         let kernels = bind::bind_all(device, &pipelines, &buffers);
+        let ccd_kernels = config
+            .ccd
+            .then(|| bind::bind_ccd(device, &pipelines, &buffers))
+            .flatten();
         let params = Params {
             sort_pairs: config.read_pairs as u32,
             cap_pairs: capacities.pairs,
@@ -174,6 +183,7 @@ impl Detector {
             capacities,
             buffers,
             kernels,
+            ccd_kernels,
             built: false,
             device: device.clone(),
             ring: (0..ring::RING_START)

@@ -6,7 +6,7 @@ use super::engine::engine_positions;
 use super::policy::check_limits;
 use super::{mesh_params, Detector, VertexBuffer};
 use crate::buffers::{Buffers, PositionBuffer};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::sizes::{BufferSizes, Capacities, ObjectSizes, Plan, TreeShape};
 use crate::stages::{Kernels, ObjectKernels};
@@ -150,6 +150,9 @@ impl Detector {
         topology: Topology,
         positions: Option<PositionBuffer>,
     ) -> Result<ObstacleId> {
+        if self.pipelines.object.is_none() {
+            return Err(Error::NotCompiled("cloth-object"));
+        }
         let device = self.device.clone();
         let shape = TreeShape::new(topology.num_triangles());
         let plan = Plan::new(shape, self.config.schedule);

@@ -99,7 +99,7 @@ impl Detector {
                 (&o.plan, &o.buffers, &o.kernels),
             );
             let mut pass = Profiler::begin_pass(encoder, "selvedge.refit", &mut profiler);
-            record_refit(&mut pass, &o.plan, &o.kernels, false);
+            record_refit(&mut pass, &o.plan, &o.kernels.refit);
             o.built = true;
             o.dirty = false;
         }
@@ -130,7 +130,11 @@ impl Detector {
         if k > 0 {
             {
                 let mut pass = Profiler::begin_pass(encoder, "selvedge.refit", &mut profiler);
-                record_refit(&mut pass, &self.plan, kn, self.params.cap_ccd != 0);
+                let refit = match &self.ccd_kernels {
+                    Some(ccd) => &ccd.refit_swept,
+                    None => &kn.refit,
+                };
+                record_refit(&mut pass, &self.plan, refit);
             }
             {
                 let mut pass = Profiler::begin_pass(encoder, "selvedge.traverse", &mut profiler);
@@ -149,10 +153,10 @@ impl Detector {
                 kn.narrow_prepare.dispatch(&mut pass, 0, one);
                 kn.narrow_phase.dispatch_indirect(&mut pass, &b.args, 0);
             }
-            if self.config.ccd {
+            if let Some(ccd) = &self.ccd_kernels {
                 // The same pairs, on the grid narrow_prepare wrote.
                 let mut pass = Profiler::begin_pass(encoder, "selvedge.ccd", &mut profiler);
-                kn.ccd.dispatch_indirect(&mut pass, &b.args, 0);
+                ccd.ccd.dispatch_indirect(&mut pass, &b.args, 0);
             }
             let order = &self.order;
             let contacts = [
@@ -164,14 +168,14 @@ impl Detector {
             ];
             let label = "selvedge.canonical_order";
             record_order(encoder, label, &mut profiler, kn, contacts, b, order);
-            if self.config.ccd {
+            if let Some(ccd) = &self.ccd_kernels {
                 // The impact lists, the same way.
                 let impacts = [
-                    &kn.ccd_order_prepare,
-                    &kn.ccd_order_count,
-                    &kn.ccd_order_scatter,
-                    &kn.ccd_order_rank,
-                    &kn.ccd_check_order,
+                    &ccd.order_prepare,
+                    &ccd.order_count,
+                    &ccd.order_scatter,
+                    &ccd.order_rank,
+                    &ccd.check_order,
                 ];
                 let label = "selvedge.ccd_order";
                 record_order(encoder, label, &mut profiler, kn, impacts, b, order);
@@ -199,7 +203,7 @@ impl Detector {
         if self.obstacles.iter().any(|o| o.moving || o.dirty) {
             let mut pass = Profiler::begin_pass(encoder, "selvedge.refit", profiler);
             for o in self.obstacles.iter_mut().filter(|o| o.moving || o.dirty) {
-                record_refit(&mut pass, &o.plan, &o.kernels, false);
+                record_refit(&mut pass, &o.plan, &o.kernels.refit);
                 o.dirty = false;
             }
         }
@@ -349,8 +353,7 @@ fn record_tree(
 
 /// Refit of one mesh's tree (chunks of levels, deepest first), into an open pass.
 /// The refit's chunks, over swept boxes when `swept` (CCD).
-fn record_refit(pass: &mut wgpu::ComputePass<'_>, plan: &Plan, kn: &Kernels<Bound>, swept: bool) {
-    let kernel = if swept { &kn.refit_swept } else { &kn.refit };
+fn record_refit(pass: &mut wgpu::ComputePass<'_>, plan: &Plan, kernel: &Bound) {
     for &d in &plan.refit {
         kernel.dispatch(pass, 0, d);
     }

@@ -1,7 +1,8 @@
 //! One module per GPU stage. Each owns its WGSL ([`Shader`]) and its entry points ([`Entry`]:
 //! function, workgroup size, and the positional binding list that the bind group layout, the
-//! bind groups and the shader-contract test are all made from). [`KERNELS`] is the one list of
-//! every entry point; `Detector::record_*` orders them. Stage modules never call each other.
+//! bind groups and the shader-contract test are all made from). [`KERNELS`], [`CCD_KERNELS`]
+//! and [`OBJECT_KERNELS`] list every entry point; `Detector::record_*` orders them. Stage
+//! modules never call each other.
 
 pub mod axis_split;
 pub mod bitonic_sort;
@@ -146,12 +147,9 @@ pub struct Kernels<T> {
     pub subdivide: T,
     pub subtree: T,
     pub refit: T,
-    /// `refit` over the step's start and end positions (CCD's swept boxes).
-    pub refit_swept: T,
     pub traverse: T,
     pub narrow_prepare: T,
     pub narrow_phase: T,
-    pub ccd: T,
     pub order_prepare: T,
     pub order_count: T,
     pub scan_blocks: T,
@@ -160,12 +158,6 @@ pub struct Kernels<T> {
     pub order_scatter: T,
     pub order_rank: T,
     pub check_order: T,
-    /// `canonical_order` again over the CCD impact lists.
-    pub ccd_order_prepare: T,
-    pub ccd_order_count: T,
-    pub ccd_order_scatter: T,
-    pub ccd_order_rank: T,
-    pub ccd_check_order: T,
 }
 
 impl<T> Kernels<T> {
@@ -186,11 +178,9 @@ impl<T> Kernels<T> {
             &self.subdivide,
             &self.subtree,
             &self.refit,
-            &self.refit_swept,
             &self.traverse,
             &self.narrow_prepare,
             &self.narrow_phase,
-            &self.ccd,
             &self.order_prepare,
             &self.order_count,
             &self.scan_blocks,
@@ -199,11 +189,6 @@ impl<T> Kernels<T> {
             &self.order_scatter,
             &self.order_rank,
             &self.check_order,
-            &self.ccd_order_prepare,
-            &self.ccd_order_count,
-            &self.ccd_order_scatter,
-            &self.ccd_order_rank,
-            &self.ccd_check_order,
         ]
         .into_iter()
     }
@@ -225,11 +210,9 @@ impl<T> Kernels<T> {
             subdivide: f(&self.subdivide),
             subtree: f(&self.subtree),
             refit: f(&self.refit),
-            refit_swept: f(&self.refit_swept),
             traverse: f(&self.traverse),
             narrow_prepare: f(&self.narrow_prepare),
             narrow_phase: f(&self.narrow_phase),
-            ccd: f(&self.ccd),
             order_prepare: f(&self.order_prepare),
             order_count: f(&self.order_count),
             scan_blocks: f(&self.scan_blocks),
@@ -238,14 +221,62 @@ impl<T> Kernels<T> {
             order_scatter: f(&self.order_scatter),
             order_rank: f(&self.order_rank),
             check_order: f(&self.check_order),
-            ccd_order_prepare: f(&self.ccd_order_prepare),
-            ccd_order_count: f(&self.ccd_order_count),
-            ccd_order_scatter: f(&self.ccd_order_scatter),
-            ccd_order_rank: f(&self.ccd_order_rank),
-            ccd_check_order: f(&self.ccd_check_order),
         }
     }
 }
+
+/// The continuous entry points ([`crate::Config::ccd`]): the swept refit, the `ccd` tests, and
+/// `canonical_order` again over the impact lists. Apart from [`Kernels`] so that a detector
+/// without CCD binds none, and [`crate::Pipelines::with`] can leave them uncompiled.
+#[derive(Clone, Debug)]
+pub struct CcdKernels<T> {
+    /// `refit` over the step's start and end positions (swept boxes).
+    pub refit_swept: T,
+    pub ccd: T,
+    pub order_prepare: T,
+    pub order_count: T,
+    pub order_scatter: T,
+    pub order_rank: T,
+    pub check_order: T,
+}
+
+impl<T> CcdKernels<T> {
+    pub fn iter(&self) -> impl Iterator<Item = &T> {
+        [
+            &self.refit_swept,
+            &self.ccd,
+            &self.order_prepare,
+            &self.order_count,
+            &self.order_scatter,
+            &self.order_rank,
+            &self.check_order,
+        ]
+        .into_iter()
+    }
+
+    pub fn map<U>(&self, mut f: impl FnMut(&T) -> U) -> CcdKernels<U> {
+        CcdKernels {
+            refit_swept: f(&self.refit_swept),
+            ccd: f(&self.ccd),
+            order_prepare: f(&self.order_prepare),
+            order_count: f(&self.order_count),
+            order_scatter: f(&self.order_scatter),
+            order_rank: f(&self.order_rank),
+            check_order: f(&self.check_order),
+        }
+    }
+}
+
+/// Every CCD entry point.
+pub const CCD_KERNELS: CcdKernels<&'static Entry> = CcdKernels {
+    refit_swept: &refit::CHUNK_SWEPT,
+    ccd: &ccd::MAIN,
+    order_prepare: &canonical_order::PREPARE_CCD,
+    order_count: &canonical_order::COUNT_CCD,
+    order_scatter: &canonical_order::SCATTER_CCD,
+    order_rank: &canonical_order::RANK_CCD,
+    check_order: &canonical_order::CHECK_ORDER_CCD,
+};
 
 /// The two-mesh entry points (`cloth_object`), bound once per obstacle over the cloth's and that
 /// obstacle's buffers. Apart from [`Kernels`] so that a detector without obstacles binds none.
@@ -319,11 +350,9 @@ pub const KERNELS: Kernels<&'static Entry> = Kernels {
     subdivide: &subdivide::MAIN,
     subtree: &subtree::MAIN,
     refit: &refit::CHUNK,
-    refit_swept: &refit::CHUNK_SWEPT,
     traverse: &traverse::MAIN,
     narrow_prepare: &narrow_phase::PREPARE,
     narrow_phase: &narrow_phase::MAIN,
-    ccd: &ccd::MAIN,
     order_prepare: &canonical_order::PREPARE,
     order_count: &canonical_order::COUNT,
     scan_blocks: &canonical_order::SCAN_BLOCKS,
@@ -332,9 +361,4 @@ pub const KERNELS: Kernels<&'static Entry> = Kernels {
     order_scatter: &canonical_order::SCATTER,
     order_rank: &canonical_order::RANK,
     check_order: &canonical_order::CHECK_ORDER,
-    ccd_order_prepare: &canonical_order::PREPARE_CCD,
-    ccd_order_count: &canonical_order::COUNT_CCD,
-    ccd_order_scatter: &canonical_order::SCATTER_CCD,
-    ccd_order_rank: &canonical_order::RANK_CCD,
-    ccd_check_order: &canonical_order::CHECK_ORDER_CCD,
 };
