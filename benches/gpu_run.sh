@@ -34,8 +34,8 @@ mark "bench starts"
 LEFT=$((TOTAL - (SECONDS - START) - SOAK_S))
 BUDGET=$((LEFT - LAST_ITEM))
 echo "# bench budget ${BUDGET} s, timeout ${LEFT} s" >> $OUT/frames/gpu.txt
-# SIZES (e.g. 2000,36000,1000000) replaces the adapter's default scaling sizes, for a short call.
-timeout $LEFT $B bench --adapter nvidia --data .gpu --budget-s $BUDGET ${SIZES:+--sizes $SIZES} \
+# BENCH_ARGS (e.g. "--sizes 2048,36156,1000000 --runs 10") for a short call.
+timeout $LEFT $B bench --adapter nvidia --data .gpu --budget-s $BUDGET ${BENCH_ARGS:-} \
     --out $OUT/bench 2>&1 \
     | tr '\r' '\n' | tail -3
 mark "soak starts"
