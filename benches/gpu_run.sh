@@ -28,8 +28,11 @@ $B adapters >> $OUT/frames/gpu.txt 2>&1
 mark "default job starts"
 # The main job (the drape scene, 36k triangles: step times, contacts, penetrations), then the
 # detector's per-stage timings on the 36k folded cloth (GPU vs CPU), into one file.
-timeout 60 $B --adapter nvidia > $OUT/frames/default_job.txt 2>&1
-timeout 40 $B timings --adapter nvidia >> $OUT/frames/default_job.txt 2>&1
+# JOB=0 skips it (a call short of device time: the bench first).
+if [ "${JOB:-1}" = 1 ]; then
+    timeout 60 $B --adapter nvidia > $OUT/frames/default_job.txt 2>&1
+    timeout 40 $B timings --adapter nvidia >> $OUT/frames/default_job.txt 2>&1
+fi
 mark "bench starts"
 LEFT=$((TOTAL - (SECONDS - START) - SOAK_S))
 BUDGET=$((LEFT - LAST_ITEM))
