@@ -30,7 +30,7 @@ pub struct EdgeEdge {
     pub a: [u32; 2],
     pub b: [u32; 2],
     pub distance: f32,
-    /// Closest point on `a` is a[0] + s (a[1] - a[0]); on `b`, b[0] + t (b[1] - b[0]).
+    /// Closest point on `a` is `a[0] + s (a[1] - a[0])`; on `b`, `b[0] + t (b[1] - b[0])`.
     pub s: f32,
     pub t: f32,
 }
@@ -64,7 +64,7 @@ pub struct ObstacleEdgeEdge {
     pub obstacle: u32,
     pub b: [u32; 2],
     pub distance: f32,
-    /// Closest point on `a` is a[0] + s (a[1] - a[0]); on `b`, b[0] + t (b[1] - b[0]).
+    /// Closest point on `a` is `a[0] + s (a[1] - a[0])`; on `b`, `b[0] + t (b[1] - b[0])`.
     pub s: f32,
     pub t: f32,
 }
