@@ -10,7 +10,9 @@
 use std::collections::VecDeque;
 use std::sync::Arc;
 
-use selvedge::{gpu, Config, Detector, FrameId, PassMode, Pipelines, Topology, VertexBuffer};
+use selvedge::{
+    gpu, Config, Detector, FrameId, PassMode, Pipelines, StageSet, Topology, VertexBuffer,
+};
 use selvedge_scenes::{median_edge_length, Animation, Crumpling};
 use wgpu::util::DeviceExt;
 
@@ -43,7 +45,8 @@ async fn run(adapter: Option<String>) -> selvedge::Result<()> {
     let adapter = gpu::select_adapter(adapter.as_deref()).await?;
     println!("adapter: {}", gpu::describe(&adapter.get_info()));
     let (device, queue) = gpu::request_device(&adapter, gpu::LimitsChoice::Default).await?;
-    let pipelines = Arc::new(Pipelines::new(&device).await?);
+    // Self-collision only: the CCD and cloth–object stages are not compiled.
+    let pipelines = Arc::new(Pipelines::with(&device, StageSet::SELF_ONLY).await?);
 
     let anim = Crumpling::new(4_000, FRAMES, 7);
     let mesh = anim.mesh().clone();
