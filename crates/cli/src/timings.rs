@@ -1,10 +1,10 @@
 //! `selvedge timings`: the detector's per-stage timings on a 36k folded cloth, GPU (fused and
 //! pass-per-stage) against the CPU path.
 
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use selvedge::gpu;
-use selvedge::{Config, Detector, PassMode, Topology};
+use selvedge::{Config, Detector, PassMode, Pipelines, StageSet, Topology};
 use selvedge_bench::timing::{self, CpuSampling, CpuTimes, GpuTimes, Sampling};
 use selvedge_scenes as scene;
 
@@ -21,6 +21,12 @@ pub async fn run(filter: Option<&str>) -> Res<()> {
     let (adapter, device, queue, pipelines) = selvedge_bench::device::open(filter).await?;
     let info = adapter.get_info();
     println!("adapter: {}", gpu::describe(&info));
+    let (all, lean) = compile_times(&device).await?;
+    println!(
+        "pipelines compiled (median of {COMPILES}, alternating): every stage {}, StageSet::SELF_ONLY {}",
+        ms(all).trim_start(),
+        ms(lean).trim_start()
+    );
     let sampling = Sampling::for_adapter(&info, 21);
     let mut det = Detector::new(&device, &queue, pipelines, &mesh, Config::new(h))?;
     let detect = timing::time_detect(&mut det, &device, &queue, sampling).await?;
@@ -88,6 +94,22 @@ pub async fn run(filter: Option<&str>) -> Res<()> {
     } else {
         Err("GPU and CPU contact sets differ".into())
     }
+}
+
+const COMPILES: usize = 5;
+
+/// Pipeline creation, every stage against self-collision only, alternating so that both meet
+/// the driver's shader cache alike.
+async fn compile_times(device: &wgpu::Device) -> Res<(Duration, Duration)> {
+    let (mut all, mut lean) = (Vec::new(), Vec::new());
+    for _ in 0..COMPILES {
+        for (stages, times) in [(StageSet::ALL, &mut all), (StageSet::SELF_ONLY, &mut lean)] {
+            let t = Instant::now();
+            Pipelines::with(device, stages).await?;
+            times.push(t.elapsed());
+        }
+    }
+    Ok((timing::median(all), timing::median(lean)))
 }
 
 fn print_table(fused: &GpuTimes, split: &GpuTimes, c: &CpuTimes) {
