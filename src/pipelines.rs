@@ -22,9 +22,9 @@ pub struct Pipelines {
     pub(crate) object: Option<ObjectKernels<Compiled>>,
 }
 
-/// Which optional stage groups [`Pipelines::with`] compiles beside the self-collision pipeline
-/// (shader compilation is most of a detector's start-up, on the web above all: compile only what
-/// the detectors will use).
+/// Which optional stage groups [`Pipelines::with`] compiles beside the self-collision stages
+/// (pipeline creation is start-up time, on the web above all: compile only what the detectors
+/// will use).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct StageSet {
     /// The continuous stages ([`crate::Config::ccd`]).
@@ -113,9 +113,7 @@ impl Pipelines {
             object,
         })
     }
-}
 
-impl Pipelines {
     /// The optional groups compiled here.
     pub fn stages(&self) -> StageSet {
         StageSet {

@@ -2,8 +2,7 @@
 //! dispatched: a stage is called as `kernels.subdivide.dispatch(pass, parity, d)`.
 
 use crate::buffers::Buffers;
-use crate::pipelines::Compiled;
-use crate::pipelines::Pipelines;
+use crate::pipelines::{Compiled, Pipelines};
 use crate::sizes::Dispatch;
 use crate::stages::{CcdKernels, Entry, Kernels, ObjectKernels, Res};
 
@@ -135,14 +134,17 @@ pub(super) fn bind_all_counting_into(
         .map(|k| bind_entry(device, k, buffers, counters))
 }
 
-/// The CCD entry points' bind groups over `buffers`, when the pipelines have them.
+/// The CCD entry points' bind groups over `buffers` (again after outputs are regrown).
 pub(super) fn bind_ccd(
     device: &wgpu::Device,
     pipelines: &Pipelines,
     buffers: &Buffers,
-) -> Option<CcdKernels<Bound>> {
-    let ccd = pipelines.ccd.as_ref()?;
-    Some(ccd.map(|k| bind_entry(device, k, buffers, &buffers.counters)))
+) -> CcdKernels<Bound> {
+    let compiled = pipelines
+        .ccd
+        .as_ref()
+        .expect("Detector::new checks the stages");
+    compiled.map(|k| bind_entry(device, k, buffers, &buffers.counters))
 }
 
 fn bind_entry(

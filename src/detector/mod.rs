@@ -160,8 +160,7 @@ impl Detector {
         let kernels = bind::bind_all(device, &pipelines, &buffers);
         let ccd_kernels = config
             .ccd
-            .then(|| bind::bind_ccd(device, &pipelines, &buffers))
-            .flatten();
+            .then(|| bind::bind_ccd(device, &pipelines, &buffers));
         let params = Params {
             sort_pairs: config.read_pairs as u32,
             cap_pairs: capacities.pairs,

@@ -130,8 +130,8 @@ impl Detector {
         self.params.cap_ccd = caps.ccd;
         queue.write_buffer(&self.buffers.params, 0, bytemuck::bytes_of(&self.params));
         self.kernels = bind::bind_all(device, &self.pipelines, &self.buffers);
-        if self.ccd_kernels.is_some() {
-            self.ccd_kernels = bind::bind_ccd(device, &self.pipelines, &self.buffers);
+        if self.config.ccd {
+            self.ccd_kernels = Some(bind::bind_ccd(device, &self.pipelines, &self.buffers));
         }
         self.generation += 1;
         if object_grew && !self.obstacles.is_empty() {

@@ -351,8 +351,8 @@ fn record_tree(
     }
 }
 
-/// Refit of one mesh's tree (chunks of levels, deepest first), into an open pass.
-/// The refit's chunks, over swept boxes when `swept` (CCD).
+/// Refit of one mesh's tree (chunks of levels, deepest first), into an open pass, with
+/// `kernel`: `refit`, or CCD's `refit_swept` over swept boxes.
 fn record_refit(pass: &mut wgpu::ComputePass<'_>, plan: &Plan, kernel: &Bound) {
     for &d in &plan.refit {
         kernel.dispatch(pass, 0, d);

@@ -129,141 +129,78 @@ impl Entry {
     }
 }
 
-/// One value per entry point, in pipeline order (vello's `FullShaders`): the entries themselves
-/// ([`KERNELS`]), their compiled pipelines, or a detector's bind groups.
-#[derive(Clone, Debug)]
-pub struct Kernels<T> {
-    pub centroids: T,
-    pub r_triangle_claim: T,
-    pub r_triangle_mark: T,
-    pub bounds: T,
-    pub longest_axis: T,
-    pub sort_local: T,
-    pub merge_global: T,
-    pub axis_sort_local: T,
-    pub axis_merge_global: T,
-    pub split_flags: T,
-    pub split_scatter: T,
-    pub subdivide: T,
-    pub subtree: T,
-    pub refit: T,
-    pub traverse: T,
-    pub narrow_prepare: T,
-    pub narrow_phase: T,
-    pub order_prepare: T,
-    pub order_count: T,
-    pub scan_blocks: T,
-    pub scan_sums: T,
-    pub scan_add: T,
-    pub order_scatter: T,
-    pub order_rank: T,
-    pub check_order: T,
-}
-
-impl<T> Kernels<T> {
-    /// Every value, in pipeline order.
-    pub fn iter(&self) -> impl Iterator<Item = &T> {
-        [
-            &self.centroids,
-            &self.r_triangle_claim,
-            &self.r_triangle_mark,
-            &self.bounds,
-            &self.longest_axis,
-            &self.sort_local,
-            &self.merge_global,
-            &self.axis_sort_local,
-            &self.axis_merge_global,
-            &self.split_flags,
-            &self.split_scatter,
-            &self.subdivide,
-            &self.subtree,
-            &self.refit,
-            &self.traverse,
-            &self.narrow_prepare,
-            &self.narrow_phase,
-            &self.order_prepare,
-            &self.order_count,
-            &self.scan_blocks,
-            &self.scan_sums,
-            &self.scan_add,
-            &self.order_scatter,
-            &self.order_rank,
-            &self.check_order,
-        ]
-        .into_iter()
-    }
-
-    /// The same table with `f` applied to every value.
-    pub fn map<U>(&self, mut f: impl FnMut(&T) -> U) -> Kernels<U> {
-        Kernels {
-            centroids: f(&self.centroids),
-            r_triangle_claim: f(&self.r_triangle_claim),
-            r_triangle_mark: f(&self.r_triangle_mark),
-            bounds: f(&self.bounds),
-            longest_axis: f(&self.longest_axis),
-            sort_local: f(&self.sort_local),
-            merge_global: f(&self.merge_global),
-            axis_sort_local: f(&self.axis_sort_local),
-            axis_merge_global: f(&self.axis_merge_global),
-            split_flags: f(&self.split_flags),
-            split_scatter: f(&self.split_scatter),
-            subdivide: f(&self.subdivide),
-            subtree: f(&self.subtree),
-            refit: f(&self.refit),
-            traverse: f(&self.traverse),
-            narrow_prepare: f(&self.narrow_prepare),
-            narrow_phase: f(&self.narrow_phase),
-            order_prepare: f(&self.order_prepare),
-            order_count: f(&self.order_count),
-            scan_blocks: f(&self.scan_blocks),
-            scan_sums: f(&self.scan_sums),
-            scan_add: f(&self.scan_add),
-            order_scatter: f(&self.order_scatter),
-            order_rank: f(&self.order_rank),
-            check_order: f(&self.check_order),
+/// Declares a table with one value per entry point (vello's `FullShaders`), its fields in
+/// pipeline order, with `iter` (every value, in that order) and `map` (the same table with `f`
+/// applied to every value).
+macro_rules! entry_table {
+    ($(#[$meta:meta])* $name:ident { $($(#[$fmeta:meta])* $field:ident,)* }) => {
+        $(#[$meta])*
+        #[derive(Clone, Debug)]
+        pub struct $name<T> {
+            $($(#[$fmeta])* pub $field: T,)*
         }
-    }
-}
 
-/// The continuous entry points ([`crate::Config::ccd`]): the swept refit, the `ccd` tests, and
-/// `canonical_order` again over the impact lists. Apart from [`Kernels`] so that a detector
-/// without CCD binds none, and [`crate::Pipelines::with`] can leave them uncompiled.
-#[derive(Clone, Debug)]
-pub struct CcdKernels<T> {
-    /// `refit` over the step's start and end positions (swept boxes).
-    pub refit_swept: T,
-    pub ccd: T,
-    pub order_prepare: T,
-    pub order_count: T,
-    pub order_scatter: T,
-    pub order_rank: T,
-    pub check_order: T,
-}
+        impl<T> $name<T> {
+            /// Every value, in pipeline order.
+            pub fn iter(&self) -> impl Iterator<Item = &T> {
+                [$(&self.$field),*].into_iter()
+            }
 
-impl<T> CcdKernels<T> {
-    pub fn iter(&self) -> impl Iterator<Item = &T> {
-        [
-            &self.refit_swept,
-            &self.ccd,
-            &self.order_prepare,
-            &self.order_count,
-            &self.order_scatter,
-            &self.order_rank,
-            &self.check_order,
-        ]
-        .into_iter()
-    }
-
-    pub fn map<U>(&self, mut f: impl FnMut(&T) -> U) -> CcdKernels<U> {
-        CcdKernels {
-            refit_swept: f(&self.refit_swept),
-            ccd: f(&self.ccd),
-            order_prepare: f(&self.order_prepare),
-            order_count: f(&self.order_count),
-            order_scatter: f(&self.order_scatter),
-            order_rank: f(&self.order_rank),
-            check_order: f(&self.check_order),
+            /// The same table with `f` applied to every value.
+            pub fn map<U>(&self, mut f: impl FnMut(&T) -> U) -> $name<U> {
+                $name {
+                    $($field: f(&self.$field),)*
+                }
+            }
         }
+    };
+}
+
+entry_table! {
+    /// The self-collision entry points: the entries themselves ([`KERNELS`]), their compiled
+    /// pipelines, or a detector's bind groups.
+    Kernels {
+        centroids,
+        r_triangle_claim,
+        r_triangle_mark,
+        bounds,
+        longest_axis,
+        sort_local,
+        merge_global,
+        axis_sort_local,
+        axis_merge_global,
+        split_flags,
+        split_scatter,
+        subdivide,
+        subtree,
+        refit,
+        traverse,
+        narrow_prepare,
+        narrow_phase,
+        order_prepare,
+        order_count,
+        scan_blocks,
+        scan_sums,
+        scan_add,
+        order_scatter,
+        order_rank,
+        check_order,
+    }
+}
+
+entry_table! {
+    /// The continuous entry points ([`crate::Config::ccd`]): the swept refit, the `ccd` tests,
+    /// and `canonical_order` again over the impact lists. Apart from [`Kernels`] so that a
+    /// detector without CCD binds none, and [`crate::Pipelines::with`] can leave them uncompiled.
+    CcdKernels {
+        /// `refit` over the step's start and end positions (swept boxes).
+        refit_swept,
+        ccd,
+        order_prepare,
+        order_count,
+        order_scatter,
+        order_rank,
+        check_order,
     }
 }
 
@@ -278,47 +215,20 @@ pub const CCD_KERNELS: CcdKernels<&'static Entry> = CcdKernels {
     check_order: &canonical_order::CHECK_ORDER_CCD,
 };
 
-/// The two-mesh entry points (`cloth_object`), bound once per obstacle over the cloth's and that
-/// obstacle's buffers. Apart from [`Kernels`] so that a detector without obstacles binds none.
-#[derive(Clone, Debug)]
-pub struct ObjectKernels<T> {
-    pub traverse: T,
-    pub prepare: T,
-    pub narrow_phase: T,
-    /// `cloth_object_order` (dispatched once per frame, with obstacle 0's bind groups).
-    pub order_prepare: T,
-    pub order_count: T,
-    pub order_scatter: T,
-    pub order_sort_segments: T,
-    pub order_check: T,
-}
-
-impl<T> ObjectKernels<T> {
-    pub fn iter(&self) -> impl Iterator<Item = &T> {
-        [
-            &self.traverse,
-            &self.prepare,
-            &self.narrow_phase,
-            &self.order_prepare,
-            &self.order_count,
-            &self.order_scatter,
-            &self.order_sort_segments,
-            &self.order_check,
-        ]
-        .into_iter()
-    }
-
-    pub fn map<U>(&self, mut f: impl FnMut(&T) -> U) -> ObjectKernels<U> {
-        ObjectKernels {
-            traverse: f(&self.traverse),
-            prepare: f(&self.prepare),
-            narrow_phase: f(&self.narrow_phase),
-            order_prepare: f(&self.order_prepare),
-            order_count: f(&self.order_count),
-            order_scatter: f(&self.order_scatter),
-            order_sort_segments: f(&self.order_sort_segments),
-            order_check: f(&self.order_check),
-        }
+entry_table! {
+    /// The two-mesh entry points (`cloth_object`), bound once per obstacle over the cloth's and
+    /// that obstacle's buffers. Apart from [`Kernels`] so that a detector without obstacles binds
+    /// none.
+    ObjectKernels {
+        traverse,
+        prepare,
+        narrow_phase,
+        /// `cloth_object_order` (dispatched once per frame, with obstacle 0's bind groups).
+        order_prepare,
+        order_count,
+        order_scatter,
+        order_sort_segments,
+        order_check,
     }
 }
 
@@ -334,7 +244,7 @@ pub const OBJECT_KERNELS: ObjectKernels<&'static Entry> = ObjectKernels {
     order_check: &cloth_object_order::CHECK_ORDER,
 };
 
-/// Every entry point of every stage.
+/// Every self-collision entry point (the optional groups: [`CCD_KERNELS`], [`OBJECT_KERNELS`]).
 pub const KERNELS: Kernels<&'static Entry> = Kernels {
     centroids: &centroid_aabb::CENTROIDS,
     r_triangle_claim: &r_triangle::CLAIM,
