@@ -41,9 +41,10 @@ rustup target add wasm32-unknown-unknown
 if [ "$(wasm-bindgen --version 2>/dev/null || true)" != "wasm-bindgen 0.2.130" ] ||
   [ "$(wasm-bindgen-test-runner --version 2>/dev/null || true)" != "wasm-bindgen-test-runner 0.2.130" ]; then
   # --locked first (the CLI's own lock file); where the registry lacks a version it pins (seen:
-  # webpki-roots 1.0.11), resolve against what the registry has.
-  cargo install --locked --force wasm-bindgen-cli --version 0.2.130 ||
-    cargo install --force wasm-bindgen-cli --version 0.2.130
+  # webpki-roots 1.0.11), resolve against what the registry has. --debug: it compiles in 98 s
+  # instead of 183 s here and runs the page's and the tests' bindgen ~2 s slower in all.
+  cargo install --debug --locked --force wasm-bindgen-cli --version 0.2.130 ||
+    cargo install --debug --force wasm-bindgen-cli --version 0.2.130
 fi
 echo "$(/usr/bin/chromium --version 2>/dev/null), $(/usr/bin/chromedriver --version | cut -d' ' -f1-2)," \
   "node $(node --version), $(wasm-bindgen --version)"
@@ -54,7 +55,9 @@ cargo clippy -p selvedge -p selvedge-web --target wasm32-unknown-unknown -- -D w
 cargo clippy -p selvedge-web --target wasm32-unknown-unknown --all-targets -- -D warnings
 
 step "build the page"
-"$here/build.sh"
+# The dev profile: the wasm-bindgen tests below reuse its dependencies (a release page is
+# `examples/web/build.sh` as it is).
+PROFILE="${PROFILE:-dev}" "$here/build.sh"
 
 step "wasm-bindgen tests in headless Chromium (GPU pipeline vs the CPU path in wasm)"
 CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \

@@ -3,8 +3,8 @@
 //!
 //! Everything here is `cfg(target_arch = "wasm32")`; natively this is an empty library, so the
 //! workspace still builds and lints with a plain `cargo clippy --workspace`. The page
-//! (`index.html`, `main.js`) calls [`Demo`]; the browser tests (`tests/`) call [`open_gpu`] and
-//! [`run_scene`] directly.
+//! (`index.html`, `main.js`) calls `Demo`; the browser tests (`tests/`) call `open_gpu` and
+//! `run_scene` directly (wasm32 only, hence not links).
 
 #[cfg(target_arch = "wasm32")]
 mod draw;
