@@ -1,4 +1,4 @@
-//! Writes a benchmark [`Report`] as Markdown, JSON and SVG charts ([`crate::report_charts`]).
+//! Writes a benchmark [`Report`] as Markdown, JSON and SVG charts (`report_charts`).
 
 use std::fmt::Write as _;
 use std::path::Path;

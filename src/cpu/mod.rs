@@ -49,7 +49,7 @@ where
         )
 }
 
-/// The built tree (topology of the BVH; boxes come from [`refit`]).
+/// The built tree (topology of the BVH; boxes come from [`refit()`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Tree {
     pub centroids: Vec<[f32; 4]>,
@@ -154,7 +154,7 @@ pub fn refit(
     refit_swept(positions, None, triangles, tree, plan, h)
 }
 
-/// [`refit`] on boxes swept from `positions` to `end` when given (CCD).
+/// [`refit()`] on boxes swept from `positions` to `end` when given (CCD).
 pub fn refit_swept(
     positions: &[[f32; 3]],
     end: Option<&[[f32; 3]]>,

@@ -1,6 +1,6 @@
 //! CPU mirror of `wgsl/r_triangle.wgsl`: min-index ownership of vertices and edges.
 
-/// owned[t]: bits 0..2 vertices tri[s], bits 3..5 edges s that t owns (all six when `ownership`
+/// `owned[t]`: bits 0..2 vertices `tri[s]`, bits 3..5 edges `s` that `t` owns (all six when `ownership`
 /// is off).
 pub fn owned(
     num_vertices: u32,

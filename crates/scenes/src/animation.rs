@@ -26,7 +26,7 @@ fn progress(frame: u32, frames: u32) -> f32 {
 /// Gap between the two halves of [`FoldClosing`] once closed, in cells.
 const CLOSED_GAP: f32 = 0.5;
 
-/// A flat sheet of about `triangles` triangles spanning [0,1] x [0,~1] folding closed over
+/// A flat sheet of about `triangles` triangles spanning \[0,1\] x \[0,~1\] folding closed over
 /// `frames` frames: the half x > 0.5 bends up around the line x = 0.5 (a bend of fixed arc length,
 /// so the sheet is never stretched) until, from frame `frames` on, it lies 0.5 cells above the
 /// other half as a U. Contacts appear only near the end, so this tests contact sets growing from

@@ -3,10 +3,10 @@
 //! Every generator is a pure function of its arguments (a ChaCha8 RNG seeded from `seed` plus a
 //! stateless per-vertex hash, no global state), so a failing test or a benchmark number can be
 //! reproduced from (generator, size, seed) alone. Cloth scenes are sized by a target triangle count
-//! and built on one regular grid spanning [0,1] x [0,~1] (cell = 1/nx), so edge lengths are uniform
+//! and built on one regular grid spanning \[0,1\] x \[0,~1\] (cell = 1/nx), so edge lengths are uniform
 //! and the thickness `h` can be chosen relative to them (see [`median_edge_length`]).
 //!
-//! The folded scenes stack layers with the accordion map [`Zigzag`]: a fold whose layers climb
+//! The folded scenes stack layers with the accordion map `Zigzag`: a fold whose layers climb
 //! monotonically can't cross itself, so contacts come from proximity, never from interpenetration.
 
 mod animation;
@@ -289,7 +289,7 @@ pub(crate) fn strip_lengths(total: f32, bend: f32, weights: &[f32], min_len: f32
     vec![total]
 }
 
-/// A sheet of about `triangles` triangles, spanning [0,1] x [0,~1] before folding (cell = 1/nx),
+/// A sheet of about `triangles` triangles, spanning \[0,1\] x \[0,~1\] before folding (cell = 1/nx),
 /// folded along x into a Z/S shape of three stacked layers 0.6 cells apart, joined by tight
 /// half-circle bends. This is the scene whose contacts are known in advance: layer-to-layer
 /// distances lie in about [0.1, 1.1] cells, so `h = cell` finds contacts between all facing
@@ -410,7 +410,7 @@ impl Crumple {
     }
 }
 
-/// A crumpled sheet of about `triangles` triangles: the [0,1] x [0,~1] grid compressed by a seeded
+/// A crumpled sheet of about `triangles` triangles: the \[0,1\] x \[0,~1\] grid compressed by a seeded
 /// factor in [0.3, 0.5] along each of x and y by folding it onto itself (an x accordion of 2-3
 /// unequal layers, then the resulting slab folded along y into 2-3 more), with the smooth seeded
 /// normal offsets and jitter of [`folded_cloth`], and finally bent by a large-scale smooth height

@@ -16,8 +16,8 @@ const WALL_CELLS: f32 = 12.0;
 /// (degenerate, borderline at every vertex) while walls stay 0.3 cells apart at least.
 const JITTER: f32 = 0.05;
 
-/// A sheet of about `triangles` triangles on the [0,1] x [0,~1] grid (cell = 1/nx), folded along
-/// x into walls [`WALL_CELLS`] cells long, 0.4 cells apart, joined by half-circle bends; every
+/// A sheet of about `triangles` triangles on the \[0,1\] x \[0,~1\] grid (cell = 1/nx), folded along
+/// x into walls `WALL_CELLS` cells long, 0.4 cells apart, joined by half-circle bends; every
 /// vertex jittered by up to 0.05 cells per component (a stateless hash of `seed` and the vertex).
 /// Walls never touch: each owns a band of half-width 0.2 cells and the jitter stays inside it.
 pub fn pleated_cloth(triangles: usize, seed: u64) -> Mesh {
