@@ -5,11 +5,12 @@
 
 mod common;
 
-use common::gpu;
+use common::{gpu, read};
 use selvedge::cpu::brute_force;
 use selvedge::cpu::cloth_object::CpuObstacle;
 use selvedge::cpu::CpuPipeline;
-use selvedge::low_level::types::ObjectPair;
+use selvedge::low_level::sizes::TreeShape;
+use selvedge::low_level::types::{Node, ObjectPair};
 use selvedge::{
     Capacities, ClothObjectContacts, Config, Detector, Error, Mesh, ObstacleId, OverflowPolicy,
     Topology, VertexBuffer,
@@ -271,6 +272,72 @@ fn a_moving_obstacle_is_refitted_every_frame() {
     // Far below the sheet (top at -0.3, then -0.15), then touching it, then through it.
     assert_eq!(counts[0], 0, "{counts:?}");
     assert!(counts[2] > 0 && counts[3] > 0, "{counts:?}");
+}
+
+/// The obstacle's tree nodes as the GPU holds them.
+fn obstacle_nodes(det: &Detector, id: ObstacleId, mesh: &Mesh) -> Vec<Node> {
+    let n = TreeShape::new(mesh.num_triangles() as u32).nodes as usize;
+    read(&det.obstacle_tree_buffers(id).nodes, n)
+}
+
+#[test]
+fn a_deformed_obstacle_is_rebuilt_on_request_and_with_the_cloth() {
+    // A ball stretched into a spindle along another axis: refitting keeps the ball's tree (the
+    // node boxes grow, the order of the leaves stays), a rebuild gives the spindle its own, the
+    // one a newly added obstacle gets, bit for bit, and the contacts either way are exact.
+    let g = gpu();
+    let h = 0.04;
+    let cloth = sheet(10, 0.0);
+    let ball = sphere([0.0, 0.0, -0.25], 0.3, 8, 12);
+    let spindle = Mesh::new(
+        ball.positions
+            .iter()
+            .map(|p| [p[0] * 0.2, p[1] * 0.2, (p[2] + 0.25) * 3.0 - 0.25])
+            .collect(),
+        ball.triangles.clone(),
+    );
+    let id = ObstacleId(0);
+    let fresh = |mesh: &Mesh| {
+        let mut det = with_obstacles(&cloth, &[mesh], Config::new(h));
+        let found = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+        (obstacle_nodes(&det, id, mesh), found.cloth_object)
+    };
+    let (ball_tree, _) = fresh(&ball);
+    let (spindle_tree, spindle_contacts) = fresh(&spindle);
+    assert_ne!(
+        ball_tree, spindle_tree,
+        "the deformation must change the tree"
+    );
+    let mut det = with_obstacles(&cloth, &[&ball], Config::new(h));
+    pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+    assert!(obstacle_nodes(&det, id, &ball) == ball_tree);
+
+    det.write_obstacle_positions(&g.queue, id, &spindle.positions);
+    let refitted = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+    check_found("refitted", &refitted.cloth_object, &cloth, &[&spindle], h);
+    assert!(!refitted.cloth_object.is_empty());
+    assert!(
+        obstacle_nodes(&det, id, &spindle) != spindle_tree,
+        "refit only"
+    );
+
+    det.rebuild_obstacle(id);
+    let rebuilt = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+    assert!(
+        obstacle_nodes(&det, id, &spindle) == spindle_tree,
+        "rebuilt on request"
+    );
+    assert_eq!(rebuilt.cloth_object, spindle_contacts);
+    assert_eq!(refitted.cloth_object, spindle_contacts);
+
+    // Back to the ball, then the cloth's rebuild: the moved obstacle is rebuilt with it.
+    det.write_obstacle_positions(&g.queue, id, &ball.positions);
+    det.request_rebuild();
+    pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+    assert!(
+        obstacle_nodes(&det, id, &ball) == ball_tree,
+        "rebuilt with the cloth"
+    );
 }
 
 #[test]

@@ -1,5 +1,6 @@
 //! Obstacles: meshes the cloth collides with, each with its own tree (built by the same stages
-//! as the cloth's), static (built and refitted once) or moving (refitted every frame).
+//! as the cloth's), static (built and refitted once) or moving (refitted every frame, rebuilt
+//! with the cloth's tree or on request).
 
 use super::bind::{self, Bound};
 use super::engine::engine_positions;
@@ -267,9 +268,23 @@ impl Detector {
         o.dirty = true;
     }
 
-    /// Marks an obstacle as moving: `record_frame` refits its tree every frame.
+    /// Marks an obstacle as moving: `record_frame` refits its tree every frame and
+    /// `record_build` rebuilds it with the cloth's.
     pub fn set_obstacle_moving(&mut self, id: ObstacleId, moving: bool) {
         self.obstacles[id.0 as usize].moving = moving;
+    }
+
+    /// Builds the obstacle's tree again at the next `record_build` or `record_frame`. A refitted
+    /// tree stays exact however the mesh deforms, but one deformed far from the shape it was
+    /// built on (stretched, folded, limbs crossing) has loose boxes and traverses slower; the
+    /// rebuilt tree is the one a newly added obstacle would get.
+    pub fn rebuild_obstacle(&mut self, id: ObstacleId) {
+        self.obstacles[id.0 as usize].built = false;
+    }
+
+    /// The obstacle's tree buffers (nodes, sorted order), for stage tests and validators.
+    pub fn obstacle_tree_buffers(&self, id: ObstacleId) -> &Buffers {
+        &self.obstacles[id.0 as usize].buffers
     }
 
     /// Obstacles added so far.

@@ -60,6 +60,10 @@ impl Detector {
     ) {
         let mut profiler = profiler;
         self.record_build_until(encoder, mode, profiler.as_deref_mut(), None);
+        // Moved obstacles' trees are as stale as the cloth's: rebuilt with it.
+        for o in self.obstacles.iter_mut().filter(|o| o.moving || o.dirty) {
+            o.built = false;
+        }
         self.record_obstacle_builds(encoder, mode, profiler);
         self.built = true;
         // A new tree: the next observed frame sets the rebuild policy's baseline.
@@ -83,7 +87,8 @@ impl Detector {
         );
     }
 
-    /// Builds and refits every obstacle tree not built yet (static ones stay as built).
+    /// Builds and refits every obstacle tree not built yet or asked to be rebuilt (static ones
+    /// stay as built).
     fn record_obstacle_builds(
         &mut self,
         encoder: &mut wgpu::CommandEncoder,
