@@ -386,8 +386,6 @@ pub struct BufferSizes {
 pub struct OrderPlan {
     /// One workgroup per [`SCAN_BLOCK`] buckets (`scan_blocks`, `scan_add`).
     pub blocks: Dispatch,
-    /// One thread per bucket (`cloth_object_order`'s `sort_segments`).
-    pub buckets: Dispatch,
 }
 
 impl OrderPlan {
@@ -398,10 +396,6 @@ impl OrderPlan {
             blocks: Dispatch {
                 slot: 0,
                 groups: fold_groups(buckets, SCAN_BLOCK),
-            },
-            buckets: Dispatch {
-                slot: 0,
-                groups: fold_groups(buckets, WG_WIDE),
             },
         }
     }

@@ -274,6 +274,41 @@ fn a_moving_obstacle_is_refitted_every_frame() {
     assert!(counts[2] > 0 && counts[3] > 0, "{counts:?}");
 }
 
+#[test]
+fn a_coarse_cloth_on_a_fine_obstacle_is_ordered_on_the_gpu_up_to_the_rank_limit() {
+    // One cloth triangle 0.01 above m x m small separate obstacle triangles: its face-vertex
+    // segment holds all 3 m^2 obstacle vertices. m = 42: 5,292 records, ranked on the GPU;
+    // m = 56: 9,408, past the rank limit (8,192), so copied complete and unordered and sorted
+    // on the host. Both equal the CPU mirror, and the brute force outside the band.
+    let g = gpu();
+    let h = 0.02;
+    let cloth = Mesh::new(
+        vec![[-1.0, -1.0, 0.0], [3.0, -1.0, 0.0], [-1.0, 3.0, 0.0]],
+        vec![[0, 1, 2]],
+    );
+    for (m, host_sorts) in [(42u32, 0), (56, 1)] {
+        let cell = 1.0 / m as f32;
+        let mut soup = Mesh::new(Vec::new(), Vec::new());
+        for i in 0..m * m {
+            let (x, y) = ((i % m) as f32 * cell, (i / m) as f32 * cell);
+            let at = soup.positions.len() as u32;
+            soup.positions.extend([
+                [x, y, -0.01],
+                [x + 0.3 * cell, y, -0.01],
+                [x, y + 0.3 * cell, -0.01],
+            ]);
+            soup.triangles.push([at, at + 1, at + 2]);
+        }
+        let mut det = with_obstacles(&cloth, &[&soup], Config::new(h));
+        let found = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+        let c = &found.cloth_object;
+        assert_eq!(c.face_vertex.len(), 3 * (m * m) as usize, "m = {m}");
+        assert_eq!(det.host_sorts(), host_sorts, "m = {m}: host sorts");
+        check_found(&format!("m = {m}"), c, &cloth, &[&soup], h);
+        assert_eq!(*c, cpu_cloth_object(&cloth, &[&soup], h), "m = {m}");
+    }
+}
+
 /// The obstacle's tree nodes as the GPU holds them.
 fn obstacle_nodes(det: &Detector, id: ObstacleId, mesh: &Mesh) -> Vec<Node> {
     let n = TreeShape::new(mesh.num_triangles() as u32).nodes as usize;

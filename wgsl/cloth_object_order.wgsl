@@ -1,22 +1,24 @@
 // cloth_object_order: the cloth-object lists reordered on the GPU into canonical order
 // (vertex_face by (v, obstacle, f), face_vertex by (f, obstacle, v), edge_edge by
 // (a0, a1, obstacle, b0, b1)), the way canonical_order orders the self lists: a counting sort
-// by the cloth index, then a heap sort of each index's short segment by the rest of the key.
-// It reuses the cloth's K + 2V buckets (cleared again after canonical_order) and
-// canonical_order's scan entry points over them: V vertex-face buckets (by v), K face-vertex
-// buckets (by f), V edge-edge buckets (by a0).
-// `prepare` (1 thread): the indirect grid of `count`, `scatter` and `check_order` at args[0..3].
-// `count` / `scatter` (one thread per record of the three lists end to end); `sort_segments`
-// (one thread per bucket); `check_order` flags FLAG_UNORDERED (the host then sorts, as for the
-// self lists: see canonical_order on adapters that end long loops early).
+// by the cloth index into the `*_sorted` scratch lists, then every record ranked within its
+// segment by the rest of the key and written back, in order, over the narrow phase's lists
+// (the outputs). It reuses the cloth's K + 2V buckets (cleared again after canonical_order)
+// and canonical_order's scan entry points over them: V vertex-face buckets (by v), K
+// face-vertex buckets (by f), V edge-edge buckets (by a0).
+// `prepare` (1 thread): the indirect grid of the other four at args[0..3].
+// `count`, `scatter`, `rank`, `check_order`: one thread per record of the three lists end to
+// end. `check_order` flags FLAG_UNORDERED (the host then sorts, as for the self lists): where
+// a segment is longer than RANK_MAX (copied complete, unordered) or an adapter ends long loops
+// early (see canonical_order).
 // Dispatched once per frame (bound with obstacle 0's uniform: the capacities are shared).
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<uniform> object: ObjectParams;
 @group(0) @binding(2) var<storage, read_write> counters: array<atomic<u32>>;
-@group(0) @binding(3) var<storage, read> ovf: array<ObstacleVertexFace>;
-@group(0) @binding(4) var<storage, read> ofv: array<ObstacleFaceVertex>;
-@group(0) @binding(5) var<storage, read> oee: array<ObstacleEdgeEdge>;
+@group(0) @binding(3) var<storage, read_write> ovf: array<ObstacleVertexFace>;
+@group(0) @binding(4) var<storage, read_write> ofv: array<ObstacleFaceVertex>;
+@group(0) @binding(5) var<storage, read_write> oee: array<ObstacleEdgeEdge>;
 @group(0) @binding(6) var<storage, read_write> buckets: array<atomic<u32>>;
 @group(0) @binding(7) var<storage, read_write> ovf_sorted: array<ObstacleVertexFace>;
 @group(0) @binding(8) var<storage, read_write> ofv_sorted: array<ObstacleFaceVertex>;
@@ -25,6 +27,9 @@
 
 const WG: u32 = 256u;
 const MAX_X: u32 = 65535u;
+// Longest segment `rank` orders, as in canonical_order (a longer one is copied unordered and
+// the host sorts).
+const RANK_MAX: u32 = 8192u;
 
 // Records of each list this frame (clamped to capacity: past it nothing was written).
 fn record_counts() -> vec3<u32> {
@@ -105,18 +110,109 @@ fn scatter(
     }
 }
 
-// Record i's full key, padded with zeros: (v, obstacle, f), (f, obstacle, v), (a0, a1,
-// obstacle, b0, b1).
-fn key(list: u32, i: u32) -> array<u32, 5> {
+// The rest of a scratch record's key (its major key, the cloth index, is its segment's):
+// (obstacle, f), (obstacle, v), (a1, obstacle, b0, b1).
+fn minor(list: u32, i: u32) -> vec4<u32> {
     if (list == 0u) {
         let r = ovf_sorted[i];
-        return array<u32, 5>(r.v, r.obstacle, r.f, 0u, 0u);
+        return vec4<u32>(r.obstacle, r.f, 0u, 0u);
     }
     if (list == 1u) {
         let r = ofv_sorted[i];
-        return array<u32, 5>(r.f, r.obstacle, r.v, 0u, 0u);
+        return vec4<u32>(r.obstacle, r.v, 0u, 0u);
     }
     let r = oee_sorted[i];
+    return vec4<u32>(r.a1, r.obstacle, r.b0, r.b1);
+}
+
+// Whether key a sorts before key b (lexicographic).
+fn before(a: vec4<u32>, b: vec4<u32>) -> bool {
+    for (var c = 0u; c < 4u; c++) {
+        if (a[c] != b[c]) {
+            return a[c] < b[c];
+        }
+    }
+    return false;
+}
+
+// Scratch record `src` of `list` to slot `dst` of its output list.
+fn put(list: u32, src: u32, dst: u32) {
+    if (list == 0u) {
+        ovf[dst] = ovf_sorted[src];
+    } else if (list == 1u) {
+        ofv[dst] = ofv_sorted[src];
+    } else {
+        oee[dst] = oee_sorted[src];
+    }
+}
+
+fn segment_end(b: u32) -> u32 {
+    return atomicLoad(&buckets[b]);
+}
+
+// One thread per scratch slot (global over the three lists end to end): the records of its
+// segment with a smaller key give its place in the output list.
+@compute @workgroup_size(256)
+fn rank(
+    @builtin(local_invocation_id) lid: vec3<u32>,
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+) {
+    let s = thread_index(wid, nwg, lid);
+    let v = params.num_verts;
+    let k = params.num_tris;
+    // Each list's slots end where its last bucket does.
+    let end_vf = segment_end(v - 1u);
+    let end_fv = segment_end(v + k - 1u);
+    if (s >= segment_end(k + 2u * v - 1u)) {
+        return;
+    }
+    var list = 2u;
+    var base = end_fv;
+    if (s < end_vf) {
+        list = 0u;
+        base = 0u;
+    } else if (s < end_fv) {
+        list = 1u;
+        base = end_vf;
+    }
+    let j = s - base;
+    var b = 0u;
+    if (list == 0u) {
+        b = ovf_sorted[j].v;
+    } else if (list == 1u) {
+        b = v + ofv_sorted[j].f;
+    } else {
+        b = v + k + oee_sorted[j].a0;
+    }
+    let start = select(0u, segment_end(b - 1u), b > 0u) - base;
+    let end = segment_end(b) - base;
+    if (end - start > RANK_MAX) {
+        put(list, j, j);
+        return;
+    }
+    let me = minor(list, j);
+    var r = 0u;
+    for (var t = start; t < end; t++) {
+        let o = minor(list, t);
+        if (before(o, me) || (all(o == me) && t < j)) {
+            r += 1u;
+        }
+    }
+    put(list, j, start + r);
+}
+
+// Record i's full key: (v, obstacle, f), (f, obstacle, v), (a0, a1, obstacle, b0, b1).
+fn key(list: u32, i: u32) -> array<u32, 5> {
+    if (list == 0u) {
+        let r = ovf[i];
+        return array<u32, 5>(r.v, r.obstacle, r.f, 0u, 0u);
+    }
+    if (list == 1u) {
+        let r = ofv[i];
+        return array<u32, 5>(r.f, r.obstacle, r.v, 0u, 0u);
+    }
+    let r = oee[i];
     return array<u32, 5>(r.a0, r.a1, r.obstacle, r.b0, r.b1);
 }
 
@@ -130,84 +226,6 @@ fn compare(list: u32, i: u32, j: u32) -> i32 {
         }
     }
     return 0;
-}
-
-fn swap(list: u32, i: u32, j: u32) {
-    if (list == 0u) {
-        let t = ovf_sorted[i];
-        ovf_sorted[i] = ovf_sorted[j];
-        ovf_sorted[j] = t;
-    } else if (list == 1u) {
-        let t = ofv_sorted[i];
-        ofv_sorted[i] = ofv_sorted[j];
-        ofv_sorted[j] = t;
-    } else {
-        let t = oee_sorted[i];
-        oee_sorted[i] = oee_sorted[j];
-        oee_sorted[j] = t;
-    }
-}
-
-// Max-heap sift-down of node `start` within [base, base + n).
-fn sift_down(list: u32, base: u32, start: u32, n: u32) {
-    var root = start;
-    loop {
-        let child = 2u * root + 1u;
-        if (child >= n) {
-            break;
-        }
-        var big = child;
-        if (child + 1u < n && compare(list, base + child, base + child + 1u) < 0) {
-            big = child + 1u;
-        }
-        if (compare(list, base + root, base + big) >= 0) {
-            break;
-        }
-        swap(list, base + root, base + big);
-        root = big;
-    }
-}
-
-fn segment_end(b: u32) -> u32 {
-    return atomicLoad(&buckets[b]);
-}
-
-@compute @workgroup_size(256)
-fn sort_segments(
-    @builtin(local_invocation_id) lid: vec3<u32>,
-    @builtin(workgroup_id) wid: vec3<u32>,
-    @builtin(num_workgroups) nwg: vec3<u32>,
-) {
-    let b = thread_index(wid, nwg, lid);
-    let v = params.num_verts;
-    let k = params.num_tris;
-    if (b >= k + 2u * v) {
-        return;
-    }
-    let start = select(0u, segment_end(b - 1u), b > 0u);
-    let end = segment_end(b);
-    if (end - start < 2u) {
-        return;
-    }
-    // Each list's base in the global slot numbering: the end of the list before it.
-    var list = 0u;
-    var base = 0u;
-    if (b >= v + k) {
-        list = 2u;
-        base = segment_end(v + k - 1u);
-    } else if (b >= v) {
-        list = 1u;
-        base = segment_end(v - 1u);
-    }
-    let first = start - base;
-    let n = end - start;
-    for (var s = n / 2u; s > 0u; s--) {
-        sift_down(list, first, s - 1u, n);
-    }
-    for (var e = n; e > 1u; e--) {
-        swap(list, first, first + e - 1u);
-        sift_down(list, first, 0u, e - 1u);
-    }
 }
 
 @compute @workgroup_size(256)

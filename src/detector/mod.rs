@@ -317,9 +317,9 @@ impl Detector {
             edge_edge_ccd: &self.buffers.edge_edge_ccd,
             counters: &self.buffers.counters,
             cloth_object: ClothObjectBuffers {
-                vertex_face: &self.object.vertex_face_sorted,
-                face_vertex: &self.object.face_vertex_sorted,
-                edge_edge: &self.object.edge_edge_sorted,
+                vertex_face: &self.object.vertex_face,
+                face_vertex: &self.object.face_vertex,
+                edge_edge: &self.object.edge_edge,
             },
             capacities: self.capacities,
             generation: self.generation,

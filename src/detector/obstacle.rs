@@ -62,7 +62,8 @@ pub struct ObjectBuffers {
     pub vertex_face: wgpu::Buffer,
     pub face_vertex: wgpu::Buffer,
     pub edge_edge: wgpu::Buffer,
-    /// The same lists in canonical order (`cloth_object_order`).
+    /// `cloth_object_order`'s scratch: the records bucketed by cloth index, before the rank
+    /// writes them back over the lists above in canonical order.
     pub vertex_face_sorted: wgpu::Buffer,
     pub face_vertex_sorted: wgpu::Buffer,
     pub edge_edge_sorted: wgpu::Buffer,

@@ -253,9 +253,9 @@ impl Detector {
             &b.edge_edge,
             &b.vertex_face_ccd,
             &b.edge_edge_ccd,
-            &o.vertex_face_sorted,
-            &o.face_vertex_sorted,
-            &o.edge_edge_sorted,
+            &o.vertex_face,
+            &o.face_vertex,
+            &o.edge_edge,
         ]
         .map(Clone::clone)
     }

@@ -243,7 +243,7 @@ impl Detector {
         cloth.scan_sums.dispatch(&mut pass, 0, one);
         cloth.scan_add.dispatch(&mut pass, 0, order.blocks);
         kn.order_scatter.dispatch_indirect(&mut pass, args, 0);
-        kn.order_sort_segments.dispatch(&mut pass, 0, order.buckets);
+        kn.order_rank.dispatch_indirect(&mut pass, args, 0);
         kn.order_check.dispatch_indirect(&mut pass, args, 0);
     }
 }

@@ -1,6 +1,7 @@
 //! `wgsl/cloth_object_order.wgsl`: the cloth–object lists into canonical order on the GPU (a
-//! counting sort by the cloth index over the cloth's buckets, then a heap sort per segment;
-//! the prefix sum is `canonical_order`'s scan over the same buckets).
+//! counting sort by the cloth index over the cloth's buckets into the scratch lists, then each
+//! record ranked within its segment and written back over the narrow phase's lists; the
+//! prefix sum is `canonical_order`'s scan over the same buckets).
 
 use super::{b, Access::*, Entry, Res::*};
 use crate::shaders::{stage_shader, Shader};
@@ -27,9 +28,9 @@ pub const COUNT: Entry = Entry {
         b(0, Params, Uniform),
         b(1, ObjectParams, Uniform),
         b(2, Counters, ReadWrite),
-        b(3, ObjectVertexFace, Read),
-        b(4, ObjectFaceVertex, Read),
-        b(5, ObjectEdgeEdge, Read),
+        b(3, ObjectVertexFace, ReadWrite),
+        b(4, ObjectFaceVertex, ReadWrite),
+        b(5, ObjectEdgeEdge, ReadWrite),
         b(6, Buckets, ReadWrite),
     ],
 };
@@ -42,9 +43,9 @@ pub const SCATTER: Entry = Entry {
         b(0, Params, Uniform),
         b(1, ObjectParams, Uniform),
         b(2, Counters, ReadWrite),
-        b(3, ObjectVertexFace, Read),
-        b(4, ObjectFaceVertex, Read),
-        b(5, ObjectEdgeEdge, Read),
+        b(3, ObjectVertexFace, ReadWrite),
+        b(4, ObjectFaceVertex, ReadWrite),
+        b(5, ObjectEdgeEdge, ReadWrite),
         b(6, Buckets, ReadWrite),
         b(7, ObjectVertexFaceSorted, ReadWrite),
         b(8, ObjectFaceVertexSorted, ReadWrite),
@@ -52,12 +53,15 @@ pub const SCATTER: Entry = Entry {
     ],
 };
 
-pub const SORT_SEGMENTS: Entry = Entry {
+pub const RANK: Entry = Entry {
     shader: &SHADER,
-    function: "sort_segments",
+    function: "rank",
     workgroup_size: WG_WIDE,
     bindings: &[
         b(0, Params, Uniform),
+        b(3, ObjectVertexFace, ReadWrite),
+        b(4, ObjectFaceVertex, ReadWrite),
+        b(5, ObjectEdgeEdge, ReadWrite),
         b(6, Buckets, ReadWrite),
         b(7, ObjectVertexFaceSorted, ReadWrite),
         b(8, ObjectFaceVertexSorted, ReadWrite),
@@ -73,8 +77,8 @@ pub const CHECK_ORDER: Entry = Entry {
         b(0, Params, Uniform),
         b(1, ObjectParams, Uniform),
         b(2, Counters, ReadWrite),
-        b(7, ObjectVertexFaceSorted, ReadWrite),
-        b(8, ObjectFaceVertexSorted, ReadWrite),
-        b(9, ObjectEdgeEdgeSorted, ReadWrite),
+        b(3, ObjectVertexFace, ReadWrite),
+        b(4, ObjectFaceVertex, ReadWrite),
+        b(5, ObjectEdgeEdge, ReadWrite),
     ],
 };

@@ -227,7 +227,7 @@ entry_table! {
         order_prepare,
         order_count,
         order_scatter,
-        order_sort_segments,
+        order_rank,
         order_check,
     }
 }
@@ -240,7 +240,7 @@ pub const OBJECT_KERNELS: ObjectKernels<&'static Entry> = ObjectKernels {
     order_prepare: &cloth_object_order::PREPARE,
     order_count: &cloth_object_order::COUNT,
     order_scatter: &cloth_object_order::SCATTER,
-    order_sort_segments: &cloth_object_order::SORT_SEGMENTS,
+    order_rank: &cloth_object_order::RANK,
     order_check: &cloth_object_order::CHECK_ORDER,
 };
 
