@@ -125,14 +125,19 @@ fn minor(list: u32, i: u32) -> vec4<u32> {
     return vec4<u32>(r.a1, r.obstacle, r.b0, r.b1);
 }
 
-// Whether key a sorts before key b (lexicographic).
+// Whether key a sorts before key b (lexicographic; no loop: rank's loop runs once per record
+// of the segment, and adapters that cut long loops count the iterations of inner ones too).
 fn before(a: vec4<u32>, b: vec4<u32>) -> bool {
-    for (var c = 0u; c < 4u; c++) {
-        if (a[c] != b[c]) {
-            return a[c] < b[c];
-        }
+    if (a.x != b.x) {
+        return a.x < b.x;
     }
-    return false;
+    if (a.y != b.y) {
+        return a.y < b.y;
+    }
+    if (a.z != b.z) {
+        return a.z < b.z;
+    }
+    return a.w < b.w;
 }
 
 // Scratch record `src` of `list` to slot `dst` of its output list.
