@@ -46,9 +46,6 @@ const MAX_X: u32 = 65535u;
 const SCAN_BLOCK: u32 = 1024u;
 // First word of this stage's indirect grid in `args` (narrow_phase uses 0..3).
 const ARGS: u32 = 4u;
-// Longest segment `rank` orders (its loop runs once per record of the segment); a longer one is
-// copied unordered and the host sorts (never on real meshes: a vertex's records number dozens).
-const RANK_MAX: u32 = 8192u;
 
 // Records of each list this frame (clamped to capacity: past it nothing was written).
 fn contact_counts() -> vec3<u32> {

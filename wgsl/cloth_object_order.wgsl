@@ -27,9 +27,6 @@
 
 const WG: u32 = 256u;
 const MAX_X: u32 = 65535u;
-// Longest segment `rank` orders, as in canonical_order (a longer one is copied unordered and
-// the host sorts).
-const RANK_MAX: u32 = 8192u;
 
 // Records of each list this frame (clamped to capacity: past it nothing was written).
 fn record_counts() -> vec3<u32> {

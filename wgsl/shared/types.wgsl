@@ -163,6 +163,11 @@ const FLAG_LOOP_CUT: u32 = 16u;       // a traversal loop ended before its stack
 // bit of a pair's second index: the two triangles share a vertex
 const ADJACENT_BIT: u32 = 0x80000000u;
 
+// Longest segment the `rank` steps of canonical_order and cloth_object_order order (their loop
+// runs once per record of the segment); a longer one is copied unordered and the host sorts
+// (never on real meshes: a vertex's records number dozens).
+const RANK_MAX: u32 = 8192u;
+
 // f32 -> u32 with the same order (negative values flipped), for atomic min/max and sort keys.
 fn ordered_bits(x: f32) -> u32 {
     let b = bitcast<u32>(x);
