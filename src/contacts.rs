@@ -1,8 +1,9 @@
 //! Contact records as the caller reads them, in a canonical order.
 
 use crate::types::{
-    GpuEdgeEdge, GpuEdgeEdgeCcd, GpuObstacleEdgeEdge, GpuObstacleFaceVertex, GpuObstacleVertexFace,
-    GpuVertexFace, GpuVertexFaceCcd, ADJACENT_BIT,
+    GpuEdgeEdge, GpuEdgeEdgeCcd, GpuObstacleEdgeEdge, GpuObstacleEdgeEdgeCcd,
+    GpuObstacleFaceVertex, GpuObstacleFaceVertexCcd, GpuObstacleVertexFace,
+    GpuObstacleVertexFaceCcd, GpuVertexFace, GpuVertexFaceCcd, ADJACENT_BIT,
 };
 
 /// Two distinct triangles (a < b) whose boxes, each inflated by h/2, overlap.
@@ -69,13 +70,52 @@ pub struct ObstacleEdgeEdge {
     pub t: f32,
 }
 
+/// Cloth vertex `vertex` that may come within h of face `face` of obstacle `obstacle` during
+/// the step (CCD): `t` in [0, 1] is never after the earliest such time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObstacleVertexFaceCcd {
+    pub vertex: u32,
+    pub obstacle: u32,
+    pub face: u32,
+    pub t: f32,
+    /// Weights of the obstacle face's vertices at the closest point at time t.
+    pub barycentric: [f32; 3],
+}
+
+/// Obstacle vertex `vertex` that may come within h of cloth face `face` during the step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObstacleFaceVertexCcd {
+    pub face: u32,
+    pub obstacle: u32,
+    pub vertex: u32,
+    pub t: f32,
+    /// Weights of the cloth face's vertices at the closest point at time t.
+    pub barycentric: [f32; 3],
+}
+
+/// Cloth edge `a` and edge `b` of obstacle `obstacle`, each (low, high), that may come within
+/// h during the step; closest points at parameters `s` (on a) and `u` (on b) at time t.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObstacleEdgeEdgeCcd {
+    pub a: [u32; 2],
+    pub obstacle: u32,
+    pub b: [u32; 2],
+    pub t: f32,
+    pub s: f32,
+    pub u: f32,
+}
+
 /// Cloth–object contacts, each list sorted by its indices ((vertex, obstacle, face),
-/// (face, obstacle, vertex), (a, obstacle, b)), without duplicates.
+/// (face, obstacle, vertex), (a, obstacle, b)), without duplicates; with
+/// [`Config::ccd`](crate::Config::ccd) the continuous impacts too, keyed and sorted the same way.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ClothObjectContacts {
     pub vertex_face: Vec<ObstacleVertexFace>,
     pub face_vertex: Vec<ObstacleFaceVertex>,
     pub edge_edge: Vec<ObstacleEdgeEdge>,
+    pub vertex_face_ccd: Vec<ObstacleVertexFaceCcd>,
+    pub face_vertex_ccd: Vec<ObstacleFaceVertexCcd>,
+    pub edge_edge_ccd: Vec<ObstacleEdgeEdgeCcd>,
 }
 
 impl ClothObjectContacts {
@@ -104,7 +144,40 @@ impl ClothObjectContacts {
                 s: c.s,
                 t: c.t,
             }),
+            ..Default::default()
         }
+    }
+
+    /// The continuous impacts from the GPU's records (vertex–face, face–vertex, edge–edge), in
+    /// canonical order: the GPU writes them unordered and this sorts them (duplicates kept).
+    pub fn set_ccd_from_gpu_bytes(&mut self, bytes: [&[u8]; 3]) {
+        self.vertex_face_ccd = records(bytes[0], |c: GpuObstacleVertexFaceCcd| {
+            ObstacleVertexFaceCcd {
+                vertex: c.v,
+                obstacle: c.obstacle,
+                face: c.f,
+                t: c.t,
+                barycentric: c.bary,
+            }
+        });
+        self.face_vertex_ccd = records(bytes[1], |c: GpuObstacleFaceVertexCcd| {
+            ObstacleFaceVertexCcd {
+                face: c.f,
+                obstacle: c.obstacle,
+                vertex: c.v,
+                t: c.t,
+                barycentric: c.bary,
+            }
+        });
+        self.edge_edge_ccd = records(bytes[2], |c: GpuObstacleEdgeEdgeCcd| ObstacleEdgeEdgeCcd {
+            a: c.a,
+            obstacle: c.obstacle,
+            b: c.b,
+            t: c.t,
+            s: c.s,
+            u: c.u,
+        });
+        self.sort_ccd();
     }
 
     /// Sorts every list into canonical order (duplicates kept).
@@ -115,14 +188,53 @@ impl ClothObjectContacts {
             .sort_unstable_by_key(|c| (c.face, c.obstacle, c.vertex));
         self.edge_edge
             .sort_unstable_by_key(|c| (c.a, c.obstacle, c.b));
+        self.sort_ccd();
     }
 
+    fn sort_ccd(&mut self) {
+        self.vertex_face_ccd
+            .sort_unstable_by_key(|c| (c.vertex, c.obstacle, c.face));
+        self.face_vertex_ccd
+            .sort_unstable_by_key(|c| (c.face, c.obstacle, c.vertex));
+        self.edge_edge_ccd
+            .sort_unstable_by_key(|c| (c.a, c.obstacle, c.b));
+    }
+
+    /// No contacts and no impacts.
     pub fn is_empty(&self) -> bool {
-        self.vertex_face.is_empty() && self.face_vertex.is_empty() && self.edge_edge.is_empty()
+        self.len() == 0 && self.ccd_len() == 0
     }
 
+    /// Contacts within h (the three proximity lists).
     pub fn len(&self) -> usize {
         self.vertex_face.len() + self.face_vertex.len() + self.edge_edge.len()
+    }
+
+    /// Continuous impacts (the three CCD lists).
+    pub fn ccd_len(&self) -> usize {
+        self.vertex_face_ccd.len() + self.face_vertex_ccd.len() + self.edge_edge_ccd.len()
+    }
+
+    /// `[cloth vertex, obstacle, obstacle face]` per vertex–face impact.
+    pub fn vf_ccd_keys(&self) -> Vec<[u32; 3]> {
+        self.vertex_face_ccd
+            .iter()
+            .map(|c| [c.vertex, c.obstacle, c.face])
+            .collect()
+    }
+    /// `[cloth face, obstacle, obstacle vertex]` per face–vertex impact.
+    pub fn fv_ccd_keys(&self) -> Vec<[u32; 3]> {
+        self.face_vertex_ccd
+            .iter()
+            .map(|c| [c.face, c.obstacle, c.vertex])
+            .collect()
+    }
+    /// `[a0, a1, obstacle, b0, b1]` per edge–edge impact.
+    pub fn ee_ccd_keys(&self) -> Vec<[u32; 5]> {
+        self.edge_edge_ccd
+            .iter()
+            .map(|c| [c.a[0], c.a[1], c.obstacle, c.b[0], c.b[1]])
+            .collect()
     }
 
     /// `[cloth vertex, obstacle, obstacle face]` per vertex–face contact.
@@ -152,7 +264,12 @@ impl ClothObjectContacts {
         fn ascending<K: Ord>(keys: &[K]) -> bool {
             keys.windows(2).all(|w| w[0] < w[1])
         }
-        ascending(&self.vf_keys()) && ascending(&self.fv_keys()) && ascending(&self.ee_keys())
+        ascending(&self.vf_keys())
+            && ascending(&self.fv_keys())
+            && ascending(&self.ee_keys())
+            && ascending(&self.vf_ccd_keys())
+            && ascending(&self.fv_ccd_keys())
+            && ascending(&self.ee_ccd_keys())
     }
 
     /// Same index sets (distances may differ in the last bits between GPU and CPU).
@@ -160,6 +277,9 @@ impl ClothObjectContacts {
         self.vf_keys() == other.vf_keys()
             && self.fv_keys() == other.fv_keys()
             && self.ee_keys() == other.ee_keys()
+            && self.vf_ccd_keys() == other.vf_ccd_keys()
+            && self.fv_ccd_keys() == other.fv_ccd_keys()
+            && self.ee_ccd_keys() == other.ee_ccd_keys()
     }
 }
 
@@ -395,6 +515,9 @@ impl Contacts {
         if !self.cloth_object.is_empty() {
             let o = &self.cloth_object;
             (o.vf_keys(), o.fv_keys(), o.ee_keys()).hash(&mut h);
+            if o.ccd_len() > 0 {
+                (o.vf_ccd_keys(), o.fv_ccd_keys(), o.ee_ccd_keys()).hash(&mut h);
+            }
         }
         format!("{:016x}", h.finish())
     }

@@ -48,8 +48,9 @@ pub mod validate;
 
 pub use config::{Config, OverflowPolicy, PassMode};
 pub use contacts::{
-    ClothObjectContacts, Contacts, EdgeEdge, EdgeEdgeCcd, ObstacleEdgeEdge, ObstacleFaceVertex,
-    ObstacleVertexFace, RawContacts, TrianglePair, VertexFace, VertexFaceCcd,
+    ClothObjectContacts, Contacts, EdgeEdge, EdgeEdgeCcd, ObstacleEdgeEdge, ObstacleEdgeEdgeCcd,
+    ObstacleFaceVertex, ObstacleFaceVertexCcd, ObstacleVertexFace, ObstacleVertexFaceCcd,
+    RawContacts, TrianglePair, VertexFace, VertexFaceCcd,
 };
 pub use detector::{
     ClothObjectBuffers, Counts, Detector, FrameId, ObstacleBuffers, ObstacleId, OutputBuffers,

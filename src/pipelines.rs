@@ -2,8 +2,8 @@
 
 use crate::error::{Error, Result};
 use crate::stages::{
-    Access, Binding, CcdKernels, Entry, Kernels, ObjectKernels, CCD_KERNELS, KERNELS,
-    OBJECT_KERNELS,
+    Access, Binding, CcdKernels, Entry, Kernels, ObjectCcdKernels, ObjectKernels, CCD_KERNELS,
+    KERNELS, OBJECT_CCD_KERNELS, OBJECT_KERNELS,
 };
 
 /// One compiled entry point.
@@ -20,6 +20,8 @@ pub struct Pipelines {
     pub(crate) kernels: Kernels<Compiled>,
     pub(crate) ccd: Option<CcdKernels<Compiled>>,
     pub(crate) object: Option<ObjectKernels<Compiled>>,
+    /// With both optional groups: the continuous cloth–object tests.
+    pub(crate) object_ccd: Option<ObjectCcdKernels<Compiled>>,
 }
 
 /// Which optional stage groups [`Pipelines::with`] compiles beside the self-collision stages
@@ -101,6 +103,8 @@ impl Pipelines {
         let kernels = KERNELS.map(&mut build);
         let ccd = stages.ccd.then(|| CCD_KERNELS.map(&mut build));
         let object = stages.obstacles.then(|| OBJECT_KERNELS.map(&mut build));
+        let object_ccd =
+            (stages.ccd && stages.obstacles).then(|| OBJECT_CCD_KERNELS.map(&mut build));
         if let Some(e) = scope.pop().await {
             return Err(Error::Wgpu {
                 context: "compiling the stages' shaders".into(),
@@ -111,6 +115,7 @@ impl Pipelines {
             kernels,
             ccd,
             object,
+            object_ccd,
         })
     }
 

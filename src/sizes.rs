@@ -435,6 +435,9 @@ pub struct Capacities {
     pub cloth_object_vf: u32,
     pub cloth_object_fv: u32,
     pub cloth_object_ee: u32,
+    /// Records of each continuous cloth–object list (vertex–face, face–vertex, edge–edge
+    /// impacts); 0 without CCD.
+    pub cloth_object_ccd: u32,
 }
 
 impl Capacities {
@@ -450,6 +453,7 @@ impl Capacities {
             cloth_object_vf: base,
             cloth_object_fv: base,
             cloth_object_ee: base.saturating_mul(2),
+            cloth_object_ccd: 0,
         }
     }
 
@@ -471,18 +475,23 @@ impl Capacities {
             cloth_object_vf: fit(self.cloth_object_vf, r.object_contact),
             cloth_object_fv: fit(self.cloth_object_fv, r.object_contact),
             cloth_object_ee: fit(self.cloth_object_ee, r.object_contact),
+            cloth_object_ccd: fit(self.cloth_object_ccd, r.object_contact),
         }
     }
 
-    /// The same with room for CCD impacts when `ccd` (as given, or four per triangle when 0),
-    /// none otherwise.
+    /// The same with room for CCD impacts when `ccd` (as given, or four per triangle when 0;
+    /// cloth–object impacts: as given, or one per triangle), none otherwise.
     pub fn with_ccd(self, ccd: bool, k: u32) -> Self {
-        let ccd = match (ccd, self.ccd) {
+        let room = |given: u32, per_triangle: u32| match (ccd, given) {
             (false, _) => 0,
-            (true, 0) => k.max(64).saturating_mul(4),
+            (true, 0) => k.max(64).saturating_mul(per_triangle),
             (true, given) => given,
         };
-        Self { ccd, ..self }
+        Self {
+            ccd: room(self.ccd, 4),
+            cloth_object_ccd: room(self.cloth_object_ccd, 1),
+            ..self
+        }
     }
 }
 
@@ -493,6 +502,8 @@ pub struct ObjectSizes {
     pub vf: u64,
     pub fv: u64,
     pub ee: u64,
+    /// Each continuous cloth–object list (a 16-byte stand-in without CCD).
+    pub ccd: u64,
     /// The ordering's indirect grid and, per obstacle, its own (16 bytes each); per obstacle its
     /// pair range (8 bytes). The sorted lists are the size of the lists.
     pub args: u64,
@@ -507,13 +518,14 @@ impl ObjectSizes {
             vf: nz(RECORD_BYTES.object_contact * caps.cloth_object_vf as u64),
             fv: nz(RECORD_BYTES.object_contact * caps.cloth_object_fv as u64),
             ee: nz(RECORD_BYTES.object_contact * caps.cloth_object_ee as u64),
+            ccd: nz(RECORD_BYTES.object_contact * caps.cloth_object_ccd as u64),
             args: 16 * (n + 1),
             ranges: nz(8 * n),
         }
     }
 
     pub fn total(&self) -> u64 {
-        self.pairs + 2 * (self.vf + self.fv + self.ee) + self.args + self.ranges
+        self.pairs + 2 * (self.vf + self.fv + self.ee) + 3 * self.ccd + self.args + self.ranges
     }
 
     /// The largest binding, for the device-limit check.
@@ -523,6 +535,7 @@ impl ObjectSizes {
             ("cloth_object vertex_face", self.vf),
             ("cloth_object face_vertex", self.fv),
             ("cloth_object edge_edge", self.ee),
+            ("cloth_object ccd", self.ccd),
         ]
         .into_iter()
         .max_by_key(|x| x.1)

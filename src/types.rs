@@ -123,8 +123,13 @@ pub struct ObjectParams {
     pub cap_vf: u32,
     pub cap_fv: u32,
     pub cap_ee: u32,
+    /// First end-of-step position of the obstacle, in f32 words (stride `pos_stride`; CCD).
+    pub end_offset: u32,
+    /// Records each cloth–object CCD list holds; 0: no continuous cloth–object tests.
+    pub cap_ccd: u32,
+    pub _pad: [u32; 2],
 }
-const _: () = assert!(std::mem::size_of::<ObjectParams>() == 32);
+const _: () = assert!(std::mem::size_of::<ObjectParams>() == 48);
 
 /// A (cloth triangle, obstacle triangle) candidate (`ObjectPair` in WGSL): `tris` = (cloth
 /// triangle, obstacle triangle, cloth mask | obstacle mask << 8, 0), then both triangles' vertices.
@@ -176,6 +181,48 @@ pub struct GpuObstacleEdgeEdge {
 }
 const _: () = assert!(std::mem::size_of::<GpuObstacleEdgeEdge>() == 32);
 
+/// Cloth vertex `v` reaching face `f` of obstacle `obstacle` at time `t` of the step
+/// (`ObstacleVertexFaceCcd` in WGSL; weights of that face's vertices at t).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GpuObstacleVertexFaceCcd {
+    pub v: u32,
+    pub obstacle: u32,
+    pub f: u32,
+    pub t: f32,
+    pub bary: [f32; 3],
+    pub _pad: u32,
+}
+const _: () = assert!(std::mem::size_of::<GpuObstacleVertexFaceCcd>() == 32);
+
+/// Obstacle vertex `v` reaching cloth face `f` at time `t` (`ObstacleFaceVertexCcd` in WGSL;
+/// weights of the cloth face's vertices at t).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GpuObstacleFaceVertexCcd {
+    pub f: u32,
+    pub obstacle: u32,
+    pub v: u32,
+    pub t: f32,
+    pub bary: [f32; 3],
+    pub _pad: u32,
+}
+const _: () = assert!(std::mem::size_of::<GpuObstacleFaceVertexCcd>() == 32);
+
+/// Cloth edge `a` and obstacle edge `b` (each (low, high)) at time `t`, closest points at
+/// parameters `s` and `u` (`ObstacleEdgeEdgeCcd` in WGSL).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GpuObstacleEdgeEdgeCcd {
+    pub a: [u32; 2],
+    pub obstacle: u32,
+    pub b: [u32; 2],
+    pub t: f32,
+    pub s: f32,
+    pub u: f32,
+}
+const _: () = assert!(std::mem::size_of::<GpuObstacleEdgeEdgeCcd>() == 32);
+
 /// "No triangle" / sort sentinel.
 pub const NONE: u32 = u32::MAX;
 /// Bit of a pair's second index: the two triangles share a vertex.
@@ -195,8 +242,12 @@ pub const C_VF_CCD: usize = 8;
 pub const C_EE_CCD: usize = 9;
 /// (cloth triangle, obstacle triangle) candidates of every obstacle.
 pub const C_OPAIRS: usize = 10;
-/// Slot 11 is free (keeps the counters 16-byte sized).
-pub const NUM_COUNTERS: usize = 12;
+/// Continuous cloth–object impacts (`cloth_object_ccd`): vertex–face, face–vertex, edge–edge.
+pub const C_OVF_CCD: usize = 11;
+pub const C_OFV_CCD: usize = 12;
+pub const C_OEE_CCD: usize = 13;
+/// Slots 14 and 15 are free (keeps the counters 16-byte sized).
+pub const NUM_COUNTERS: usize = 16;
 /// Bits of the flags counter.
 pub const FLAG_NONFINITE: u32 = 1;
 /// A record counter passed 2^32 - 1 (its count is wrong).

@@ -441,6 +441,7 @@ fn tiny_capacities_regrow_to_the_same_set_or_report_the_exact_count() {
         cloth_object_fv: 1,
         cloth_object_ee: 1,
         ccd: 0,
+        cloth_object_ccd: 0,
     };
     let config = Config {
         capacities: Some(tiny),

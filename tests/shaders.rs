@@ -7,10 +7,13 @@ use std::collections::BTreeMap;
 use naga::valid::GlobalUse;
 use naga::{AddressSpace, StorageAccess};
 use selvedge::low_level::shaders::Shader;
-use selvedge::low_level::stages::{self, Access, Entry, CCD_KERNELS, KERNELS, OBJECT_KERNELS};
+use selvedge::low_level::stages::{
+    self, Access, Entry, CCD_KERNELS, KERNELS, OBJECT_CCD_KERNELS, OBJECT_KERNELS,
+};
 use selvedge::low_level::types::{
-    GpuEdgeEdge, GpuObstacleEdgeEdge, GpuObstacleFaceVertex, GpuObstacleVertexFace, GpuVertexFace,
-    Node, ObjectPair, ObjectParams, Params, PassParams,
+    GpuEdgeEdge, GpuObstacleEdgeEdge, GpuObstacleEdgeEdgeCcd, GpuObstacleFaceVertex,
+    GpuObstacleFaceVertexCcd, GpuObstacleVertexFace, GpuObstacleVertexFaceCcd, GpuVertexFace, Node,
+    ObjectPair, ObjectParams, Params, PassParams,
 };
 
 /// Parses and validates a stage with naga, as wgpu will; errors name the stage's file.
@@ -41,6 +44,7 @@ fn entries() -> impl Iterator<Item = &'static Entry> {
         .copied()
         .chain(CCD_KERNELS.iter().copied())
         .chain(OBJECT_KERNELS.iter().copied())
+        .chain(OBJECT_CCD_KERNELS.iter().copied())
         .collect::<Vec<_>>()
         .into_iter()
 }
@@ -82,7 +86,8 @@ fn every_stage_file_is_named_after_its_stage() {
             "canonical_order",
             "ccd",
             "cloth_object",
-            "cloth_object_order"
+            "cloth_object_order",
+            "cloth_object_ccd"
         ]
     );
     for shader in shaders() {
@@ -134,6 +139,18 @@ fn struct_sizes_match_rust() {
         (
             "ObstacleEdgeEdge",
             std::mem::size_of::<GpuObstacleEdgeEdge>(),
+        ),
+        (
+            "ObstacleVertexFaceCcd",
+            std::mem::size_of::<GpuObstacleVertexFaceCcd>(),
+        ),
+        (
+            "ObstacleFaceVertexCcd",
+            std::mem::size_of::<GpuObstacleFaceVertexCcd>(),
+        ),
+        (
+            "ObstacleEdgeEdgeCcd",
+            std::mem::size_of::<GpuObstacleEdgeEdgeCcd>(),
         ),
     ] {
         assert_eq!(size_of(name) as usize, size, "{name}");
@@ -290,4 +307,28 @@ fn shader_constants_match_rust() {
         "const ADJACENT_BIT: u32 = 0x{:08x}u;",
         selvedge::low_level::types::ADJACENT_BIT
     )));
+    // Every counter slot at the same index on both sides.
+    use selvedge::low_level::types as t;
+    for (name, slot) in [
+        ("C_PAIRS", t::C_PAIRS),
+        ("C_VF", t::C_VF),
+        ("C_EE", t::C_EE),
+        ("C_FLAGS", t::C_FLAGS),
+        ("C_VISITS", t::C_VISITS),
+        ("C_OVF", t::C_OVF),
+        ("C_OFV", t::C_OFV),
+        ("C_OEE", t::C_OEE),
+        ("C_VF_CCD", t::C_VF_CCD),
+        ("C_EE_CCD", t::C_EE_CCD),
+        ("C_OPAIRS", t::C_OPAIRS),
+        ("C_OVF_CCD", t::C_OVF_CCD),
+        ("C_OFV_CCD", t::C_OFV_CCD),
+        ("C_OEE_CCD", t::C_OEE_CCD),
+    ] {
+        assert!(slot < t::NUM_COUNTERS, "{name}");
+        assert!(
+            shared.contains(&format!("const {name}: u32 = {slot}u;")),
+            "types.wgsl: {name} is not slot {slot}"
+        );
+    }
 }

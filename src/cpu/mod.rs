@@ -9,6 +9,7 @@ pub mod canonical_order;
 pub mod ccd;
 pub mod centroid_aabb;
 pub mod cloth_object;
+pub mod cloth_object_ccd;
 pub mod longest_axis;
 pub mod narrow_phase;
 pub mod r_triangle;

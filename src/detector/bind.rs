@@ -4,7 +4,7 @@
 use crate::buffers::Buffers;
 use crate::pipelines::{Compiled, Pipelines};
 use crate::sizes::Dispatch;
-use crate::stages::{CcdKernels, Entry, Kernels, ObjectKernels, Res};
+use crate::stages::{CcdKernels, Entry, Kernels, ObjectCcdKernels, ObjectKernels, Res};
 
 use super::obstacle::ObjectBuffers;
 
@@ -49,45 +49,72 @@ fn whole(buffer: &wgpu::Buffer) -> wgpu::BufferBinding<'_> {
     }
 }
 
-/// `cloth_object`'s bind groups for one obstacle: cloth resources from `cloth`, `Obstacle*` from
-/// `obstacle`, the shared lists from `object` (again after any of them is replaced).
+/// The cloth's buffers, one obstacle's and its `ObjectParams` uniform.
+pub(super) type Meshes<'a> = (&'a Buffers, &'a Buffers, &'a wgpu::Buffer);
+
+/// `cloth_object`'s bind groups for one obstacle: cloth resources from the cloth's buffers,
+/// `Obstacle*` from the obstacle's, the shared lists from `object` (again after any of them is
+/// replaced).
 pub(super) fn bind_object(
     device: &wgpu::Device,
     pipelines: &Pipelines,
-    cloth: &Buffers,
-    obstacle: &Buffers,
-    uniform: &wgpu::Buffer,
+    meshes: Meshes<'_>,
     object: &ObjectBuffers,
 ) -> ObjectKernels<Bound> {
     let compiled = pipelines
         .object
         .as_ref()
         .expect("add_obstacle checks the stages");
-    compiled.map(|k| {
-        let resolve = |res: Res| match res {
-            Res::ObjectParams => whole(uniform),
-            Res::ObstacleNodes => obstacle.resolve(Res::Nodes, 0),
-            Res::ObstacleTriangles => obstacle.resolve(Res::Triangles, 0),
-            Res::ObstacleOwned => obstacle.resolve(Res::Owned, 0),
-            Res::ObstaclePositions => obstacle.resolve(Res::Positions, 0),
-            Res::ObjectPairs => whole(&object.pairs),
-            Res::ObjectArgs => whole(&object.args),
-            Res::ObjectRanges => whole(&object.ranges),
-            Res::ObjectVertexFace => whole(&object.vertex_face),
-            Res::ObjectFaceVertex => whole(&object.face_vertex),
-            Res::ObjectEdgeEdge => whole(&object.edge_edge),
-            Res::ObjectVertexFaceSorted => whole(&object.vertex_face_sorted),
-            Res::ObjectFaceVertexSorted => whole(&object.face_vertex_sorted),
-            Res::ObjectEdgeEdgeSorted => whole(&object.edge_edge_sorted),
-            other => cloth.resolve(other, 0),
-        };
-        let group = make_group(device, k.entry, &k.layout, 0, resolve);
-        Bound {
-            pipeline: k.pipeline.clone(),
-            groups: [group.clone(), group],
-            dynamic: k.entry.dynamic(),
-        }
-    })
+    compiled.map(|k| bind_object_entry(device, k, meshes, object))
+}
+
+/// `cloth_object_ccd`'s bind groups for one obstacle, as [`bind_object`].
+pub(super) fn bind_object_ccd(
+    device: &wgpu::Device,
+    pipelines: &Pipelines,
+    meshes: Meshes<'_>,
+    object: &ObjectBuffers,
+) -> ObjectCcdKernels<Bound> {
+    let compiled = pipelines
+        .object_ccd
+        .as_ref()
+        .expect("a CCD detector with obstacles has both stage groups");
+    compiled.map(|k| bind_object_entry(device, k, meshes, object))
+}
+
+fn bind_object_entry(
+    device: &wgpu::Device,
+    k: &Compiled,
+    (cloth, obstacle, uniform): Meshes<'_>,
+    object: &ObjectBuffers,
+) -> Bound {
+    let resolve = |res: Res| match res {
+        Res::ObjectParams => whole(uniform),
+        Res::ObstacleNodes => obstacle.resolve(Res::Nodes, 0),
+        Res::ObstacleTriangles => obstacle.resolve(Res::Triangles, 0),
+        Res::ObstacleOwned => obstacle.resolve(Res::Owned, 0),
+        Res::ObstaclePositions => obstacle.resolve(Res::Positions, 0),
+        Res::ObstacleEndPositions => obstacle.resolve(Res::EndPositions, 0),
+        Res::ObjectPairs => whole(&object.pairs),
+        Res::ObjectArgs => whole(&object.args),
+        Res::ObjectRanges => whole(&object.ranges),
+        Res::ObjectVertexFace => whole(&object.vertex_face),
+        Res::ObjectFaceVertex => whole(&object.face_vertex),
+        Res::ObjectEdgeEdge => whole(&object.edge_edge),
+        Res::ObjectVertexFaceSorted => whole(&object.vertex_face_sorted),
+        Res::ObjectFaceVertexSorted => whole(&object.face_vertex_sorted),
+        Res::ObjectEdgeEdgeSorted => whole(&object.edge_edge_sorted),
+        Res::ObjectVertexFaceCcd => whole(&object.vertex_face_ccd),
+        Res::ObjectFaceVertexCcd => whole(&object.face_vertex_ccd),
+        Res::ObjectEdgeEdgeCcd => whole(&object.edge_edge_ccd),
+        other => cloth.resolve(other, 0),
+    };
+    let group = make_group(device, k.entry, &k.layout, 0, resolve);
+    Bound {
+        pipeline: k.pipeline.clone(),
+        groups: [group.clone(), group],
+        dynamic: k.entry.dynamic(),
+    }
 }
 
 fn make_group<'a>(
@@ -145,6 +172,20 @@ pub(super) fn bind_ccd(
         .as_ref()
         .expect("Detector::new checks the stages");
     compiled.map(|k| bind_entry(device, k, buffers, &buffers.counters))
+}
+
+/// The swept refit alone over an obstacle's buffers (its counters: the cloth's).
+pub(super) fn bind_refit_swept(
+    device: &wgpu::Device,
+    pipelines: &Pipelines,
+    buffers: &Buffers,
+    counters: &wgpu::Buffer,
+) -> Bound {
+    let compiled = pipelines
+        .ccd
+        .as_ref()
+        .expect("Detector::new checks the stages");
+    bind_entry(device, &compiled.refit_swept, buffers, counters)
 }
 
 fn bind_entry(

@@ -10,7 +10,7 @@ use crate::buffers::{Buffers, PositionBuffer};
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::sizes::{BufferSizes, Capacities, ObjectSizes, Plan, TreeShape};
-use crate::stages::{Kernels, ObjectKernels};
+use crate::stages::{Kernels, ObjectCcdKernels, ObjectKernels};
 use crate::topology::{check_positions, Topology};
 use crate::types::{ObjectParams, Params};
 
@@ -31,11 +31,16 @@ pub struct ObstacleBuffers<'a> {
 
 /// The cloth–object lists on the GPU, in canonical order (unless the frame's flags have
 /// `FLAG_UNORDERED`, as for the self lists).
-/// Counts in `counters` slots `C_OVF`, `C_OFV`, `C_OEE` (5, 6, 7).
+/// Counts in `counters` slots `C_OVF`, `C_OFV`, `C_OEE` (5, 6, 7); the continuous impacts
+/// (with [`Config::ccd`](crate::Config::ccd), as written: unordered) in `C_OVF_CCD`,
+/// `C_OFV_CCD`, `C_OEE_CCD` (11, 12, 13).
 pub struct ClothObjectBuffers<'a> {
     pub vertex_face: &'a wgpu::Buffer,
     pub face_vertex: &'a wgpu::Buffer,
     pub edge_edge: &'a wgpu::Buffer,
+    pub vertex_face_ccd: &'a wgpu::Buffer,
+    pub face_vertex_ccd: &'a wgpu::Buffer,
+    pub edge_edge_ccd: &'a wgpu::Buffer,
 }
 
 pub(super) struct Obstacle {
@@ -46,13 +51,24 @@ pub(super) struct Obstacle {
     pub buffers: Buffers,
     /// The build and refit stages over its buffers.
     pub kernels: Kernels<Bound>,
+    /// With CCD and host positions: the refit on boxes swept to its end positions.
+    pub refit_swept: Option<Bound>,
     /// `cloth_object` over the cloth's and its buffers; its `ObjectParams` uniform.
     pub object: Option<ObjectKernels<Bound>>,
+    /// With CCD: `cloth_object_ccd` over the same.
+    pub object_ccd: Option<ObjectCcdKernels<Bound>>,
     pub uniform: wgpu::Buffer,
     pub moving: bool,
     /// Positions written since its last refit.
     pub dirty: bool,
     pub built: bool,
+}
+
+impl Obstacle {
+    /// Its refit: on swept boxes when it has end positions of its own (CCD).
+    pub fn refit_kernel(&self) -> &Bound {
+        self.refit_swept.as_ref().unwrap_or(&self.kernels.refit)
+    }
 }
 
 /// The lists all obstacles append to, and each obstacle's pair range and indirect grid.
@@ -67,6 +83,10 @@ pub struct ObjectBuffers {
     pub vertex_face_sorted: wgpu::Buffer,
     pub face_vertex_sorted: wgpu::Buffer,
     pub edge_edge_sorted: wgpu::Buffer,
+    /// `cloth_object_ccd`'s impacts, as written (the host orders them).
+    pub vertex_face_ccd: wgpu::Buffer,
+    pub face_vertex_ccd: wgpu::Buffer,
+    pub edge_edge_ccd: wgpu::Buffer,
     /// The ordering's indirect grid at 0, obstacle o's narrow-phase grid at 16 (o + 1).
     pub args: wgpu::Buffer,
     pub ranges: wgpu::Buffer,
@@ -100,6 +120,9 @@ impl ObjectBuffers {
             vertex_face_sorted: make("selvedge.cloth_object.vertex_face_sorted", sizes.vf, st),
             face_vertex_sorted: make("selvedge.cloth_object.face_vertex_sorted", sizes.fv, st),
             edge_edge_sorted: make("selvedge.cloth_object.edge_edge_sorted", sizes.ee, st),
+            vertex_face_ccd: make("selvedge.cloth_object_ccd.vertex_face", sizes.ccd, st),
+            face_vertex_ccd: make("selvedge.cloth_object_ccd.face_vertex", sizes.ccd, st),
+            edge_edge_ccd: make("selvedge.cloth_object_ccd.edge_edge", sizes.ccd, st),
             args: make(
                 "selvedge.cloth_object.args",
                 sizes.args,
@@ -121,12 +144,7 @@ impl Detector {
         check_positions(&mesh.positions)?;
         let topology = Topology::new(mesh.num_vertices(), &mesh.triangles)?;
         let id = self.add_obstacle_topology(queue, topology, None)?;
-        let o = &self.obstacles[id.0 as usize];
-        queue.write_buffer(
-            &o.buffers.positions.buffer,
-            0,
-            bytemuck::cast_slice(&mesh.positions),
-        );
+        self.write_obstacle_positions(queue, id, &mesh.positions);
         Ok(id)
     }
 
@@ -169,16 +187,38 @@ impl Detector {
         check_limits(&device, sizes.largest())?;
         let object_sizes = ObjectSizes::new(&self.capacities, self.obstacles.len() as u32 + 1);
         check_limits(&device, object_sizes.largest())?;
+        // With CCD a host obstacle gets end-of-step positions of its own; an engine buffer's
+        // obstacle is bound as its own end (no motion within the step).
+        let end = match (&positions, self.config.ccd) {
+            (Some(p), true) => Some(p.clone()),
+            (None, true) => Some(PositionBuffer {
+                buffer: device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("selvedge.obstacle.end_positions"),
+                    size: 12 * u64::from(topology.num_vertices.max(1)),
+                    usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                }),
+                binding_offset: 0,
+                binding_size: 12 * u64::from(topology.num_vertices.max(1)),
+                offset_words: 0,
+                stride_words: 3,
+                owned: true,
+            }),
+            (_, false) => None,
+        };
         let buffers = Buffers::new(
             &device,
             sizes,
             positions,
-            None,
+            end,
             bytemuck::cast_slice(&topology.triangles),
             bytemuck::cast_slice(&topology.tri_edges),
             &plan.table_bytes(),
         );
-        let params = mesh_params(&topology, &shape, &buffers.positions, &self.config);
+        let params = Params {
+            end_offset: buffers.end_positions.offset_words,
+            ..mesh_params(&topology, &shape, &buffers.positions, &self.config)
+        };
         queue.write_buffer(&buffers.params, 0, bytemuck::bytes_of(&params));
         let kernels = bind::bind_all_counting_into(
             &device,
@@ -186,6 +226,9 @@ impl Detector {
             &buffers,
             &self.buffers.counters,
         );
+        let refit_swept = (self.config.ccd && buffers.positions.owned).then(|| {
+            bind::bind_refit_swept(&device, &self.pipelines, &buffers, &self.buffers.counters)
+        });
         let uniform = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("selvedge.cloth_object.params"),
             size: std::mem::size_of::<ObjectParams>() as u64,
@@ -199,7 +242,9 @@ impl Detector {
             params,
             buffers,
             kernels,
+            refit_swept,
             object: None,
+            object_ccd: None,
             uniform,
             moving: false,
             dirty: false,
@@ -226,21 +271,28 @@ impl Detector {
                 cap_vf: caps.cloth_object_vf,
                 cap_fv: caps.cloth_object_fv,
                 cap_ee: caps.cloth_object_ee,
+                end_offset: o.buffers.end_positions.offset_words,
+                cap_ccd: caps.cloth_object_ccd,
+                _pad: [0; 2],
             };
             queue.write_buffer(&o.uniform, 0, bytemuck::bytes_of(&uniform));
+            let meshes = (&self.buffers, &o.buffers, &o.uniform);
             o.object = Some(bind::bind_object(
                 &self.device,
                 &self.pipelines,
-                &self.buffers,
-                &o.buffers,
-                &o.uniform,
+                meshes,
                 &self.object,
             ));
+            o.object_ccd = self.config.ccd.then(|| {
+                bind::bind_object_ccd(&self.device, &self.pipelines, meshes, &self.object)
+            });
         }
         self.generation += 1;
     }
 
     /// New host positions for an obstacle (same count); the next `record_frame` refits its tree.
+    /// With [`Config::ccd`](crate::Config::ccd) they are the start and the end of the step
+    /// (no motion): call [`Detector::write_obstacle_end_positions`] after it to move it.
     ///
     /// # Panics
     /// On a wrong count, or an obstacle reading an engine's vertex buffer (write that instead
@@ -251,22 +303,63 @@ impl Detector {
         id: ObstacleId,
         positions: &[[f32; 3]],
     ) {
+        let ccd = self.config.ccd;
+        let o = self.host_obstacle(id, positions.len());
+        let bytes = bytemuck::cast_slice(positions);
+        queue.write_buffer(&o.buffers.positions.buffer, 0, bytes);
+        if ccd {
+            queue.write_buffer(&o.buffers.end_positions.buffer, 0, bytes);
+        }
+        o.dirty = true;
+    }
+
+    /// The obstacle's positions at the end of the step (CCD): within the step it moves
+    /// linearly from its positions to these, its tree is refitted on swept boxes at the next
+    /// `record_frame` and the continuous cloth–object tests see the motion. Write them after
+    /// [`Detector::write_obstacle_positions`] (which sets both ends), every step it moves.
+    ///
+    /// # Errors
+    /// CCD off, or an obstacle reading an engine's vertex buffer (it has no motion within a
+    /// step).
+    ///
+    /// # Panics
+    /// On a wrong count.
+    pub fn write_obstacle_end_positions(
+        &mut self,
+        queue: &wgpu::Queue,
+        id: ObstacleId,
+        positions: &[[f32; 3]],
+    ) -> Result<()> {
+        if !self.config.ccd {
+            return Err(Error::BadPositionLayout(
+                "end positions need Config::ccd".into(),
+            ));
+        }
+        if !self.obstacles[id.0 as usize].buffers.positions.owned {
+            return Err(Error::BadPositionLayout(format!(
+                "obstacle {id:?} reads an engine buffer: it has no end positions"
+            )));
+        }
+        check_positions(positions)?;
+        let o = self.host_obstacle(id, positions.len());
+        let bytes = bytemuck::cast_slice(positions);
+        queue.write_buffer(&o.buffers.end_positions.buffer, 0, bytes);
+        o.dirty = true;
+        Ok(())
+    }
+
+    /// A host-positioned obstacle taking `count` positions.
+    fn host_obstacle(&mut self, id: ObstacleId, count: usize) -> &mut Obstacle {
         let o = &mut self.obstacles[id.0 as usize];
         assert_eq!(
-            positions.len(),
-            o.topology.num_vertices as usize,
+            count, o.topology.num_vertices as usize,
             "obstacle {id:?}: position count"
         );
         assert!(
             o.buffers.positions.owned,
             "obstacle {id:?} reads an engine buffer"
         );
-        queue.write_buffer(
-            &o.buffers.positions.buffer,
-            0,
-            bytemuck::cast_slice(positions),
-        );
-        o.dirty = true;
+        o
     }
 
     /// Marks an obstacle as moving: `record_frame` refits its tree every frame and

@@ -51,6 +51,11 @@ impl Detector {
                 c.cloth_object_ee,
                 caps.cloth_object_ee,
             ),
+            (
+                "cloth-object impacts (CCD)",
+                c.cloth_object_ccd(),
+                caps.cloth_object_ccd,
+            ),
         ] {
             if needed > capacity {
                 return Err(Error::Overflow {
@@ -94,6 +99,7 @@ impl Detector {
             cloth_object_vf: grow(c.cloth_object_vf, old.cloth_object_vf, r.object_contact),
             cloth_object_fv: grow(c.cloth_object_fv, old.cloth_object_fv, r.object_contact),
             cloth_object_ee: grow(c.cloth_object_ee, old.cloth_object_ee, r.object_contact),
+            cloth_object_ccd: grow(c.cloth_object_ccd(), old.cloth_object_ccd, r.object_contact),
         };
         if caps == self.capacities {
             return Ok(false);
@@ -103,11 +109,13 @@ impl Detector {
             caps.cloth_object_vf,
             caps.cloth_object_fv,
             caps.cloth_object_ee,
+            caps.cloth_object_ccd,
         ) != (
             old.cloth_object_pairs,
             old.cloth_object_vf,
             old.cloth_object_fv,
             old.cloth_object_ee,
+            old.cloth_object_ccd,
         );
         if object_grew && !self.obstacles.is_empty() {
             let n = self.obstacles.len() as u32;
@@ -140,7 +148,6 @@ impl Detector {
         Ok(true)
     }
 
-    /// Feeds the rebuild policy one frame's traversal cost.
     /// Feeds the rebuild policy one frame's [`Counts::visits`]: the first frame after a build
     /// sets the baseline; a later frame past `rebuild_factor` times it returns true and marks the
     /// tree stale ([`Detector::detect`] then rebuilds; callers who record frames themselves

@@ -26,6 +26,10 @@ pub struct Counts {
     pub cloth_object_vf: u32,
     pub cloth_object_fv: u32,
     pub cloth_object_ee: u32,
+    /// Continuous cloth–object impacts (0 without CCD or obstacles).
+    pub cloth_object_vf_ccd: u32,
+    pub cloth_object_fv_ccd: u32,
+    pub cloth_object_ee_ccd: u32,
     pub capacities: Capacities,
 }
 
@@ -42,10 +46,19 @@ impl Counts {
             || self.cloth_object_vf > c.cloth_object_vf
             || self.cloth_object_fv > c.cloth_object_fv
             || self.cloth_object_ee > c.cloth_object_ee
+            || self.cloth_object_ccd() > c.cloth_object_ccd
+    }
+
+    /// The longest continuous cloth–object list (they share one capacity).
+    pub fn cloth_object_ccd(&self) -> u32 {
+        self.cloth_object_vf_ccd
+            .max(self.cloth_object_fv_ccd)
+            .max(self.cloth_object_ee_ccd)
     }
 
     /// Records of each list, in readback order: pairs, vertex-face, edge-edge, the two CCD
-    /// lists, then the cloth–object vertex-face, face-vertex and edge-edge lists.
+    /// lists, the cloth–object vertex-face, face-vertex and edge-edge lists, then their three
+    /// CCD lists.
     pub fn lists(&self) -> [u32; LISTS] {
         [
             self.pairs,
@@ -56,6 +69,9 @@ impl Counts {
             self.cloth_object_vf,
             self.cloth_object_fv,
             self.cloth_object_ee,
+            self.cloth_object_vf_ccd,
+            self.cloth_object_fv_ccd,
+            self.cloth_object_ee_ccd,
         ]
     }
 
@@ -88,12 +104,12 @@ fn bytes_of(view: &Option<wgpu::BufferView>) -> &[u8] {
     view.as_deref().unwrap_or(&[])
 }
 
-/// Lists read back: pairs, vertex-face, edge-edge, the two CCD lists, then the cloth–object
-/// vertex-face, face-vertex and edge-edge lists.
-pub(super) const LISTS: usize = 8;
+/// Lists read back: pairs, vertex-face, edge-edge, the two CCD lists, the cloth–object
+/// vertex-face, face-vertex and edge-edge lists, then their CCD lists.
+pub(super) const LISTS: usize = 11;
 /// Records to copy per list.
 type Lens = [u64; LISTS];
-const RECORD_BYTES: Lens = [8, 24, 32, 24, 32, 32, 32, 32];
+const RECORD_BYTES: Lens = [8, 24, 32, 24, 32, 32, 32, 32, 32, 32, 32];
 
 impl Detector {
     /// Counters of the last recorded frame (waits for them; cached once read).
@@ -218,6 +234,9 @@ impl Detector {
                 Contacts::from_gpu_bytes([bytes[0], bytes[1], bytes[2], bytes[3], bytes[4]]);
             contacts.cloth_object =
                 ClothObjectContacts::from_gpu_bytes([bytes[5], bytes[6], bytes[7]]);
+            contacts
+                .cloth_object
+                .set_ccd_from_gpu_bytes([bytes[8], bytes[9], bytes[10]]);
             drop(views);
             self.unmap_staging();
             if c.flags & FLAG_UNORDERED != 0 {
@@ -256,6 +275,9 @@ impl Detector {
             &o.vertex_face,
             &o.face_vertex,
             &o.edge_edge,
+            &o.vertex_face_ccd,
+            &o.face_vertex_ccd,
+            &o.edge_edge_ccd,
         ]
         .map(Clone::clone)
     }
@@ -284,6 +306,9 @@ impl Detector {
             object(caps.cloth_object_vf),
             object(caps.cloth_object_fv),
             object(caps.cloth_object_ee),
+            object(caps.cloth_object_ccd),
+            object(caps.cloth_object_ccd),
+            object(caps.cloth_object_ccd),
         ]
         .map(u64::from);
         let last = match self.last_counts {
@@ -291,7 +316,9 @@ impl Detector {
             None => {
                 let k = u64::from(self.plan.shape.triangles);
                 let pairs = if self.config.read_pairs { k } else { 0 };
-                [pairs, k, k, k, k, k, k, k]
+                let mut first = [k; LISTS];
+                first[0] = pairs;
+                first
             }
         };
         std::array::from_fn(|i| {
@@ -355,16 +382,11 @@ impl Detector {
                 .map_err(|e| Error::Poll(e.to_string()))?;
             Ok(Some(v))
         };
-        Ok([
-            view(0)?,
-            view(1)?,
-            view(2)?,
-            view(3)?,
-            view(4)?,
-            view(5)?,
-            view(6)?,
-            view(7)?,
-        ])
+        let mut views: [Option<wgpu::BufferView>; LISTS] = Default::default();
+        for (i, v) in views.iter_mut().enumerate() {
+            *v = view(i)?;
+        }
+        Ok(views)
     }
 
     fn unmap_staging(&mut self) {

@@ -104,7 +104,7 @@ impl Detector {
                 (&o.plan, &o.buffers, &o.kernels),
             );
             let mut pass = Profiler::begin_pass(encoder, "selvedge.refit", &mut profiler);
-            record_refit(&mut pass, &o.plan, &o.kernels.refit);
+            record_refit(&mut pass, &o.plan, o.refit_kernel());
             o.built = true;
             o.dirty = false;
         }
@@ -208,7 +208,7 @@ impl Detector {
         if self.obstacles.iter().any(|o| o.moving || o.dirty) {
             let mut pass = Profiler::begin_pass(encoder, "selvedge.refit", profiler);
             for o in self.obstacles.iter_mut().filter(|o| o.moving || o.dirty) {
-                record_refit(&mut pass, &o.plan, &o.kernels.refit);
+                record_refit(&mut pass, &o.plan, o.refit_kernel());
                 o.dirty = false;
             }
         }
@@ -224,8 +224,15 @@ impl Detector {
             kn.traverse
                 .dispatch(&mut pass, 0, Dispatch { slot: 0, groups });
             kn.prepare.dispatch(&mut pass, 0, one);
+            let grid = 16 * (i as u64 + 1);
             kn.narrow_phase
-                .dispatch_indirect(&mut pass, &self.object.args, 16 * (i as u64 + 1));
+                .dispatch_indirect(&mut pass, &self.object.args, grid);
+            if let Some(ccd) = &o.object_ccd {
+                // The continuous tests over the same pairs, on the same grid.
+                for k in ccd.iter() {
+                    k.dispatch_indirect(&mut pass, &self.object.args, grid);
+                }
+            }
         }
         drop(pass);
         // cloth_object_order over the cloth's buckets, with canonical_order's scan.

@@ -10,8 +10,8 @@ use super::Detector;
 use crate::error::{Error, Result};
 use crate::sizes::Capacities;
 use crate::types::{
-    C_EE, C_EE_CCD, C_FLAGS, C_OEE, C_OFV, C_OPAIRS, C_OVF, C_PAIRS, C_VF, C_VF_CCD, C_VISITS,
-    NUM_COUNTERS,
+    C_EE, C_EE_CCD, C_FLAGS, C_OEE, C_OEE_CCD, C_OFV, C_OFV_CCD, C_OPAIRS, C_OVF, C_OVF_CCD,
+    C_PAIRS, C_VF, C_VF_CCD, C_VISITS, NUM_COUNTERS,
 };
 
 /// A frame recorded by [`Detector::record_frame`]: pass it to [`Detector::map_counts`] after
@@ -169,6 +169,9 @@ impl Detector {
                 cloth_object_vf: c[C_OVF],
                 cloth_object_fv: c[C_OFV],
                 cloth_object_ee: c[C_OEE],
+                cloth_object_vf_ccd: c[C_OVF_CCD],
+                cloth_object_fv_ccd: c[C_OFV_CCD],
+                cloth_object_ee_ccd: c[C_OEE_CCD],
                 capacities: slot.capacities,
             }
         };

@@ -1,8 +1,8 @@
 //! One module per GPU stage. Each owns its WGSL ([`Shader`]) and its entry points ([`Entry`]:
 //! function, workgroup size, and the positional binding list that the bind group layout, the
-//! bind groups and the shader-contract test are all made from). [`KERNELS`], [`CCD_KERNELS`]
-//! and [`OBJECT_KERNELS`] list every entry point; `Detector::record_*` orders them. Stage
-//! modules never call each other.
+//! bind groups and the shader-contract test are all made from). [`KERNELS`], [`CCD_KERNELS`],
+//! [`OBJECT_KERNELS`] and [`OBJECT_CCD_KERNELS`] list every entry point; `Detector::record_*`
+//! orders them. Stage modules never call each other.
 
 pub mod axis_split;
 pub mod bitonic_sort;
@@ -10,6 +10,7 @@ pub mod canonical_order;
 pub mod ccd;
 pub mod centroid_aabb;
 pub mod cloth_object;
+pub mod cloth_object_ccd;
 pub mod cloth_object_order;
 pub mod longest_axis;
 pub mod narrow_phase;
@@ -69,6 +70,8 @@ pub enum Res {
     ObstacleTriangles,
     ObstacleOwned,
     ObstaclePositions,
+    /// One obstacle's end-of-step positions (its positions when it has none).
+    ObstacleEndPositions,
     ObjectPairs,
     ObjectArgs,
     ObjectRanges,
@@ -79,6 +82,10 @@ pub enum Res {
     ObjectVertexFaceSorted,
     ObjectFaceVertexSorted,
     ObjectEdgeEdgeSorted,
+    /// `cloth_object_ccd`'s impact lists.
+    ObjectVertexFaceCcd,
+    ObjectFaceVertexCcd,
+    ObjectEdgeEdgeCcd,
 }
 
 /// How a binding is accessed.
@@ -242,6 +249,24 @@ pub const OBJECT_KERNELS: ObjectKernels<&'static Entry> = ObjectKernels {
     order_scatter: &cloth_object_order::SCATTER,
     order_rank: &cloth_object_order::RANK,
     order_check: &cloth_object_order::CHECK_ORDER,
+};
+
+entry_table! {
+    /// The continuous cloth–object entry points (`cloth_object_ccd`), bound once per obstacle
+    /// when the detector has both obstacles and [`crate::Config::ccd`]; compiled only when
+    /// both groups are.
+    ObjectCcdKernels {
+        vertex_face,
+        face_vertex,
+        edge_edge,
+    }
+}
+
+/// Every continuous cloth–object entry point.
+pub const OBJECT_CCD_KERNELS: ObjectCcdKernels<&'static Entry> = ObjectCcdKernels {
+    vertex_face: &cloth_object_ccd::VERTEX_FACE,
+    face_vertex: &cloth_object_ccd::FACE_VERTEX,
+    edge_edge: &cloth_object_ccd::EDGE_EDGE,
 };
 
 /// Every self-collision entry point (the optional groups: [`CCD_KERNELS`], [`OBJECT_KERNELS`]).

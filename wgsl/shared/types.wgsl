@@ -94,6 +94,10 @@ struct ObjectParams {
     cap_vf: u32,
     cap_fv: u32,
     cap_ee: u32,
+    end_offset: u32, // CCD: the obstacle's first end-of-step position, in words (stride pos_stride)
+    cap_ccd: u32,    // records per cloth_object_ccd list; 0: no continuous cloth-object tests
+    _pad0: u32,
+    _pad1: u32,
 }
 
 // A (cloth triangle, obstacle triangle) candidate: indices, both ownership masks (cloth in bits
@@ -140,6 +144,40 @@ struct ObstacleEdgeEdge {
     t: f32,
 }
 
+// Continuous cloth-object impacts (cloth_object_ccd): earliest t in [0, 1], weights at t.
+struct ObstacleVertexFaceCcd {
+    v: u32,
+    obstacle: u32,
+    f: u32,
+    t: f32,
+    b0: f32,
+    b1: f32,
+    b2: f32,
+    _pad: u32,
+}
+
+struct ObstacleFaceVertexCcd {
+    f: u32,
+    obstacle: u32,
+    v: u32,
+    t: f32,
+    b0: f32,
+    b1: f32,
+    b2: f32,
+    _pad: u32,
+}
+
+struct ObstacleEdgeEdgeCcd {
+    a0: u32,
+    a1: u32,
+    obstacle: u32,
+    b0: u32,
+    b1: u32,
+    t: f32,
+    s: f32,
+    u: f32,
+}
+
 const NONE: u32 = 0xffffffffu;
 // counters[] slots
 const C_PAIRS: u32 = 0u;
@@ -153,6 +191,9 @@ const C_OEE: u32 = 7u;     // cloth edge - obstacle edge
 const C_VF_CCD: u32 = 8u;  // continuous impacts (ccd)
 const C_EE_CCD: u32 = 9u;
 const C_OPAIRS: u32 = 10u; // (cloth triangle, obstacle triangle) candidates, all obstacles
+const C_OVF_CCD: u32 = 11u; // continuous cloth-object impacts (cloth_object_ccd)
+const C_OFV_CCD: u32 = 12u;
+const C_OEE_CCD: u32 = 13u;
 // bits of counters[C_FLAGS]
 const FLAG_NONFINITE: u32 = 1u;
 const FLAG_WRAPPED: u32 = 2u;         // a record counter passed 2^32 - 1: its count is wrong
