@@ -155,22 +155,19 @@ fn json_doc(
     })
 }
 
-/// `contacts MESH_T0 --to MESH_T1`: contacts within h at the start of the step and the
-/// earliest impacts over it (CCD), on a GPU or the CPU mirror; `--check` compares the GPU's
-/// impact sets with the CPU mirror's.
-pub async fn ccd(
-    path: &std::path::Path,
-    to: &std::path::Path,
-    h: f32,
-    json: Option<PathBuf>,
-    use_cpu: bool,
-    check: bool,
-    filter: Option<&str>,
-) -> Res<()> {
-    let loaded = selvedge_scenes::mesh_io::load_mesh(path)?;
+/// What `contacts --to` reads: the cloth at both ends of the step and its obstacles (each
+/// static, or with its end in `obstacles_to`).
+pub struct Step<'a> {
+    pub path: &'a std::path::Path,
+    pub to: &'a std::path::Path,
+    pub obstacles: &'a [PathBuf],
+    pub obstacles_to: &'a [PathBuf],
+}
+
+/// The end-of-step positions in `to` of `start` (read from `path`): the same faces.
+fn end_of(start: &Mesh, path: &std::path::Path, to: &std::path::Path) -> Res<Vec<[f32; 3]>> {
     let end = selvedge_scenes::mesh_io::load_mesh(to)?.mesh;
-    let mesh = &loaded.mesh;
-    if end.triangles != mesh.triangles {
+    if end.triangles != start.triangles {
         return Err(format!(
             "{} and {} have different faces",
             path.display(),
@@ -178,9 +175,27 @@ pub async fn ccd(
         )
         .into());
     }
-    selvedge::check_thickness(h)?;
-    selvedge::check_positions(&mesh.positions)?;
+    selvedge::check_positions(&start.positions)?;
     selvedge::check_positions(&end.positions)?;
+    Ok(end.positions)
+}
+
+/// `contacts MESH_T0 --to MESH_T1 [--obstacle O [--obstacle-to O1]]`: contacts within h at the
+/// start of the step and the earliest impacts over it (CCD), cloth–object ones too, on a GPU or
+/// the CPU mirror; `--check` compares the GPU's impact sets with the CPU mirror's.
+pub async fn ccd(
+    step: Step<'_>,
+    h: f32,
+    json: Option<PathBuf>,
+    use_cpu: bool,
+    check: bool,
+    filter: Option<&str>,
+) -> Res<()> {
+    let (path, to) = (step.path, step.to);
+    let loaded = selvedge_scenes::mesh_io::load_mesh(path)?;
+    let mesh = &loaded.mesh;
+    let end = end_of(mesh, path, to)?;
+    selvedge::check_thickness(h)?;
     let topo = Topology::new(mesh.num_vertices(), &mesh.triangles)?;
     println!(
         "{} -> {}: {} vertices, {} triangles",
@@ -189,15 +204,57 @@ pub async fn ccd(
         mesh.num_vertices(),
         mesh.num_triangles()
     );
-    let on_cpu = || {
+    if !step.obstacles_to.is_empty() && step.obstacles_to.len() != step.obstacles.len() {
+        return Err("give one --obstacle-to per --obstacle, or none".into());
+    }
+    let mut obstacles = Vec::new();
+    for (i, p) in step.obstacles.iter().enumerate() {
+        let o = selvedge_scenes::mesh_io::load_mesh(p)?.mesh;
+        let o_end = match step.obstacles_to.get(i) {
+            Some(q) => end_of(&o, p, q)?,
+            None => {
+                selvedge::check_positions(&o.positions)?;
+                o.positions.clone()
+            }
+        };
+        println!(
+            "obstacle {i}: {}: {} vertices, {} triangles{}",
+            p.display(),
+            o.num_vertices(),
+            o.num_triangles(),
+            if step.obstacles_to.is_empty() {
+                ", static"
+            } else {
+                ", moving"
+            }
+        );
+        obstacles.push((o, o_end));
+    }
+    let on_cpu = || -> Res<Contacts> {
         let mut cpu = selvedge::cpu::CpuPipeline::new(&topo, &mesh.positions, true);
-        cpu.frame_ccd(&topo, &mesh.positions, &end.positions, h)
+        let mut c = cpu
+            .frame_ccd(&topo, &mesh.positions, &end, h)
             .0
-            .into_contacts()
+            .into_contacts();
+        if !obstacles.is_empty() {
+            use selvedge::cpu::cloth_object::CpuObstacle;
+            let mut built = Vec::new();
+            for (o, _) in &obstacles {
+                let t = Topology::new(o.num_vertices(), &o.triangles)?;
+                built.push(CpuObstacle::new(t, &o.positions, true));
+            }
+            let with: Vec<_> = built
+                .iter()
+                .zip(&obstacles)
+                .map(|(b, (o, e))| (b, &o.positions[..], &e[..]))
+                .collect();
+            c.cloth_object = cpu.cloth_object_ccd(&topo, (&mesh.positions, &end), &with, h);
+        }
+        Ok(c)
     };
     let (adapter_name, found) = if use_cpu {
         let t = Instant::now();
-        let c = on_cpu();
+        let c = on_cpu()?;
         println!("CPU path: {} (build and frame)", ms(t.elapsed()));
         ("cpu".to_string(), c)
     } else {
@@ -210,7 +267,11 @@ pub async fn ccd(
             ..Config::new(h)
         };
         let mut det = Detector::new(&device, &queue, pipelines, mesh, config)?;
-        det.write_end_positions(&queue, &end.positions)?;
+        det.write_end_positions(&queue, &end)?;
+        for (o, o_end) in &obstacles {
+            let id = det.add_obstacle(&queue, o)?;
+            det.write_obstacle_end_positions(&queue, id, o_end)?;
+        }
         let t = Instant::now();
         det.detect(&device, &queue).await?;
         let first = t.elapsed();
@@ -223,16 +284,31 @@ pub async fn ccd(
         );
         (info.name, c)
     };
+    let o = &found.cloth_object;
     println!(
-        "{}; {} vertex-face and {} edge-edge impacts over the step",
+        "{}; {} vertex-face and {} edge-edge impacts over the step{}",
         counts(&found),
         found.vertex_face_ccd.len(),
-        found.edge_edge_ccd.len()
+        found.edge_edge_ccd.len(),
+        if obstacles.is_empty() {
+            String::new()
+        } else {
+            format!(
+                "; cloth-object: {} vertex-face, {} face-vertex, {} edge-edge impacts",
+                o.vertex_face_ccd.len(),
+                o.face_vertex_ccd.len(),
+                o.edge_edge_ccd.len()
+            )
+        }
     );
     if check && !use_cpu {
-        let cpu = on_cpu();
-        let same =
-            cpu.vf_ccd_keys() == found.vf_ccd_keys() && cpu.ee_ccd_keys() == found.ee_ccd_keys();
+        let cpu = on_cpu()?;
+        let (a, b) = (&cpu.cloth_object, &found.cloth_object);
+        let same = cpu.vf_ccd_keys() == found.vf_ccd_keys()
+            && cpu.ee_ccd_keys() == found.ee_ccd_keys()
+            && a.vf_ccd_keys() == b.vf_ccd_keys()
+            && a.fv_ccd_keys() == b.fv_ccd_keys()
+            && a.ee_ccd_keys() == b.ee_ccd_keys();
         println!(
             "CPU mirror: {} the GPU's impacts",
             if same { "same as" } else { "differs from" }
@@ -254,6 +330,22 @@ pub async fn ccd(
             .iter()
             .map(|c| serde_json::json!([c.a[0], c.a[1], c.b[0], c.b[1], c.t]))
             .collect();
+        if !obstacles.is_empty() {
+            doc["cloth_object"] = serde_json::json!({
+                "vertex_face": o.vf_keys(),
+                "face_vertex": o.fv_keys(),
+                "edge_edge": o.ee_keys(),
+                "vertex_face_ccd": o.vertex_face_ccd.iter()
+                    .map(|c| serde_json::json!([c.vertex, c.obstacle, c.face, c.t]))
+                    .collect::<Vec<_>>(),
+                "face_vertex_ccd": o.face_vertex_ccd.iter()
+                    .map(|c| serde_json::json!([c.face, c.obstacle, c.vertex, c.t]))
+                    .collect::<Vec<_>>(),
+                "edge_edge_ccd": o.edge_edge_ccd.iter()
+                    .map(|c| serde_json::json!([c.a[0], c.a[1], c.obstacle, c.b[0], c.b[1], c.t]))
+                    .collect::<Vec<_>>(),
+            });
+        }
         std::fs::write(&out, serde_json::to_string(&doc)?)?;
         println!("wrote {}", out.display());
     }

@@ -51,9 +51,15 @@ enum Command {
         #[arg(long)]
         check: bool,
         /// An obstacle mesh (OBJ or PLY; repeat for more): adds the "cloth_object" lists,
-        /// indices into each file, obstacles numbered in the order given.
+        /// indices into each file, obstacles numbered in the order given. With --to, static
+        /// over the step unless --obstacle-to gives its end.
         #[arg(long = "obstacle")]
         obstacles: Vec<PathBuf>,
+        /// With --to: the end of the step of each obstacle, in --obstacle's order (give one
+        /// per obstacle, or none): adds "vertex_face_ccd" [v, o, f, t], "face_vertex_ccd"
+        /// [f, o, v, t] and "edge_edge_ccd" [a, b, o, c, d, t] to "cloth_object".
+        #[arg(long = "obstacle-to", requires = "to")]
+        obstacles_to: Vec<PathBuf>,
     },
     /// Run a cloth scene (drape, fold, crumple, twist) and write its pictures, OBJ frames, a
     /// per-frame CSV and a plot into --out; or write a static generated mesh (folded, crumpled,
@@ -130,23 +136,21 @@ fn main() {
         None => pollster::block_on(main_job(cli.adapter.clone())),
         Some(Command::Timings) => pollster::block_on(timings::run(cli.adapter.as_deref())),
         Some(Command::Contacts {
-            to: Some(_),
-            obstacles,
-            ..
-        }) if !obstacles.is_empty() => {
-            Err("--to (CCD) does not take --obstacle yet: cloth–obstacle CCD is not built".into())
-        }
-        Some(Command::Contacts {
             mesh,
             to: Some(to),
             thickness,
             json,
             cpu,
             check,
-            ..
+            obstacles,
+            obstacles_to,
         }) => pollster::block_on(contacts::ccd(
-            &mesh,
-            &to,
+            contacts::Step {
+                path: &mesh,
+                to: &to,
+                obstacles: &obstacles,
+                obstacles_to: &obstacles_to,
+            },
             thickness,
             json,
             cpu,
@@ -161,6 +165,7 @@ fn main() {
             cpu,
             check,
             obstacles,
+            ..
         }) => pollster::block_on(contacts::run(
             &mesh,
             &obstacles,

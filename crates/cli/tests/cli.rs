@@ -219,3 +219,99 @@ fn contacts_with_obstacles_json() {
         );
     }
 }
+
+#[test]
+fn contacts_to_with_a_moving_obstacle_json() {
+    let dir = std::env::temp_dir().join(format!("selvedge-cli-occd-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let write = |name: &str, mesh: &selvedge::Mesh| {
+        let path = dir.join(name);
+        let mut f = std::fs::File::create(&path).unwrap();
+        selvedge_scenes::mesh_io::write_obj(mesh, &mut f).unwrap();
+        path.to_str().unwrap().to_string()
+    };
+    // A resting cloth, and a small sheet shot down through it within the step: discrete
+    // detection sees nothing at either end, CCD every crossing.
+    let cloth = selvedge_scenes::grid_sheet(8, 8, 1.0 / 8.0);
+    let mut through = selvedge_scenes::grid_sheet(3, 3, 0.1);
+    for p in &mut through.positions {
+        *p = [p[0] + 0.413, p[1] + 0.371, 0.4];
+    }
+    let mut below = through.clone();
+    for p in &mut below.positions {
+        p[2] = -0.4;
+    }
+    let (c, o0, o1) = (
+        write("cloth.obj", &cloth),
+        write("through0.obj", &through),
+        write("through1.obj", &below),
+    );
+    let (gpu, cpu) = (dir.join("gpu.json"), dir.join("cpu.json"));
+    let adapter = std::env::var("SELVEDGE_TEST_ADAPTER").unwrap_or_else(|_| "llvmpipe".into());
+    let common = [
+        "contacts",
+        &c,
+        "--to",
+        &c,
+        "--obstacle",
+        &o0,
+        "--obstacle-to",
+        &o1,
+        "--thickness",
+        "0.01",
+    ];
+    let gpu_args = [
+        "--json",
+        gpu.to_str().unwrap(),
+        "--check",
+        "--adapter",
+        &adapter,
+    ];
+    let out = selvedge(&[&common[..], &gpu_args].concat());
+    assert!(
+        out.contains("CPU mirror: same as the GPU's impacts"),
+        "{out}"
+    );
+    selvedge(&[&common[..], &["--json", cpu.to_str().unwrap(), "--cpu"]].concat());
+    let read = |p: &std::path::Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+    };
+    let (g, c) = (read(&gpu), read(&cpu));
+    let o = &g["cloth_object"];
+    let keys = |key: &str, n: usize| -> Vec<Vec<u64>> {
+        o[key]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| {
+                r.as_array().unwrap()[..n]
+                    .iter()
+                    .map(|x| x.as_u64().unwrap())
+                    .collect()
+            })
+            .collect()
+    };
+    for key in ["vertex_face", "face_vertex", "edge_edge"] {
+        assert!(
+            o[key].as_array().unwrap().is_empty(),
+            "{key}: no contact at the start"
+        );
+    }
+    for (key, n) in [("face_vertex_ccd", 3), ("edge_edge_ccd", 5)] {
+        let l = keys(key, n);
+        assert!(!l.is_empty(), "{key}");
+        assert!(l.windows(2).all(|w| w[0] < w[1]), "{key}: sorted, unique");
+        assert_eq!(o[key], c["cloth_object"][key], "{key}: GPU == CPU");
+        // The obstacle passes the cloth's plane at t = 0.5, earlier by h / 0.8 at most.
+        for r in o[key].as_array().unwrap() {
+            let t = r.as_array().unwrap()[n].as_f64().unwrap();
+            assert!((0.48..=0.5).contains(&t), "{key}: t {t}");
+        }
+    }
+    // The obstacle's vertices lie inside the cloth's square: each meets a cloth face (two or
+    // more when it passes within h of a cloth edge).
+    let mut hit: Vec<u64> = keys("face_vertex_ccd", 3).iter().map(|r| r[2]).collect();
+    hit.sort();
+    hit.dedup();
+    assert_eq!(hit.len(), through.positions.len());
+}
