@@ -87,6 +87,10 @@ enum Command {
         /// Also print GPU time per stage and check the last state's contacts against the CPU path.
         #[arg(long)]
         report: bool,
+        /// Cloth scenes: stop each step short of its earliest self impact (CCD after the
+        /// response, a guard against tunneling).
+        #[arg(long)]
+        ccd: bool,
     },
     /// Per-stage timings of the detector on a folded cloth of about 36k triangles, GPU and CPU
     /// path, and whether their contact sets agree.
@@ -184,6 +188,7 @@ fn main() {
             pictures,
             width,
             report,
+            ccd,
         }) if selvedge_cloth::SCENES.contains(&kind.as_str()) => {
             let out = out.unwrap_or_else(|| PathBuf::from("scene-out").join(&kind));
             let o = scene_run::Options {
@@ -196,6 +201,7 @@ fn main() {
                 out,
                 adapter: cli.adapter.clone(),
                 report,
+                ccd,
             };
             pollster::block_on(scene_run::run(&o)).map(|_| ())
         }
@@ -319,6 +325,7 @@ async fn main_job(adapter: Option<String>) -> Res<()> {
         out: PathBuf::from("selvedge-out/drape"),
         adapter,
         report: true,
+        ccd: false,
     };
     let rows = scene_run::run(&o).await?;
     let pen: usize = rows

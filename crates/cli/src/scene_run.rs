@@ -27,6 +27,8 @@ pub struct Options {
     pub adapter: Option<String>,
     /// GPU timestamps per stage, and the last frame's contacts checked against the CPU path.
     pub report: bool,
+    /// The model's CCD guard (`Scene::ccd`): each step stopped short of its earliest impact.
+    pub ccd: bool,
 }
 
 /// Whether frame `f` (1-based) of `frames` gets a picture.
@@ -90,7 +92,10 @@ pub fn plot(path: &Path, title: &str, rows: &[FrameStats]) -> Res<()> {
 
 /// Runs a cloth scene and writes its files. Returns the per-frame rows.
 pub async fn run(o: &Options) -> Res<Vec<FrameStats>> {
-    let scene = Scene::new(&o.name, o.triangles, o.seed)?;
+    let scene = Scene {
+        ccd: o.ccd,
+        ..Scene::new(&o.name, o.triangles, o.seed)?
+    };
     std::fs::create_dir_all(&o.out)?;
     let (adapter, device, queue, pipelines) =
         selvedge_bench::device::open(o.adapter.as_deref()).await?;
@@ -167,6 +172,12 @@ pub async fn run(o: &Options) -> Res<Vec<FrameStats>> {
         &rows,
     )?;
     summarize(&run, &rows, wall.as_secs_f64());
+    if o.ccd {
+        println!(
+            "CCD guard: {} of {} steps stopped short of an impact",
+            run.guard_stops, run.step
+        );
+    }
     if o.report {
         report(&mut run, &device, &queue).await?;
     }

@@ -7,7 +7,8 @@ use crate::Error;
 /// response reads the detector's lists through the same declarations the detector writes.
 const CORE_TYPES: &str = include_str!("../../../wgsl/shared/types.wgsl");
 
-/// A stage's WGSL source (shared declarations first; `respond` also gets the core's types).
+/// A stage's WGSL source (shared declarations first; `respond` and `guard` also get the core's
+/// types).
 pub fn source(stage: &str) -> Result<String, Error> {
     let body = match stage {
         "integrate" => include_str!("../wgsl/integrate.wgsl"),
@@ -15,9 +16,14 @@ pub fn source(stage: &str) -> Result<String, Error> {
         "shapes" => include_str!("../wgsl/shapes.wgsl"),
         "respond" => include_str!("../wgsl/respond.wgsl"),
         "apply" => include_str!("../wgsl/apply.wgsl"),
+        "guard" => include_str!("../wgsl/guard.wgsl"),
         other => return Err(Error::Scene(format!("no stage {other}"))),
     };
-    let core = if stage == "respond" { CORE_TYPES } else { "" };
+    let core = if matches!(stage, "respond" | "guard") {
+        CORE_TYPES
+    } else {
+        ""
+    };
     Ok(format!(
         "{core}\n{}\n{body}",
         include_str!("../wgsl/shared.wgsl")
@@ -25,7 +31,7 @@ pub fn source(stage: &str) -> Result<String, Error> {
 }
 
 /// (stage file, entry point) of every pipeline.
-pub const ENTRIES: [(&str, &str); 9] = [
+pub const ENTRIES: [(&str, &str); 11] = [
     ("integrate", "integrate"),
     ("stretch", "stretch"),
     ("shapes", "shapes"),
@@ -35,6 +41,8 @@ pub const ENTRIES: [(&str, &str); 9] = [
     ("respond", "respond_ofv"),
     ("respond", "respond_oee"),
     ("apply", "apply"),
+    ("guard", "earliest"),
+    ("guard", "stop_short"),
 ];
 
 pub struct Kernels {
@@ -47,6 +55,9 @@ pub struct Kernels {
     pub respond_ofv: wgpu::ComputePipeline,
     pub respond_oee: wgpu::ComputePipeline,
     pub apply: wgpu::ComputePipeline,
+    /// `Scene::ccd`'s guard: the earliest impact, then the step stopped short of it.
+    pub guard_earliest: wgpu::ComputePipeline,
+    pub guard_stop_short: wgpu::ComputePipeline,
 }
 
 impl Kernels {
@@ -91,6 +102,8 @@ impl Kernels {
             respond_ofv: next(),
             respond_oee: next(),
             apply: next(),
+            guard_earliest: next(),
+            guard_stop_short: next(),
         })
     }
 }

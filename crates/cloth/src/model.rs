@@ -12,6 +12,7 @@ use wgpu::util::DeviceExt;
 
 use crate::constraints::{self, Coloured};
 mod bind;
+pub mod guard;
 mod readback;
 
 use crate::kernels::{bind, groups, Kernels};
@@ -61,6 +62,8 @@ pub struct Cloth {
     objects: Option<ObjectGroups>,
     /// The scene's obstacles as one mesh in the detector (cloth-object contacts), if any.
     pub obstacle: Option<ObstacleId>,
+    /// With `Scene::ccd`: each step stopped short of its earliest self impact.
+    pub guard: Option<guard::Guard>,
     device: wgpu::Device,
 }
 
@@ -169,6 +172,16 @@ impl Cloth {
             contents: bytemuck::bytes_of(&scene.params_at(0)),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
+        let guard = if scene.ccd {
+            let buffers = (&prev, &positions);
+            let mesh = (n, &mesh.triangles[..]);
+            let p = pipelines.clone();
+            Some(guard::Guard::new(
+                device, queue, p, buffers, mesh, &kernels,
+            )?)
+        } else {
+            None
+        };
         let mut detector = Detector::with_vertex_buffer(
             device,
             queue,
@@ -269,6 +282,7 @@ impl Cloth {
             contacts,
             objects,
             obstacle,
+            guard,
             device: device.clone(),
         })
     }
@@ -296,7 +310,8 @@ impl Cloth {
 
     /// Records one step for `params` (written now, so it applies to this step's submission):
     /// one compute pass per stage, the detector's build when it asks for one, its frame on the
-    /// predicted positions, then `iterations.respond` rounds of respond + apply.
+    /// predicted positions, then `iterations.respond` rounds of respond + apply; with the guard
+    /// (`Scene::ccd`), its CCD frame and the step stopped short of its earliest impact.
     pub fn record_step(
         &mut self,
         queue: &wgpu::Queue,
@@ -338,7 +353,18 @@ impl Cloth {
                 .record_build(encoder, PassMode::Fused, profiler.as_deref_mut());
         }
         let frame = self.detector.record_frame(encoder, profiler.as_deref_mut());
-        self.record_respond(encoder, profiler);
+        self.record_respond(encoder, profiler.as_deref_mut());
+        if let Some(g) = &mut self.guard {
+            let buffers = (&self.prev, &self.positions);
+            g.record(
+                &self.device,
+                queue,
+                &self.kernels,
+                buffers,
+                encoder,
+                profiler,
+            );
+        }
         frame
     }
 

@@ -78,6 +78,8 @@ pub struct Run {
     pub stage_ms: BTreeMap<&'static str, f64>,
     pub profiled_steps: u32,
     pub last_counts: Counts,
+    /// Steps the guard (`Scene::ccd`) stopped short of an impact.
+    pub guard_stops: u32,
 }
 
 impl Run {
@@ -106,6 +108,7 @@ impl Run {
             stage_ms: BTreeMap::new(),
             profiled_steps: 0,
             last_counts: Counts::default(),
+            guard_stops: 0,
         })
     }
 
@@ -150,6 +153,19 @@ impl Run {
         } else {
             det.check(&c)?;
             det.observe_visits(c.visits());
+        }
+        if let Some(g) = &mut self.cloth.guard {
+            // The guard's lists: an overflowed step was undone on the GPU (see guard.wgsl);
+            // they grow for the next one.
+            let det = &mut g.detector;
+            let gc = det.counts(device).await?;
+            if gc.overflowed() {
+                det.grow(device, queue, &gc)?;
+            } else {
+                det.check(&gc)?;
+                det.observe_visits(gc.visits());
+            }
+            self.guard_stops += u32::from(gc.vertex_face_ccd + gc.edge_edge_ccd > 0);
         }
         self.step += 1;
         self.last_counts = c;

@@ -57,6 +57,9 @@ pub struct Scene {
     /// Obstacles act through the analytic `shapes` stage instead of the detector's
     /// cloth-object contacts (the default: false, contacts).
     pub analytic: bool,
+    /// Each step stops short of its earliest self impact (CCD from the step's start to its
+    /// end, after the response: the model's guard against tunneling; default false).
+    pub ccd: bool,
     pub steps_per_frame: u32,
     pub eye: Vec3,
     pub target: Vec3,
@@ -99,6 +102,7 @@ impl Scene {
             bend: 0.02,
             friction: 0.0,
             analytic: false,
+            ccd: false,
             steps_per_frame: 8,
             eye: Vec3::new(1.0, 0.8, 1.4),
             target: Vec3::ZERO,

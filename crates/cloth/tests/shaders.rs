@@ -42,6 +42,10 @@ fn shaders_validate_and_match_the_rust_layouts() {
         type_size(&module("stretch"), "Constraint") as usize,
         std::mem::size_of::<Constraint>()
     );
+    assert_eq!(
+        type_size(&module("guard"), "GuardParams") as usize,
+        std::mem::size_of::<selvedge_cloth::model::guard::GuardParams>()
+    );
     let respond = module("respond");
     for (name, size) in [
         ("VertexFace", 24),
