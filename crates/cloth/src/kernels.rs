@@ -31,7 +31,7 @@ pub fn source(stage: &str) -> Result<String, Error> {
 }
 
 /// (stage file, entry point) of every pipeline.
-pub const ENTRIES: [(&str, &str); 11] = [
+pub const ENTRIES: [(&str, &str); 12] = [
     ("integrate", "integrate"),
     ("stretch", "stretch"),
     ("shapes", "shapes"),
@@ -42,6 +42,7 @@ pub const ENTRIES: [(&str, &str); 11] = [
     ("respond", "respond_oee"),
     ("apply", "apply"),
     ("guard", "earliest"),
+    ("guard", "earliest_object"),
     ("guard", "stop_short"),
 ];
 
@@ -57,6 +58,7 @@ pub struct Kernels {
     pub apply: wgpu::ComputePipeline,
     /// `Scene::ccd`'s guard: the earliest impact, then the step stopped short of it.
     pub guard_earliest: wgpu::ComputePipeline,
+    pub guard_earliest_object: wgpu::ComputePipeline,
     pub guard_stop_short: wgpu::ComputePipeline,
 }
 
@@ -103,6 +105,7 @@ impl Kernels {
             respond_oee: next(),
             apply: next(),
             guard_earliest: next(),
+            guard_earliest_object: next(),
             guard_stop_short: next(),
         })
     }

@@ -172,12 +172,15 @@ impl Cloth {
             contents: bytemuck::bytes_of(&scene.params_at(0)),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
+        let obstacle_mesh = scene.obstacle_mesh(0);
+        let with_obstacle = !(scene.analytic || obstacle_mesh.triangles.is_empty());
         let guard = if scene.ccd {
             let buffers = (&prev, &positions);
-            let mesh = (n, &mesh.triangles[..]);
+            let cloth = (n, &mesh.triangles[..]);
+            let o = with_obstacle.then_some(&obstacle_mesh);
             let p = pipelines.clone();
             Some(guard::Guard::new(
-                device, queue, p, buffers, mesh, &kernels,
+                device, queue, p, buffers, cloth, o, &kernels,
             )?)
         } else {
             None
@@ -195,8 +198,7 @@ impl Cloth {
             &mesh.triangles,
             Config::new(scene.h),
         )?;
-        let obstacle_mesh = scene.obstacle_mesh(0);
-        let obstacle = if scene.analytic || obstacle_mesh.triangles.is_empty() {
+        let obstacle = if !with_obstacle {
             None
         } else {
             let id = detector.add_obstacle(queue, &obstacle_mesh)?;

@@ -128,6 +128,11 @@ impl Run {
             self.cloth
                 .detector
                 .write_obstacle_positions(queue, id, &moved.positions);
+            if let Some(g) = &mut self.cloth.guard {
+                // Over this step the walls move from where the last one left them.
+                let before = self.scene.obstacle_mesh(self.step.saturating_sub(1));
+                g.move_obstacle(queue, &before, &moved);
+            }
         }
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("cloth.step"),
@@ -165,7 +170,8 @@ impl Run {
                 det.check(&gc)?;
                 det.observe_visits(gc.visits());
             }
-            self.guard_stops += u32::from(gc.vertex_face_ccd + gc.edge_edge_ccd > 0);
+            let object = gc.cloth_object_vf_ccd + gc.cloth_object_fv_ccd + gc.cloth_object_ee_ccd;
+            self.guard_stops += u32::from(gc.vertex_face_ccd + gc.edge_edge_ccd + object > 0);
         }
         self.step += 1;
         self.last_counts = c;

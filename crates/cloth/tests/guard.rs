@@ -133,6 +133,63 @@ fn a_fast_step_tunnels_without_the_guard_and_stops_short_with_it() {
     assert!(lowest > 0.0 && lowest < 0.03, "{lowest}");
 }
 
+/// One drape step in which the cloth drops `depth` below the sphere's top at once: the cloth's
+/// penetrations of the obstacle mesh (sphere and ground) after it, and its lowest height.
+fn drop_onto_sphere(ccd: bool, grow_first: bool) -> (usize, f32) {
+    let g = common::gpu();
+    let scene = Scene {
+        ccd,
+        ..Scene::new("drape", 600, 1).unwrap()
+    };
+    let ([_, cy, _], r) = scene.sphere.unwrap();
+    let mut cloth = cloth_of(&scene);
+    let x0 = initial_state(&scene);
+    let above = x0.iter().map(|x| x[1]).fold(f32::INFINITY, f32::min) - (cy + r);
+    let fall = above + 0.5 * r;
+    let prev: Vec<[f32; 4]> = x0.iter().map(|x| [x[0], x[1] + fall, x[2], x[3]]).collect();
+    let params = selvedge_cloth::params::StepParams {
+        gravity: [0.0; 4],
+        damping: 1.0,
+        max_step: 10.0,
+        ..scene.params_at(0)
+    };
+    let obstacle = scene.obstacle_mesh(0);
+    let step = |cloth: &mut Cloth| {
+        cloth.write_state(&g.queue, &x0, &prev);
+        let mut encoder = g.device.create_command_encoder(&Default::default());
+        cloth.record_step(&g.queue, &mut encoder, &params, None);
+        g.queue.submit([encoder.finish()]);
+        let end = pollster::block_on(cloth.read_positions(&g.device, &g.queue)).unwrap();
+        end.iter()
+            .map(|x| [x[0], x[1], x[2]])
+            .collect::<Vec<[f32; 3]>>()
+    };
+    let mut xyz = step(&mut cloth);
+    if grow_first {
+        let det = &mut cloth.guard.as_mut().unwrap().detector;
+        let c = pollster::block_on(det.counts(&g.device)).unwrap();
+        if c.overflowed() {
+            det.grow(&g.device, &g.queue, &c).unwrap();
+            xyz = step(&mut cloth);
+        }
+    }
+    let (_, pen) = penetration::count(&xyz, &scene.mesh.triangles, &obstacle);
+    (pen, xyz.iter().map(|x| x[1]).fold(f32::INFINITY, f32::min))
+}
+
+#[test]
+fn a_fast_step_into_an_obstacle_stops_short_of_it() {
+    let (pen, lowest) = drop_onto_sphere(false, false);
+    eprintln!("without the guard: {pen} cloth-obstacle penetrations, lowest y = {lowest}");
+    assert!(pen > 0, "the step must go into the sphere without CCD");
+    let (pen, lowest) = drop_onto_sphere(true, true);
+    eprintln!("with the guard: {pen} cloth-obstacle penetrations, lowest y = {lowest}");
+    assert_eq!(pen, 0);
+    let scene = Scene::new("drape", 600, 1).unwrap();
+    let ([_, cy, _], r) = scene.sphere.unwrap();
+    assert!(lowest > cy + r, "stopped above the sphere's top: {lowest}");
+}
+
 #[test]
 fn without_impacts_the_guard_changes_nothing() {
     let g = common::gpu();

@@ -1,11 +1,13 @@
 // guard (Scene::ccd): the step stops short of its earliest impact. After the response, a second
 // detector with CCD at thickness 0 finds the earliest time t at which any two of the cloth's
-// features may touch on the straight path from prev (the step's start) to pos; the whole cloth
+// features (or a cloth feature and an obstacle's) may touch on the straight path from prev (the step's start) to pos; the whole cloth
 // then moves SAFETY * t of its step. That path is a prefix of the checked one, ending before
 // its earliest impact, so the step tunnels nowhere (IPC's CCD-filtered step, in one round).
 // `earliest` (one thread per impact record, grid-stride): the smallest t of both impact lists,
 //   as an atomic max of its complemented bits (0 = no impact). Lists that overflowed, or a
 //   traversal cut short, count as an impact at t = 0: the step is undone rather than trusted.
+// `earliest_object` (with an obstacle: the cloth-object impact lists, the same way; the
+//   obstacle moves within the step as the scene moves it).
 // `stop_short` (one thread per vertex): pos = prev + (pos - prev) * SAFETY * t when there was one.
 // Inputs: guard params, the guard detector's counters and impact lists. In/out: pos, earliest.
 
@@ -13,7 +15,11 @@ struct GuardParams {
     num_verts: u32,
     cap_pairs: u32,
     cap_ccd: u32,
-    _pad: u32,
+    cap_object_pairs: u32,
+    cap_object_ccd: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
 }
 
 @group(0) @binding(0) var<uniform> guard: GuardParams;
@@ -23,6 +29,9 @@ struct GuardParams {
 @group(0) @binding(4) var<storage, read_write> first: array<atomic<u32>>;
 @group(0) @binding(5) var<storage, read_write> pos: array<vec4<f32>>;
 @group(0) @binding(6) var<storage, read> prev: array<vec4<f32>>;
+@group(0) @binding(7) var<storage, read> ovf_ccd: array<ObstacleVertexFaceCcd>;
+@group(0) @binding(8) var<storage, read> ofv_ccd: array<ObstacleFaceVertexCcd>;
+@group(0) @binding(9) var<storage, read> oee_ccd: array<ObstacleEdgeEdgeCcd>;
 
 // Share of the way to the earliest impact a stopped step takes.
 const SAFETY: f32 = 0.8;
@@ -47,6 +56,29 @@ fn earliest(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgrou
     }
     for (var i = start; i < min(nee, guard.cap_ccd); i += stride) {
         note(ee_ccd[i].t);
+    }
+}
+
+@compute @workgroup_size(64)
+fn earliest_object(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    let stride = stride_of(groups);
+    let start = index_of(gid, groups);
+    let cap = guard.cap_object_ccd;
+    let nvf = counters[C_OVF_CCD];
+    let nfv = counters[C_OFV_CCD];
+    let nee = counters[C_OEE_CCD];
+    let short = counters[C_OPAIRS] > guard.cap_object_pairs || max(max(nvf, nfv), nee) > cap;
+    if short && start == 0u {
+        note(0.0);
+    }
+    for (var i = start; i < min(nvf, cap); i += stride) {
+        note(ovf_ccd[i].t);
+    }
+    for (var i = start; i < min(nfv, cap); i += stride) {
+        note(ofv_ccd[i].t);
+    }
+    for (var i = start; i < min(nee, cap); i += stride) {
+        note(oee_ccd[i].t);
     }
 }
 

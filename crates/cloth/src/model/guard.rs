@@ -1,9 +1,10 @@
 //! `Scene::ccd`'s guard (wgsl/guard.wgsl): a second detector, CCD at thickness 0 from the step's
-//! start (`prev`) to its end (`positions`), and the step stopped short of its earliest impact.
+//! start (`prev`) to its end (`positions`), with the scene's obstacle mesh moving as the scene
+//! moves it, and the step stopped short of its earliest impact.
 
 use std::sync::Arc;
 
-use selvedge::{Config, Detector, PassMode, Pipelines, Profiler, VertexBuffer};
+use selvedge::{Config, Detector, Mesh, ObstacleId, PassMode, Pipelines, Profiler, VertexBuffer};
 use wgpu::util::DeviceExt;
 
 use crate::kernels::{bind, groups, Kernels};
@@ -16,7 +17,9 @@ pub struct GuardParams {
     pub num_verts: u32,
     pub cap_pairs: u32,
     pub cap_ccd: u32,
-    pub _pad: u32,
+    pub cap_object_pairs: u32,
+    pub cap_object_ccd: u32,
+    pub _pad: [u32; 3],
 }
 
 pub struct Guard {
@@ -26,10 +29,15 @@ pub struct Guard {
     /// The earliest impact's complemented bits (0: none).
     first: wgpu::Buffer,
     earliest: wgpu::BindGroup,
+    /// With an obstacle: its id in the guard's detector, and `earliest_object`'s group.
+    obstacle: Option<(ObstacleId, wgpu::BindGroup)>,
     stop_short: wgpu::BindGroup,
     generation: u64,
     num_verts: u32,
 }
+
+/// The guard's bind groups: `earliest`, `earliest_object` (with an obstacle), `stop_short`.
+type Groups = (wgpu::BindGroup, Option<wgpu::BindGroup>, wgpu::BindGroup);
 
 fn vec4s(buffer: &wgpu::Buffer, n: u32) -> VertexBuffer<'_> {
     VertexBuffer {
@@ -49,9 +57,10 @@ impl Guard {
         pipelines: Arc<Pipelines>,
         (prev, positions): (&wgpu::Buffer, &wgpu::Buffer),
         (n, triangles): (u32, &[[u32; 3]]),
+        obstacle: Option<&Mesh>,
         kernels: &Kernels,
     ) -> Result<Self, Error> {
-        let detector = Detector::with_vertex_buffers(
+        let mut detector = Detector::with_vertex_buffers(
             device,
             queue,
             pipelines,
@@ -60,6 +69,9 @@ impl Guard {
             triangles,
             Config::new(0.0),
         )?;
+        let id = obstacle
+            .map(|o| detector.add_obstacle(queue, o))
+            .transpose()?;
         let params = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("cloth.guard.params"),
             contents: &[0; std::mem::size_of::<GuardParams>()],
@@ -70,7 +82,7 @@ impl Guard {
             contents: &[0; 16],
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         });
-        let (earliest, stop_short) = Self::groups(
+        let (earliest, object, stop_short) = Self::groups(
             device,
             kernels,
             &detector,
@@ -84,9 +96,21 @@ impl Guard {
             params,
             first,
             earliest,
+            obstacle: id.zip(object),
             stop_short,
             num_verts: n,
         })
+    }
+
+    /// The obstacle over this step: from `start` to `end` (the scene's moving walls).
+    pub fn move_obstacle(&mut self, queue: &wgpu::Queue, start: &Mesh, end: &Mesh) {
+        if let Some((id, _)) = self.obstacle {
+            self.detector
+                .write_obstacle_positions(queue, id, &start.positions);
+            self.detector
+                .write_obstacle_end_positions(queue, id, &end.positions)
+                .expect("a host obstacle of a CCD detector");
+        }
     }
 
     fn groups(
@@ -96,7 +120,7 @@ impl Guard {
         params: &wgpu::Buffer,
         first: &wgpu::Buffer,
         (prev, positions): (&wgpu::Buffer, &wgpu::Buffer),
-    ) -> (wgpu::BindGroup, wgpu::BindGroup) {
+    ) -> Groups {
         let out = det.outputs();
         let earliest = bind(
             device,
@@ -110,13 +134,29 @@ impl Guard {
                 (4, first),
             ],
         );
+        let o = &out.cloth_object;
+        let object = (det.num_obstacles() > 0).then(|| {
+            bind(
+                device,
+                &k.guard_earliest_object,
+                "cloth.guard.earliest_object",
+                &[
+                    (0, params),
+                    (1, out.counters),
+                    (4, first),
+                    (7, o.vertex_face_ccd),
+                    (8, o.face_vertex_ccd),
+                    (9, o.edge_edge_ccd),
+                ],
+            )
+        });
         let stop_short = bind(
             device,
             &k.guard_stop_short,
             "cloth.guard.stop_short",
             &[(0, params), (4, first), (5, positions), (6, prev)],
         );
-        (earliest, stop_short)
+        (earliest, object, stop_short)
     }
 
     /// Records the guard after the step's response: the CCD frame (its build when it asks for
@@ -131,7 +171,7 @@ impl Guard {
         mut profiler: Option<&mut Profiler>,
     ) -> selvedge::FrameId {
         if self.detector.generation() != self.generation {
-            (self.earliest, self.stop_short) = Self::groups(
+            let (earliest, object, stop_short) = Self::groups(
                 device,
                 kernels,
                 &self.detector,
@@ -139,6 +179,8 @@ impl Guard {
                 &self.first,
                 buffers,
             );
+            (self.earliest, self.stop_short) = (earliest, stop_short);
+            self.obstacle = self.obstacle.take().map(|(id, _)| id).zip(object);
             self.generation = self.detector.generation();
         }
         let caps = self.detector.capacities();
@@ -146,7 +188,9 @@ impl Guard {
             num_verts: self.num_verts,
             cap_pairs: caps.pairs,
             cap_ccd: caps.ccd,
-            _pad: 0,
+            cap_object_pairs: caps.cloth_object_pairs,
+            cap_object_ccd: caps.cloth_object_ccd,
+            _pad: [0; 3],
         };
         queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&p));
         if self.detector.needs_build() {
@@ -159,6 +203,11 @@ impl Guard {
         pass.set_pipeline(&kernels.guard_earliest);
         pass.set_bind_group(0, &self.earliest, &[]);
         pass.dispatch_workgroups(groups(caps.ccd), 1, 1);
+        if let Some((_, group)) = &self.obstacle {
+            pass.set_pipeline(&kernels.guard_earliest_object);
+            pass.set_bind_group(0, group, &[]);
+            pass.dispatch_workgroups(groups(caps.cloth_object_ccd), 1, 1);
+        }
         pass.set_pipeline(&kernels.guard_stop_short);
         pass.set_bind_group(0, &self.stop_short, &[]);
         pass.dispatch_workgroups(groups(self.num_verts), 1, 1);
