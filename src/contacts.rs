@@ -148,8 +148,8 @@ impl ClothObjectContacts {
         }
     }
 
-    /// The continuous impacts from the GPU's records (vertex–face, face–vertex, edge–edge), in
-    /// canonical order: the GPU writes them unordered and this sorts them (duplicates kept).
+    /// The continuous impacts from the GPU's records (vertex–face, face–vertex, edge–edge),
+    /// converted as they are (no sort, no dedup; `cloth_object_order` ordered them).
     pub fn set_ccd_from_gpu_bytes(&mut self, bytes: [&[u8]; 3]) {
         self.vertex_face_ccd = records(bytes[0], |c: GpuObstacleVertexFaceCcd| {
             ObstacleVertexFaceCcd {
@@ -177,7 +177,6 @@ impl ClothObjectContacts {
             s: c.s,
             u: c.u,
         });
-        self.sort_ccd();
     }
 
     /// Sorts every list into canonical order (duplicates kept).

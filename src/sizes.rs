@@ -525,7 +525,8 @@ impl ObjectSizes {
     }
 
     pub fn total(&self) -> u64 {
-        self.pairs + 2 * (self.vf + self.fv + self.ee) + 3 * self.ccd + self.args + self.ranges
+        let sorted = self.vf.max(self.ccd) + self.fv.max(self.ccd) + self.ee.max(self.ccd);
+        self.pairs + self.vf + self.fv + self.ee + sorted + 3 * self.ccd + self.args + self.ranges
     }
 
     /// The largest binding, for the device-limit check.

@@ -127,7 +127,11 @@ pub struct ObjectParams {
     pub end_offset: u32,
     /// Records each cloth–object CCD list holds; 0: no continuous cloth–object tests.
     pub cap_ccd: u32,
-    pub _pad: [u32; 2],
+    /// The first of the three counter slots `cloth_object_order` orders by ([`C_OVF`] for
+    /// the contacts; [`C_OVF_CCD`] for the impacts, with `cap_vf` = `cap_fv` = `cap_ee` =
+    /// `cap_ccd`).
+    pub order_counters: u32,
+    pub _pad: u32,
 }
 const _: () = assert!(std::mem::size_of::<ObjectParams>() == 48);
 

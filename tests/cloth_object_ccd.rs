@@ -89,7 +89,9 @@ fn gpu_step(cloth: Moving<'_>, obstacles: &[Moving<'_>], config: Config) -> Clot
         det.write_obstacle_end_positions(&g.queue, id, end).unwrap();
     }
     let c = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+    // Ordered on the GPU (cloth_object_order's pass over the impact lists), not by the host.
     assert!(c.is_canonical(), "lists not canonical");
+    assert_eq!(det.host_sorts(), 0, "detect ordered the lists on the host");
     c.cloth_object
 }
 

@@ -11,7 +11,10 @@
 // end. `check_order` flags FLAG_UNORDERED (the host then sorts, as for the self lists): where
 // a segment is longer than RANK_MAX (copied complete, unordered) or an adapter ends long loops
 // early (see canonical_order).
-// Dispatched once per frame (bound with obstacle 0's uniform: the capacities are shared).
+// Dispatched once per frame (bound with obstacle 0's uniform: the capacities are shared); with
+// CCD once more over the cloth_object_ccd impact lists, whose records keep their keys in the
+// same words (bound with a uniform whose order_counters is C_OVF_CCD and caps cap_ccd: the
+// float words are copied as they are).
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<uniform> object: ObjectParams;
@@ -30,9 +33,10 @@ const MAX_X: u32 = 65535u;
 
 // Records of each list this frame (clamped to capacity: past it nothing was written).
 fn record_counts() -> vec3<u32> {
-    return vec3<u32>(min(atomicLoad(&counters[C_OVF]), object.cap_vf),
-        min(atomicLoad(&counters[C_OFV]), object.cap_fv),
-        min(atomicLoad(&counters[C_OEE]), object.cap_ee));
+    let c = object.order_counters;
+    return vec3<u32>(min(atomicLoad(&counters[c]), object.cap_vf),
+        min(atomicLoad(&counters[c + 1u]), object.cap_fv),
+        min(atomicLoad(&counters[c + 2u]), object.cap_ee));
 }
 
 @compute @workgroup_size(1)

@@ -65,7 +65,23 @@ pub(super) fn bind_object(
         .object
         .as_ref()
         .expect("add_obstacle checks the stages");
-    compiled.map(|k| bind_object_entry(device, k, meshes, object))
+    compiled.map(|k| bind_object_entry(device, k, meshes, object, false))
+}
+
+/// `cloth_object_order`'s bind groups for its pass over the impact lists (`meshes` with the
+/// impact ordering's uniform): the entries of [`bind_object`] with the three lists swapped
+/// for the impact lists (same key words, see the shader).
+pub(super) fn bind_impact_order(
+    device: &wgpu::Device,
+    pipelines: &Pipelines,
+    meshes: Meshes<'_>,
+    object: &ObjectBuffers,
+) -> ObjectKernels<Bound> {
+    let compiled = pipelines
+        .object
+        .as_ref()
+        .expect("add_obstacle checks the stages");
+    compiled.map(|k| bind_object_entry(device, k, meshes, object, true))
 }
 
 /// `cloth_object_ccd`'s bind groups for one obstacle, as [`bind_object`].
@@ -79,7 +95,7 @@ pub(super) fn bind_object_ccd(
         .object_ccd
         .as_ref()
         .expect("a CCD detector with obstacles has both stage groups");
-    compiled.map(|k| bind_object_entry(device, k, meshes, object))
+    compiled.map(|k| bind_object_entry(device, k, meshes, object, false))
 }
 
 fn bind_object_entry(
@@ -87,8 +103,12 @@ fn bind_object_entry(
     k: &Compiled,
     (cloth, obstacle, uniform): Meshes<'_>,
     object: &ObjectBuffers,
+    impacts: bool,
 ) -> Bound {
     let resolve = |res: Res| match res {
+        Res::ObjectVertexFace if impacts => whole(&object.vertex_face_ccd),
+        Res::ObjectFaceVertex if impacts => whole(&object.face_vertex_ccd),
+        Res::ObjectEdgeEdge if impacts => whole(&object.edge_edge_ccd),
         Res::ObjectParams => whole(uniform),
         Res::ObstacleNodes => obstacle.resolve(Res::Nodes, 0),
         Res::ObstacleTriangles => obstacle.resolve(Res::Triangles, 0),

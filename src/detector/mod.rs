@@ -24,7 +24,7 @@ use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::pipelines::Pipelines;
 use crate::sizes::{BufferSizes, Capacities, OrderPlan, Plan, TreeShape};
-use crate::stages::{CcdKernels, Kernels};
+use crate::stages::{CcdKernels, Kernels, ObjectKernels};
 use crate::topology::{check_positions, check_thickness, Topology};
 use crate::types::{Params, PAD_REL};
 use bind::Bound;
@@ -79,6 +79,8 @@ pub struct Detector {
     obstacles: Vec<obstacle::Obstacle>,
     /// The cloth_object lists (placeholders while there are no obstacles).
     object: obstacle::ObjectBuffers,
+    /// With CCD and obstacles: `cloth_object_order` bound over the impact lists.
+    impact_order: Option<ObjectKernels<Bound>>,
     /// Grow-only staging per list (pairs, vertex-face, edge-edge, the CCD lists, then the
     /// cloth–object vertex-face, face-vertex, edge-edge) for record readback.
     staging: [Option<wgpu::Buffer>; readback::LISTS],
@@ -192,6 +194,7 @@ impl Detector {
             last_counts: None,
             obstacles: Vec::new(),
             object: obstacle::ObjectBuffers::new(device, &capacities, 0),
+            impact_order: None,
             staging: Default::default(),
             mapped: [false; readback::LISTS],
             second_trips: 0,

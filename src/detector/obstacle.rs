@@ -12,7 +12,7 @@ use crate::mesh::Mesh;
 use crate::sizes::{BufferSizes, Capacities, ObjectSizes, Plan, TreeShape};
 use crate::stages::{Kernels, ObjectCcdKernels, ObjectKernels};
 use crate::topology::{check_positions, Topology};
-use crate::types::{ObjectParams, Params};
+use crate::types::{ObjectParams, Params, C_OVF, C_OVF_CCD};
 
 /// An obstacle of one detector: its index in add order (0, 1, ...).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -32,7 +32,7 @@ pub struct ObstacleBuffers<'a> {
 /// The cloth–object lists on the GPU, in canonical order (unless the frame's flags have
 /// `FLAG_UNORDERED`, as for the self lists).
 /// Counts in `counters` slots `C_OVF`, `C_OFV`, `C_OEE` (5, 6, 7); the continuous impacts
-/// (with [`Config::ccd`](crate::Config::ccd), as written: unordered) in `C_OVF_CCD`,
+/// (with [`Config::ccd`](crate::Config::ccd), in canonical order too) in `C_OVF_CCD`,
 /// `C_OFV_CCD`, `C_OEE_CCD` (11, 12, 13).
 pub struct ClothObjectBuffers<'a> {
     pub vertex_face: &'a wgpu::Buffer,
@@ -83,13 +83,16 @@ pub struct ObjectBuffers {
     pub vertex_face_sorted: wgpu::Buffer,
     pub face_vertex_sorted: wgpu::Buffer,
     pub edge_edge_sorted: wgpu::Buffer,
-    /// `cloth_object_ccd`'s impacts, as written (the host orders them).
+    /// `cloth_object_ccd`'s impacts, in canonical order once `cloth_object_order` has run
+    /// over them (the `*_sorted` lists are its scratch for both passes).
     pub vertex_face_ccd: wgpu::Buffer,
     pub face_vertex_ccd: wgpu::Buffer,
     pub edge_edge_ccd: wgpu::Buffer,
     /// The ordering's indirect grid at 0, obstacle o's narrow-phase grid at 16 (o + 1).
     pub args: wgpu::Buffer,
     pub ranges: wgpu::Buffer,
+    /// `cloth_object_order`'s uniform for its pass over the impact lists.
+    pub impact_order_params: wgpu::Buffer,
 }
 
 impl ObjectBuffers {
@@ -117,9 +120,21 @@ impl ObjectBuffers {
             vertex_face: make("selvedge.cloth_object.vertex_face", sizes.vf, st),
             face_vertex: make("selvedge.cloth_object.face_vertex", sizes.fv, st),
             edge_edge: make("selvedge.cloth_object.edge_edge", sizes.ee, st),
-            vertex_face_sorted: make("selvedge.cloth_object.vertex_face_sorted", sizes.vf, st),
-            face_vertex_sorted: make("selvedge.cloth_object.face_vertex_sorted", sizes.fv, st),
-            edge_edge_sorted: make("selvedge.cloth_object.edge_edge_sorted", sizes.ee, st),
+            vertex_face_sorted: make(
+                "selvedge.cloth_object.vertex_face_sorted",
+                sizes.vf.max(sizes.ccd),
+                st,
+            ),
+            face_vertex_sorted: make(
+                "selvedge.cloth_object.face_vertex_sorted",
+                sizes.fv.max(sizes.ccd),
+                st,
+            ),
+            edge_edge_sorted: make(
+                "selvedge.cloth_object.edge_edge_sorted",
+                sizes.ee.max(sizes.ccd),
+                st,
+            ),
             vertex_face_ccd: make("selvedge.cloth_object_ccd.vertex_face", sizes.ccd, st),
             face_vertex_ccd: make("selvedge.cloth_object_ccd.face_vertex", sizes.ccd, st),
             edge_edge_ccd: make("selvedge.cloth_object_ccd.edge_edge", sizes.ccd, st),
@@ -129,6 +144,11 @@ impl ObjectBuffers {
                 wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::INDIRECT,
             ),
             ranges: make("selvedge.cloth_object.ranges", sizes.ranges, st),
+            impact_order_params: make(
+                "selvedge.cloth_object_order.impact_params",
+                std::mem::size_of::<ObjectParams>() as u64,
+                wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            ),
             sizes,
         }
     }
@@ -273,9 +293,31 @@ impl Detector {
                 cap_ee: caps.cloth_object_ee,
                 end_offset: o.buffers.end_positions.offset_words,
                 cap_ccd: caps.cloth_object_ccd,
-                _pad: [0; 2],
+                order_counters: C_OVF as u32,
+                _pad: 0,
             };
             queue.write_buffer(&o.uniform, 0, bytemuck::bytes_of(&uniform));
+            if i == 0 && self.config.ccd {
+                // The impact lists' ordering: obstacle 0's values, the impact lists' counters
+                // and capacity.
+                let c = caps.cloth_object_ccd;
+                let impacts = ObjectParams {
+                    order_counters: C_OVF_CCD as u32,
+                    cap_vf: c,
+                    cap_fv: c,
+                    cap_ee: c,
+                    ..uniform
+                };
+                let u = &self.object.impact_order_params;
+                queue.write_buffer(u, 0, bytemuck::bytes_of(&impacts));
+                let meshes = (&self.buffers, &o.buffers, u);
+                self.impact_order = Some(bind::bind_impact_order(
+                    &self.device,
+                    &self.pipelines,
+                    meshes,
+                    &self.object,
+                ));
+            }
             let meshes = (&self.buffers, &o.buffers, &o.uniform);
             o.object = Some(bind::bind_object(
                 &self.device,

@@ -169,9 +169,8 @@ impl Detector {
 
     /// Everything in one call: builds if needed, runs a frame, and reads back the contacts
     /// (and the triangle pairs with [`Config::read_pairs`](crate::Config::read_pairs)) in
-    /// canonical order, as the GPU ordered them (the self CCD impacts too; the cloth–object
-    /// impacts, few and written unordered, are sorted here). On overflow grows and reruns (or
-    /// errors, per [`OverflowPolicy`]).
+    /// canonical order, as the GPU ordered them (the CCD impacts too). On overflow grows and
+    /// reruns (or errors, per [`OverflowPolicy`]).
     ///
     /// # Performance
     /// One submission and one wait: the records are copied in the frame's own submission,

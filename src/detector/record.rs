@@ -252,6 +252,21 @@ impl Detector {
         kn.order_scatter.dispatch_indirect(&mut pass, args, 0);
         kn.order_rank.dispatch_indirect(&mut pass, args, 0);
         kn.order_check.dispatch_indirect(&mut pass, args, 0);
+        drop(pass);
+        if let Some(kn) = &self.impact_order {
+            // The impact lists, the same way (their own uniform, the buckets cleared again).
+            encoder.clear_buffer(&b.buckets, 0, None);
+            let label = "selvedge.cloth_object_ccd_order";
+            let mut pass = Profiler::begin_pass(encoder, label, profiler);
+            kn.order_prepare.dispatch(&mut pass, 0, one);
+            kn.order_count.dispatch_indirect(&mut pass, args, 0);
+            cloth.scan_blocks.dispatch(&mut pass, 0, order.blocks);
+            cloth.scan_sums.dispatch(&mut pass, 0, one);
+            cloth.scan_add.dispatch(&mut pass, 0, order.blocks);
+            kn.order_scatter.dispatch_indirect(&mut pass, args, 0);
+            kn.order_rank.dispatch_indirect(&mut pass, args, 0);
+            kn.order_check.dispatch_indirect(&mut pass, args, 0);
+        }
     }
 }
 

@@ -96,8 +96,9 @@ struct ObjectParams {
     cap_ee: u32,
     end_offset: u32, // CCD: the obstacle's first end-of-step position, in words (stride pos_stride)
     cap_ccd: u32,    // records per cloth_object_ccd list; 0: no continuous cloth-object tests
-    _pad0: u32,
-    _pad1: u32,
+    order_counters: u32, // cloth_object_order: first of its lists' three counter slots (C_OVF or
+                         // C_OVF_CCD, the caps then cap_ccd)
+    _pad: u32,
 }
 
 // A (cloth triangle, obstacle triangle) candidate: indices, both ownership masks (cloth in bits
