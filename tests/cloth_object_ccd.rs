@@ -577,3 +577,52 @@ fn impact_lists_overflow_with_exact_counts_and_regrow() {
     assert_eq!(c.cloth_object_ccd() as usize, longest, "{err}");
     assert!(matches!(err, Error::Overflow { .. }), "{err}");
 }
+
+#[test]
+fn a_long_impact_segment_is_ordered_on_the_gpu_up_to_the_rank_limit() {
+    // One cloth triangle dropped through m x m small static obstacle triangles: its
+    // face-vertex impact segment holds all 3 m^2 obstacle vertices. m = 42: 5,292 records,
+    // ranked on the GPU; m = 56: 9,408, past the rank limit (8,192), so copied complete and
+    // unordered and sorted on the host. Both equal the CPU mirror.
+    let g = gpu();
+    let cloth = Mesh::new(
+        vec![[-1.0, -1.0, 0.1], [3.0, -1.0, 0.1], [-1.0, 3.0, 0.1]],
+        vec![[0, 1, 2]],
+    );
+    let end = shift(&cloth.positions, [0.0, 0.0, -0.2]);
+    for (m, host_sorts) in [(42u32, 0), (56, 1)] {
+        let cell = 1.0 / m as f32;
+        let mut soup = Mesh::new(Vec::new(), Vec::new());
+        for i in 0..m * m {
+            let (x, y) = ((i % m) as f32 * cell, (i / m) as f32 * cell);
+            let at = soup.positions.len() as u32;
+            soup.positions.extend([
+                [x, y, 0.0],
+                [x + 0.3 * cell, y, 0.0],
+                [x, y + 0.3 * cell, 0.0],
+            ]);
+            soup.triangles.push([at, at + 1, at + 2]);
+        }
+        let mut det = Detector::new(
+            &g.device,
+            &g.queue,
+            g.pipelines.clone(),
+            &cloth,
+            ccd_config(0.0),
+        )
+        .unwrap();
+        det.write_end_positions(&g.queue, &end).unwrap();
+        det.add_obstacle(&g.queue, &soup).unwrap();
+        let found = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+        let c = &found.cloth_object;
+        assert_eq!(c.face_vertex_ccd.len(), 3 * (m * m) as usize, "m = {m}");
+        assert!(c.is_canonical(), "m = {m}");
+        assert_eq!(det.host_sorts(), host_sorts, "m = {m}: host sorts");
+        let still = soup.positions.clone();
+        matches_mirror(
+            &format!("m = {m}"),
+            c,
+            &cpu_step((&cloth, &end), &[(&soup, &still[..])], 0.0),
+        );
+    }
+}
