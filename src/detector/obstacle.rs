@@ -196,7 +196,7 @@ impl Detector {
         let device = self.device.clone();
         let shape = TreeShape::new(topology.num_triangles());
         let plan = Plan::new(shape, self.config.schedule);
-        let sizes = BufferSizes::new(
+        let mut sizes = BufferSizes::new(
             topology.num_vertices,
             topology.edges.len() as u32,
             &shape,
@@ -207,23 +207,27 @@ impl Detector {
         check_limits(&device, sizes.largest())?;
         let object_sizes = ObjectSizes::new(&self.capacities, self.obstacles.len() as u32 + 1);
         check_limits(&device, object_sizes.largest())?;
-        // With CCD a host obstacle gets end-of-step positions of its own; an engine buffer's
-        // obstacle is bound as its own end (no motion within the step).
+        // With CCD a host obstacle gets end-of-step positions of its own (in gpu_bytes as the
+        // cloth's are); an engine buffer's obstacle is bound as its own end (no motion within
+        // the step).
         let end = match (&positions, self.config.ccd) {
             (Some(p), true) => Some(p.clone()),
-            (None, true) => Some(PositionBuffer {
-                buffer: device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("selvedge.obstacle.end_positions"),
-                    size: 12 * u64::from(topology.num_vertices.max(1)),
-                    usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-                    mapped_at_creation: false,
-                }),
-                binding_offset: 0,
-                binding_size: 12 * u64::from(topology.num_vertices.max(1)),
-                offset_words: 0,
-                stride_words: 3,
-                owned: true,
-            }),
+            (None, true) => {
+                sizes.end_positions = 12 * u64::from(topology.num_vertices.max(1));
+                Some(PositionBuffer {
+                    buffer: device.create_buffer(&wgpu::BufferDescriptor {
+                        label: Some("selvedge.obstacle.end_positions"),
+                        size: sizes.end_positions,
+                        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+                        mapped_at_creation: false,
+                    }),
+                    binding_offset: 0,
+                    binding_size: sizes.end_positions,
+                    offset_words: 0,
+                    stride_words: 3,
+                    owned: true,
+                })
+            }
             (_, false) => None,
         };
         let buffers = Buffers::new(

@@ -129,9 +129,9 @@ impl Run {
                 .detector
                 .write_obstacle_positions(queue, id, &moved.positions);
             if let Some(g) = &mut self.cloth.guard {
-                // Over this step the walls move from where the last one left them.
-                let before = self.scene.obstacle_mesh(self.step.saturating_sub(1));
-                g.move_obstacle(queue, &before, &moved);
+                // Where the walls end the step: the guard cannot hold kinematic walls back,
+                // so it checks the cloth's motion against their end pose (see guard.wgsl).
+                g.place_obstacle(queue, &moved);
             }
         }
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -170,8 +170,13 @@ impl Run {
                 det.check(&gc)?;
                 det.observe_visits(gc.visits());
             }
-            let object = gc.cloth_object_vf_ccd + gc.cloth_object_fv_ccd + gc.cloth_object_ee_ccd;
-            self.guard_stops += u32::from(gc.vertex_face_ccd + gc.edge_edge_ccd + object > 0);
+            // Stopped short of an impact, or undone (lists past capacity, a traversal cut short).
+            let stopped = gc.vertex_face_ccd > 0
+                || gc.edge_edge_ccd > 0
+                || gc.cloth_object_ccd() > 0
+                || !gc.contacts_exact()
+                || gc.overflowed();
+            self.guard_stops += u32::from(stopped);
         }
         self.step += 1;
         self.last_counts = c;

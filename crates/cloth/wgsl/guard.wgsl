@@ -2,12 +2,16 @@
 // detector with CCD at thickness 0 finds the earliest time t at which any two of the cloth's
 // features (or a cloth feature and an obstacle's) may touch on the straight path from prev (the step's start) to pos; the whole cloth
 // then moves SAFETY * t of its step. That path is a prefix of the checked one, ending before
-// its earliest impact, so the step tunnels nowhere (IPC's CCD-filtered step, in one round).
+// its earliest impact, so the cloth's step tunnels nowhere (IPC's CCD-filtered step, in one
+// round).
 // `earliest` (one thread per impact record, grid-stride): the smallest t of both impact lists,
-//   as an atomic max of its complemented bits (0 = no impact). Lists that overflowed, or a
-//   traversal cut short, count as an impact at t = 0: the step is undone rather than trusted.
-// `earliest_object` (with an obstacle: the cloth-object impact lists, the same way; the
-//   obstacle moves within the step as the scene moves it).
+//   as an atomic max of its complemented bits (0 = no impact). Lists that overflowed, a
+//   traversal cut short or a wrapped counter count as an impact at t = 0: the step is undone
+//   rather than trusted.
+// `earliest_object` (with an obstacle: the cloth-object impact lists, the same way). The
+//   obstacle stands where the step leaves it: the guard stops the cloth, not kinematic walls,
+//   so the cloth's own motion is what it checks (a wall's sweep through a resting cloth is the
+//   proximity response's and the step clamp's to handle).
 // `stop_short` (one thread per vertex): pos = prev + (pos - prev) * SAFETY * t when there was one.
 // Inputs: guard params, the guard detector's counters and impact lists. In/out: pos, earliest.
 
@@ -47,7 +51,7 @@ fn earliest(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgrou
     let nvf = counters[C_VF_CCD];
     let nee = counters[C_EE_CCD];
     let short = counters[C_PAIRS] > guard.cap_pairs || nvf > guard.cap_ccd || nee > guard.cap_ccd
-        || (counters[C_FLAGS] & FLAG_LOOP_CUT) != 0u;
+        || (counters[C_FLAGS] & (FLAG_LOOP_CUT | FLAG_WRAPPED)) != 0u;
     if short && start == 0u {
         note(0.0);
     }
@@ -67,7 +71,8 @@ fn earliest_object(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_w
     let nvf = counters[C_OVF_CCD];
     let nfv = counters[C_OFV_CCD];
     let nee = counters[C_OEE_CCD];
-    let short = counters[C_OPAIRS] > guard.cap_object_pairs || max(max(nvf, nfv), nee) > cap;
+    let short = counters[C_OPAIRS] > guard.cap_object_pairs || max(max(nvf, nfv), nee) > cap
+        || (counters[C_FLAGS] & FLAG_WRAPPED) != 0u;
     if short && start == 0u {
         note(0.0);
     }

@@ -1,6 +1,6 @@
 //! `Scene::ccd`'s guard (wgsl/guard.wgsl): a second detector, CCD at thickness 0 from the step's
-//! start (`prev`) to its end (`positions`), with the scene's obstacle mesh moving as the scene
-//! moves it, and the step stopped short of its earliest impact.
+//! start (`prev`) to its end (`positions`), with the scene's obstacle mesh where the step leaves
+//! it, and the step stopped short of its earliest impact.
 
 use std::sync::Arc;
 
@@ -102,14 +102,13 @@ impl Guard {
         })
     }
 
-    /// The obstacle over this step: from `start` to `end` (the scene's moving walls).
-    pub fn move_obstacle(&mut self, queue: &wgpu::Queue, start: &Mesh, end: &Mesh) {
+    /// The obstacle where this step ends (the scene's moving walls), static over the step:
+    /// the guard stops the cloth, not the walls, so the cloth's motion is checked against the
+    /// pose the walls keep.
+    pub fn place_obstacle(&mut self, queue: &wgpu::Queue, at: &Mesh) {
         if let Some((id, _)) = self.obstacle {
             self.detector
-                .write_obstacle_positions(queue, id, &start.positions);
-            self.detector
-                .write_obstacle_end_positions(queue, id, &end.positions)
-                .expect("a host obstacle of a CCD detector");
+                .write_obstacle_positions(queue, id, &at.positions);
         }
     }
 
@@ -193,11 +192,13 @@ impl Guard {
             _pad: [0; 3],
         };
         queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&p));
+        // Its detector's passes go unprofiled: they carry the main detector's labels, whose
+        // times `Run::stage_ms` would take for the main detector's (`cloth.guard` below is the
+        // guard's own pass).
         if self.detector.needs_build() {
-            self.detector
-                .record_build(encoder, PassMode::Fused, profiler.as_deref_mut());
+            self.detector.record_build(encoder, PassMode::Fused, None);
         }
-        let frame = self.detector.record_frame(encoder, profiler.as_deref_mut());
+        let frame = self.detector.record_frame(encoder, None);
         encoder.clear_buffer(&self.first, 0, None);
         let mut pass = Profiler::begin_pass(encoder, "cloth.guard", &mut profiler);
         pass.set_pipeline(&kernels.guard_earliest);
