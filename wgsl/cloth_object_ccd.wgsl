@@ -56,6 +56,17 @@ fn obstacle_end(i: u32) -> vec3<f32> {
         obstacle_end_positions[o + 2u]);
 }
 
+// A moving vertex against a moving face (p0 against p1 p2 p3): the earliest t and the face's
+// weights at t, or t = -1.
+fn vertex_face_at(qs: Quad, qe: Quad) -> vec4<f32> {
+    let t = impact(qs, qe, true, 2.0 * params.half_h);
+    if (t < 0.0) {
+        return vec4<f32>(-1.0, 0.0, 0.0, 0.0);
+    }
+    let m = lerp_quad(qs, qe, t);
+    return vec4<f32>(t, point_triangle(m.p0, m.p1, m.p2, m.p3).yzw);
+}
+
 // This thread's pair of the obstacle's range, or none past its end.
 fn pair_of(wid: vec3<u32>, nwg: vec3<u32>, lid: vec3<u32>) -> vec2<u32> {
     let range = pair_ranges[object.obstacle];
@@ -83,17 +94,14 @@ fn vertex_face(
         if ((mc & (1u << s)) == 0u) {
             continue;
         }
-        let qs = Quad(cloth_at(ic[s]), so[0], so[1], so[2]);
-        let qe = Quad(cloth_end(ic[s]), eo[0], eo[1], eo[2]);
-        let t = impact(qs, qe, true, 2.0 * params.half_h);
-        if (t < 0.0) {
+        let r = vertex_face_at(Quad(cloth_at(ic[s]), so[0], so[1], so[2]),
+            Quad(cloth_end(ic[s]), eo[0], eo[1], eo[2]));
+        if (r.x < 0.0) {
             continue;
         }
-        let m = lerp_quad(qs, qe, t);
-        let r = point_triangle(m.p0, m.p1, m.p2, m.p3);
         let slot = count_add(C_OVF_CCD);
         if (slot < object.cap_ccd) {
-            ovf[slot] = ObstacleVertexFaceCcd(ic[s], object.obstacle, pr.tris.y, t, r.y, r.z,
+            ovf[slot] = ObstacleVertexFaceCcd(ic[s], object.obstacle, pr.tris.y, r.x, r.y, r.z,
                 r.w, 0u);
         }
     }
@@ -119,17 +127,14 @@ fn face_vertex(
         if ((mo & (1u << s)) == 0u) {
             continue;
         }
-        let qs = Quad(obstacle_at(io[s]), sc[0], sc[1], sc[2]);
-        let qe = Quad(obstacle_end(io[s]), ec[0], ec[1], ec[2]);
-        let t = impact(qs, qe, true, 2.0 * params.half_h);
-        if (t < 0.0) {
+        let r = vertex_face_at(Quad(obstacle_at(io[s]), sc[0], sc[1], sc[2]),
+            Quad(obstacle_end(io[s]), ec[0], ec[1], ec[2]));
+        if (r.x < 0.0) {
             continue;
         }
-        let m = lerp_quad(qs, qe, t);
-        let r = point_triangle(m.p0, m.p1, m.p2, m.p3);
         let slot = count_add(C_OFV_CCD);
         if (slot < object.cap_ccd) {
-            ofv[slot] = ObstacleFaceVertexCcd(pr.tris.x, object.obstacle, io[s], t, r.y, r.z,
+            ofv[slot] = ObstacleFaceVertexCcd(pr.tris.x, object.obstacle, io[s], r.x, r.y, r.z,
                 r.w, 0u);
         }
     }

@@ -31,6 +31,14 @@ fn lerp(s: &Quad, e: &Quad, t: f32) -> Quad {
     std::array::from_fn(|i| s[i] + (e[i] - s[i]) * t)
 }
 
+/// `vertex_face_at`: a moving vertex against a moving face, the earliest t and the face's
+/// weights at t.
+fn vertex_face_at(qs: &Quad, qe: &Quad, h: f32) -> Option<(f32, [f32; 3])> {
+    let t = impact(qs, qe, true, h)?;
+    let m = lerp(qs, qe, t);
+    Some((t, point_triangle(m[0], m[1], m[2], m[3]).1))
+}
+
 /// The three entries over one obstacle's pairs (each list in pair order).
 pub fn ccd(cloth: Motion<'_>, obstacle: Motion<'_>, id: u32, pairs: &[ObjectPair], h: f32) -> Raw {
     let at = |p: &[[f32; 3]], i: u32| Vec3::from_array(p[i as usize]);
@@ -48,9 +56,7 @@ pub fn ccd(cloth: Motion<'_>, obstacle: Motion<'_>, id: u32, pairs: &[ObjectPair
             }
             let qs = [sc[s], so[0], so[1], so[2]];
             let qe = [ec[s], eo[0], eo[1], eo[2]];
-            if let Some(t) = impact(&qs, &qe, true, h) {
-                let m = lerp(&qs, &qe, t);
-                let (_, bary) = point_triangle(m[0], m[1], m[2], m[3]);
+            if let Some((t, bary)) = vertex_face_at(&qs, &qe, h) {
                 out.0.push(GpuObstacleVertexFaceCcd {
                     v: ic[s],
                     obstacle: id,
@@ -67,9 +73,7 @@ pub fn ccd(cloth: Motion<'_>, obstacle: Motion<'_>, id: u32, pairs: &[ObjectPair
             }
             let qs = [so[s], sc[0], sc[1], sc[2]];
             let qe = [eo[s], ec[0], ec[1], ec[2]];
-            if let Some(t) = impact(&qs, &qe, true, h) {
-                let m = lerp(&qs, &qe, t);
-                let (_, bary) = point_triangle(m[0], m[1], m[2], m[3]);
+            if let Some((t, bary)) = vertex_face_at(&qs, &qe, h) {
                 out.1.push(GpuObstacleFaceVertexCcd {
                     f: ct,
                     obstacle: id,

@@ -52,36 +52,31 @@ fn whole(buffer: &wgpu::Buffer) -> wgpu::BufferBinding<'_> {
 /// The cloth's buffers, one obstacle's and its `ObjectParams` uniform.
 pub(super) type Meshes<'a> = (&'a Buffers, &'a Buffers, &'a wgpu::Buffer);
 
+/// Which cloth–object lists a bind group names as `ObjectVertexFace`, `ObjectFaceVertex` and
+/// `ObjectEdgeEdge`.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(super) enum Lists {
+    Contacts,
+    /// `cloth_object_order`'s pass over the impact lists (their records keep the keys in the
+    /// contacts' words, see the shader).
+    Impacts,
+}
+
 /// `cloth_object`'s bind groups for one obstacle: cloth resources from the cloth's buffers,
 /// `Obstacle*` from the obstacle's, the shared lists from `object` (again after any of them is
-/// replaced).
+/// replaced), the three record lists `lists`.
 pub(super) fn bind_object(
     device: &wgpu::Device,
     pipelines: &Pipelines,
     meshes: Meshes<'_>,
     object: &ObjectBuffers,
+    lists: Lists,
 ) -> ObjectKernels<Bound> {
     let compiled = pipelines
         .object
         .as_ref()
         .expect("add_obstacle checks the stages");
-    compiled.map(|k| bind_object_entry(device, k, meshes, object, false))
-}
-
-/// `cloth_object_order`'s bind groups for its pass over the impact lists (`meshes` with the
-/// impact ordering's uniform): the entries of [`bind_object`] with the three lists swapped
-/// for the impact lists (same key words, see the shader).
-pub(super) fn bind_impact_order(
-    device: &wgpu::Device,
-    pipelines: &Pipelines,
-    meshes: Meshes<'_>,
-    object: &ObjectBuffers,
-) -> ObjectKernels<Bound> {
-    let compiled = pipelines
-        .object
-        .as_ref()
-        .expect("add_obstacle checks the stages");
-    compiled.map(|k| bind_object_entry(device, k, meshes, object, true))
+    compiled.map(|k| bind_object_entry(device, k, meshes, object, lists))
 }
 
 /// `cloth_object_ccd`'s bind groups for one obstacle, as [`bind_object`].
@@ -95,7 +90,7 @@ pub(super) fn bind_object_ccd(
         .object_ccd
         .as_ref()
         .expect("a CCD detector with obstacles has both stage groups");
-    compiled.map(|k| bind_object_entry(device, k, meshes, object, false))
+    compiled.map(|k| bind_object_entry(device, k, meshes, object, Lists::Contacts))
 }
 
 fn bind_object_entry(
@@ -103,8 +98,9 @@ fn bind_object_entry(
     k: &Compiled,
     (cloth, obstacle, uniform): Meshes<'_>,
     object: &ObjectBuffers,
-    impacts: bool,
+    lists: Lists,
 ) -> Bound {
+    let impacts = lists == Lists::Impacts;
     let resolve = |res: Res| match res {
         Res::ObjectVertexFace if impacts => whole(&object.vertex_face_ccd),
         Res::ObjectFaceVertex if impacts => whole(&object.face_vertex_ccd),

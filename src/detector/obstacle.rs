@@ -315,11 +315,12 @@ impl Detector {
                 let u = &self.object.impact_order_params;
                 queue.write_buffer(u, 0, bytemuck::bytes_of(&impacts));
                 let meshes = (&self.buffers, &o.buffers, u);
-                self.impact_order = Some(bind::bind_impact_order(
+                self.impact_order = Some(bind::bind_object(
                     &self.device,
                     &self.pipelines,
                     meshes,
                     &self.object,
+                    bind::Lists::Impacts,
                 ));
             }
             let meshes = (&self.buffers, &o.buffers, &o.uniform);
@@ -328,6 +329,7 @@ impl Detector {
                 &self.pipelines,
                 meshes,
                 &self.object,
+                bind::Lists::Contacts,
             ));
             o.object_ccd = self.config.ccd.then(|| {
                 bind::bind_object_ccd(&self.device, &self.pipelines, meshes, &self.object)

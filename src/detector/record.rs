@@ -7,7 +7,7 @@ use crate::buffers::Buffers;
 use crate::config::PassMode;
 use crate::profile::Profiler;
 use crate::sizes::{fold_groups, Dispatch, OrderPlan, Plan, SortStep, WG_TRAVERSE, WG_WIDE};
-use crate::stages::Kernels;
+use crate::stages::{Kernels, ObjectKernels};
 
 /// Byte offset of `canonical_order`'s indirect grid in the args buffer (WGSL ARGS = word 4).
 const ORDER_ARGS: u64 = 16;
@@ -235,15 +235,39 @@ impl Detector {
             }
         }
         drop(pass);
-        // cloth_object_order over the cloth's buckets, with canonical_order's scan.
-        let (b, cloth, order) = (&self.buffers, &self.kernels, &self.order);
+        // cloth_object_order over the cloth's buckets, with canonical_order's scan; with CCD
+        // again over the impact lists (their own uniform and bind groups).
         let kn = self.obstacles[0]
             .object
             .as_ref()
             .expect("cloth_object bound");
+        let label = "selvedge.cloth_object_order";
+        self.record_object_order(encoder, label, profiler, kn);
+        if let Some(kn) = &self.impact_order {
+            let label = "selvedge.cloth_object_ccd_order";
+            self.record_object_order(encoder, label, profiler, kn);
+        }
+    }
+}
+
+impl Detector {
+    /// One `cloth_object_order` pass over the lists `kn` is bound to: the cloth's buckets
+    /// cleared, count, canonical_order's scan, scatter, rank and check.
+    fn record_object_order(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        label: &'static str,
+        profiler: &mut Option<&mut Profiler>,
+        kn: &ObjectKernels<Bound>,
+    ) {
+        let (b, cloth, order, args) =
+            (&self.buffers, &self.kernels, &self.order, &self.object.args);
+        let one = Dispatch {
+            slot: 0,
+            groups: [1, 1],
+        };
         encoder.clear_buffer(&b.buckets, 0, None);
-        let mut pass = Profiler::begin_pass(encoder, "selvedge.cloth_object_order", profiler);
-        let args = &self.object.args;
+        let mut pass = Profiler::begin_pass(encoder, label, profiler);
         kn.order_prepare.dispatch(&mut pass, 0, one);
         kn.order_count.dispatch_indirect(&mut pass, args, 0);
         cloth.scan_blocks.dispatch(&mut pass, 0, order.blocks);
@@ -252,21 +276,6 @@ impl Detector {
         kn.order_scatter.dispatch_indirect(&mut pass, args, 0);
         kn.order_rank.dispatch_indirect(&mut pass, args, 0);
         kn.order_check.dispatch_indirect(&mut pass, args, 0);
-        drop(pass);
-        if let Some(kn) = &self.impact_order {
-            // The impact lists, the same way (their own uniform, the buckets cleared again).
-            encoder.clear_buffer(&b.buckets, 0, None);
-            let label = "selvedge.cloth_object_ccd_order";
-            let mut pass = Profiler::begin_pass(encoder, label, profiler);
-            kn.order_prepare.dispatch(&mut pass, 0, one);
-            kn.order_count.dispatch_indirect(&mut pass, args, 0);
-            cloth.scan_blocks.dispatch(&mut pass, 0, order.blocks);
-            cloth.scan_sums.dispatch(&mut pass, 0, one);
-            cloth.scan_add.dispatch(&mut pass, 0, order.blocks);
-            kn.order_scatter.dispatch_indirect(&mut pass, args, 0);
-            kn.order_rank.dispatch_indirect(&mut pass, args, 0);
-            kn.order_check.dispatch_indirect(&mut pass, args, 0);
-        }
     }
 }
 
