@@ -5,41 +5,12 @@
 mod common;
 
 use common::ccd::{
-    check_no_miss, check_no_miss_within, cpu_ccd, gpu_ccd, gpu_discrete, reference, ANY_EARLIER,
+    check_no_miss, check_no_miss_within, cpu_ccd, gpu_ccd, gpu_discrete, random_soup, reference,
+    sheet, shift, ANY_EARLIER,
 };
 use selvedge::Mesh;
 
 type Step = (Mesh, Vec<[f32; 3]>);
-
-fn shift(p: &[[f32; 3]], d: [f32; 3]) -> Vec<[f32; 3]> {
-    p.iter()
-        .map(|q| [q[0] + d[0], q[1] + d[1], q[2] + d[2]])
-        .collect()
-}
-
-/// An n x n grid of quads (two triangles each) of side `size` in the plane z = 0 from `origin`.
-fn sheet(n: u32, size: f32, origin: [f32; 3], first: u32) -> (Vec<[f32; 3]>, Vec<[u32; 3]>) {
-    let cell = size / n as f32;
-    let mut p = Vec::new();
-    for j in 0..=n {
-        for i in 0..=n {
-            p.push([
-                origin[0] + i as f32 * cell,
-                origin[1] + j as f32 * cell,
-                origin[2],
-            ]);
-        }
-    }
-    let id = |i: u32, j: u32| first + j * (n + 1) + i;
-    let mut t = Vec::new();
-    for j in 0..n {
-        for i in 0..n {
-            t.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-            t.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    (p, t)
-}
 
 /// A sheet dropped through a resting one in one step (z = 0.5 to z = -0.5), offset in x and y
 /// so no vertex meets an edge exactly.
@@ -91,31 +62,6 @@ fn crossing_edges() -> Step {
         .chain(p[3..].iter().copied())
         .collect();
     (Mesh::new(p, vec![[0, 1, 2], [3, 4, 5]]), end)
-}
-
-/// A seeded soup of small triangles in the unit cube, each vertex moving up to `reach`.
-fn random_soup(seed: u64, triangles: u32, reach: f32) -> Step {
-    let mut s = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
-    let mut rnd = move || {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        (s >> 40) as f32 / (1u64 << 24) as f32
-    };
-    let mut p = Vec::new();
-    let mut end = Vec::new();
-    for _ in 0..triangles {
-        let c = [rnd(), rnd(), rnd()];
-        for _ in 0..3 {
-            let q = [0, 1, 2].map(|i| c[i] + 0.3 * (rnd() - 0.5));
-            end.push([0, 1, 2].map(|i| q[i] + reach * 2.0 * (rnd() - 0.5)));
-            p.push(q);
-        }
-    }
-    let t = (0..triangles)
-        .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
-        .collect();
-    (Mesh::new(p, t), end)
 }
 
 fn no_discrete_contacts(name: &str, (mesh, end): &Step, h: f32) {

@@ -6,9 +6,8 @@
 
 mod common;
 
-use common::ccd::{Reference, ANY_EARLIER, T_EARLY, T_LATE};
+use common::ccd::{self, f64s, random_soup, shift, Reference, ANY_EARLIER, T_EARLY, T_LATE};
 use common::gpu;
-use glam::DVec3;
 use selvedge::cpu::brute_force::ccd::{all_pairs, Toi};
 use selvedge::cpu::cloth_object::CpuObstacle;
 use selvedge::cpu::CpuPipeline;
@@ -19,33 +18,9 @@ use selvedge::{
 /// A mesh from `start` to `end` over the step.
 type Moving<'a> = (&'a Mesh, &'a [[f32; 3]]);
 
-fn shift(p: &[[f32; 3]], d: [f32; 3]) -> Vec<[f32; 3]> {
-    p.iter()
-        .map(|q| std::array::from_fn(|i| q[i] + d[i]))
-        .collect()
-}
-
-/// An n x n grid of quads of side `size` in the plane z = origin.z.
+/// An n x n grid of side `size` in the plane z = origin.z, as a mesh.
 fn sheet(n: u32, size: f32, origin: [f32; 3]) -> Mesh {
-    let cell = size / n as f32;
-    let mut p = Vec::new();
-    for j in 0..=n {
-        for i in 0..=n {
-            p.push([
-                origin[0] + i as f32 * cell,
-                origin[1] + j as f32 * cell,
-                origin[2],
-            ]);
-        }
-    }
-    let id = |i: u32, j: u32| j * (n + 1) + i;
-    let mut t = Vec::new();
-    for j in 0..n {
-        for i in 0..n {
-            t.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-            t.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
+    let (p, t) = ccd::sheet(n, size, origin, 0);
     Mesh::new(p, t)
 }
 
@@ -114,12 +89,6 @@ fn cpu_step(cloth: Moving<'_>, obstacles: &[Moving<'_>], h: f32) -> ClothObjectC
     cpu.cloth_object_ccd(&topo, (&cloth.0.positions, cloth.1), &with, h)
 }
 
-fn f64s(p: &[[f32; 3]]) -> Vec<DVec3> {
-    p.iter()
-        .map(|q| DVec3::new(q[0] as f64, q[1] as f64, q[2] as f64))
-        .collect()
-}
-
 /// The reference's cross pairs of cloth and one obstacle, keyed as `ClothObjectContacts`'
 /// `*_ccd_keys` (obstacle `id`).
 #[derive(Default)]
@@ -173,6 +142,7 @@ struct Tally {
     false_positives: usize,
 }
 
+/// One list into `tally` ([`ccd::check_list`]).
 fn check_list<K: Ord + Copy + std::hash::Hash + std::fmt::Debug>(
     what: &str,
     got: &[(K, f32)],
@@ -180,20 +150,9 @@ fn check_list<K: Ord + Copy + std::hash::Hash + std::fmt::Debug>(
     early: f64,
     tally: &mut Tally,
 ) {
-    let find = |k: &K| got.binary_search_by(|g| g.0.cmp(k)).ok().map(|i| got[i].1);
-    for (k, toi) in want {
-        if let Toi::Hit { lo, t } = *toi {
-            tally.hits += 1;
-            let got_t = find(k).unwrap_or_else(|| panic!("{what} {k:?} missed (reference t {t})"));
-            let got_t = got_t as f64;
-            assert!(
-                got_t <= t + T_LATE && got_t >= lo - early,
-                "{what} {k:?}: t {got_t}, reference [{lo}, {t}]"
-            );
-        }
-    }
-    let known: std::collections::HashSet<K> = want.iter().map(|w| w.0).collect();
-    tally.false_positives += got.iter().filter(|g| !known.contains(&g.0)).count();
+    let (hits, false_positives, _) = ccd::check_list(what, got, want, early);
+    tally.hits += hits;
+    tally.false_positives += false_positives;
 }
 
 /// Asserts that `got` holds every certain cross hit of `want`, at a consistent t.
@@ -366,36 +325,14 @@ fn tunneling_through_obstacles_is_found_by_ccd() {
     eprintln!("sheet through a ball: {tally:?}");
 }
 
-/// A seeded soup of `n` small triangles in the unit cube, each vertex moving up to `reach`.
-fn soup(seed: u64, n: u32, reach: f32) -> (Mesh, Vec<[f32; 3]>) {
-    let mut s = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
-    let mut rnd = move || {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        (s >> 40) as f32 / (1u64 << 24) as f32
-    };
-    let (mut p, mut end) = (Vec::new(), Vec::new());
-    for _ in 0..n {
-        let c = [rnd(), rnd(), rnd()];
-        for _ in 0..3 {
-            let q = [0, 1, 2].map(|i| c[i] + 0.3 * (rnd() - 0.5));
-            end.push([0, 1, 2].map(|i| q[i] + reach * 2.0 * (rnd() - 0.5)));
-            p.push(q);
-        }
-    }
-    let t = (0..n).map(|i| [3 * i, 3 * i + 1, 3 * i + 2]).collect();
-    (Mesh::new(p, t), end)
-}
-
 #[test]
 fn random_motions_of_cloth_and_obstacles_never_miss() {
     let mut hits = 0;
     for seed in 1..=5 {
         for h in [0.0, 0.02] {
-            let (cloth, cloth_end) = soup(seed, 10, 0.6);
-            let (a, a_end) = soup(seed + 100, 8, 0.6);
-            let (b, b_end) = soup(seed + 200, 6, 0.3);
+            let (cloth, cloth_end) = random_soup(seed, 10, 0.6);
+            let (a, a_end) = random_soup(seed + 100, 8, 0.6);
+            let (b, b_end) = random_soup(seed + 200, 6, 0.3);
             let obstacles = [(&a, &a_end[..]), (&b, &b_end[..])];
             let step = (&cloth, &cloth_end[..]);
             let name = format!("soup {seed} h {h}");

@@ -56,6 +56,23 @@ fn obstacle_end(i: u32) -> vec3<f32> {
         obstacle_end_positions[o + 2u]);
 }
 
+// A triangle's three vertices (indices in xyz) at the start and the end of the step.
+fn cloth_start(t: vec4<u32>) -> array<vec3<f32>, 3> {
+    return array<vec3<f32>, 3>(cloth_at(t.x), cloth_at(t.y), cloth_at(t.z));
+}
+
+fn cloth_stop(t: vec4<u32>) -> array<vec3<f32>, 3> {
+    return array<vec3<f32>, 3>(cloth_end(t.x), cloth_end(t.y), cloth_end(t.z));
+}
+
+fn obstacle_start(t: vec4<u32>) -> array<vec3<f32>, 3> {
+    return array<vec3<f32>, 3>(obstacle_at(t.x), obstacle_at(t.y), obstacle_at(t.z));
+}
+
+fn obstacle_stop(t: vec4<u32>) -> array<vec3<f32>, 3> {
+    return array<vec3<f32>, 3>(obstacle_end(t.x), obstacle_end(t.y), obstacle_end(t.z));
+}
+
 // A moving vertex against a moving face (p0 against p1 p2 p3): the earliest t and the face's
 // weights at t, or t = -1.
 fn vertex_face_at(qs: Quad, qe: Quad) -> vec4<f32> {
@@ -85,9 +102,8 @@ fn vertex_face(
         return;
     }
     let pr = pair_list[at.x];
-    let io = array<u32, 3>(pr.obstacle.x, pr.obstacle.y, pr.obstacle.z);
-    let so = array<vec3<f32>, 3>(obstacle_at(io[0]), obstacle_at(io[1]), obstacle_at(io[2]));
-    let eo = array<vec3<f32>, 3>(obstacle_end(io[0]), obstacle_end(io[1]), obstacle_end(io[2]));
+    let so = obstacle_start(pr.obstacle);
+    let eo = obstacle_stop(pr.obstacle);
     let ic = array<u32, 3>(pr.cloth.x, pr.cloth.y, pr.cloth.z);
     let mc = pr.tris.z & 0xffu;
     for (var s = 0u; s < 3u; s++) {
@@ -118,9 +134,8 @@ fn face_vertex(
         return;
     }
     let pr = pair_list[at.x];
-    let ic = array<u32, 3>(pr.cloth.x, pr.cloth.y, pr.cloth.z);
-    let sc = array<vec3<f32>, 3>(cloth_at(ic[0]), cloth_at(ic[1]), cloth_at(ic[2]));
-    let ec = array<vec3<f32>, 3>(cloth_end(ic[0]), cloth_end(ic[1]), cloth_end(ic[2]));
+    let sc = cloth_start(pr.cloth);
+    let ec = cloth_stop(pr.cloth);
     let io = array<u32, 3>(pr.obstacle.x, pr.obstacle.y, pr.obstacle.z);
     let mo = pr.tris.z >> 8u;
     for (var s = 0u; s < 3u; s++) {
@@ -153,10 +168,10 @@ fn edge_edge(
     let pr = pair_list[at.x];
     let ic = array<u32, 3>(pr.cloth.x, pr.cloth.y, pr.cloth.z);
     let io = array<u32, 3>(pr.obstacle.x, pr.obstacle.y, pr.obstacle.z);
-    let sc = array<vec3<f32>, 3>(cloth_at(ic[0]), cloth_at(ic[1]), cloth_at(ic[2]));
-    let ec = array<vec3<f32>, 3>(cloth_end(ic[0]), cloth_end(ic[1]), cloth_end(ic[2]));
-    let so = array<vec3<f32>, 3>(obstacle_at(io[0]), obstacle_at(io[1]), obstacle_at(io[2]));
-    let eo = array<vec3<f32>, 3>(obstacle_end(io[0]), obstacle_end(io[1]), obstacle_end(io[2]));
+    let sc = cloth_start(pr.cloth);
+    let ec = cloth_stop(pr.cloth);
+    let so = obstacle_start(pr.obstacle);
+    let eo = obstacle_stop(pr.obstacle);
     let mc = pr.tris.z & 0xffu;
     let mo = pr.tris.z >> 8u;
     for (var s = 0u; s < 3u; s++) {

@@ -146,6 +146,11 @@ impl Run {
         queue.submit([encoder.finish()]);
         let det = &mut self.cloth.detector;
         det.map_counts(frame);
+        if let Some(g) = &mut self.cloth.guard {
+            // Both detectors' counters in the same wait.
+            let d = &mut g.detector;
+            d.map_counts(d.last_frame());
+        }
         let c = det.wait_counts(device, frame).await?;
         if let Some(p) = &mut self.profiler {
             for (label, d) in p.read(device).await? {
