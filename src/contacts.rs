@@ -121,62 +121,86 @@ pub struct ClothObjectContacts {
 impl ClothObjectContacts {
     /// Records as the GPU lays them out, converted as they are (no sort, no dedup).
     pub fn from_gpu_bytes(bytes: [&[u8]; 3]) -> Self {
-        Self {
-            vertex_face: records(bytes[0], |c: GpuObstacleVertexFace| ObstacleVertexFace {
+        let mut c = Self::default();
+        c.fill_from_gpu_bytes(bytes);
+        c
+    }
+
+    /// [`Self::from_gpu_bytes`] into these lists, reusing their allocations (the CCD lists
+    /// are left as they are).
+    pub fn fill_from_gpu_bytes(&mut self, bytes: [&[u8]; 3]) {
+        records_into(
+            bytes[0],
+            &mut self.vertex_face,
+            |c: GpuObstacleVertexFace| ObstacleVertexFace {
                 vertex: c.v,
                 obstacle: c.obstacle,
                 face: c.f,
                 distance: c.dist,
                 barycentric: c.bary,
-            }),
-            face_vertex: records(bytes[1], |c: GpuObstacleFaceVertex| ObstacleFaceVertex {
+            },
+        );
+        records_into(
+            bytes[1],
+            &mut self.face_vertex,
+            |c: GpuObstacleFaceVertex| ObstacleFaceVertex {
                 face: c.f,
                 obstacle: c.obstacle,
                 vertex: c.v,
                 distance: c.dist,
                 barycentric: c.bary,
-            }),
-            edge_edge: records(bytes[2], |c: GpuObstacleEdgeEdge| ObstacleEdgeEdge {
+            },
+        );
+        records_into(bytes[2], &mut self.edge_edge, |c: GpuObstacleEdgeEdge| {
+            ObstacleEdgeEdge {
                 a: c.a,
                 obstacle: c.obstacle,
                 b: c.b,
                 distance: c.dist,
                 s: c.s,
                 t: c.t,
-            }),
-            ..Default::default()
-        }
+            }
+        });
     }
 
     /// The continuous impacts from the GPU's records (vertex–face, face–vertex, edge–edge),
-    /// converted as they are (no sort, no dedup; `cloth_object_order` ordered them).
+    /// converted as they are (no sort, no dedup; `cloth_object_order` ordered them), reusing
+    /// the lists' allocations.
     pub fn set_ccd_from_gpu_bytes(&mut self, bytes: [&[u8]; 3]) {
-        self.vertex_face_ccd = records(bytes[0], |c: GpuObstacleVertexFaceCcd| {
-            ObstacleVertexFaceCcd {
+        records_into(
+            bytes[0],
+            &mut self.vertex_face_ccd,
+            |c: GpuObstacleVertexFaceCcd| ObstacleVertexFaceCcd {
                 vertex: c.v,
                 obstacle: c.obstacle,
                 face: c.f,
                 t: c.t,
                 barycentric: c.bary,
-            }
-        });
-        self.face_vertex_ccd = records(bytes[1], |c: GpuObstacleFaceVertexCcd| {
-            ObstacleFaceVertexCcd {
+            },
+        );
+        records_into(
+            bytes[1],
+            &mut self.face_vertex_ccd,
+            |c: GpuObstacleFaceVertexCcd| ObstacleFaceVertexCcd {
                 face: c.f,
                 obstacle: c.obstacle,
                 vertex: c.v,
                 t: c.t,
                 barycentric: c.bary,
-            }
-        });
-        self.edge_edge_ccd = records(bytes[2], |c: GpuObstacleEdgeEdgeCcd| ObstacleEdgeEdgeCcd {
-            a: c.a,
-            obstacle: c.obstacle,
-            b: c.b,
-            t: c.t,
-            s: c.s,
-            u: c.u,
-        });
+            },
+        );
+        records_into(
+            bytes[2],
+            &mut self.edge_edge_ccd,
+            |c: GpuObstacleEdgeEdgeCcd| ObstacleEdgeEdgeCcd {
+                a: c.a,
+                obstacle: c.obstacle,
+                b: c.b,
+                t: c.t,
+                s: c.s,
+                u: c.u,
+            },
+        );
     }
 
     /// Sorts every list into canonical order (duplicates kept).
@@ -379,10 +403,21 @@ fn edge_edge_ccd(c: GpuEdgeEdgeCcd) -> EdgeEdgeCcd {
 
 /// Records of type `T` packed in `bytes` (any alignment: a mapped GPU range), each read once.
 fn records<T: bytemuck::Pod, U>(bytes: &[u8], f: impl Fn(T) -> U) -> Vec<U> {
-    bytes
-        .chunks_exact(std::mem::size_of::<T>())
-        .map(|c| f(bytemuck::pod_read_unaligned(c)))
-        .collect()
+    let mut out = Vec::new();
+    records_into(bytes, &mut out, f);
+    out
+}
+
+/// [`records`] into `out`, replacing what it held and keeping its allocation: a list refilled
+/// every frame touches no fresh pages (at millions of records, the page faults of a new
+/// allocation cost more than the copy).
+fn records_into<T: bytemuck::Pod, U>(bytes: &[u8], out: &mut Vec<U>, f: impl Fn(T) -> U) {
+    out.clear();
+    out.extend(
+        bytes
+            .chunks_exact(std::mem::size_of::<T>())
+            .map(|c| f(bytemuck::pod_read_unaligned(c))),
+    );
 }
 
 impl RawContacts {
@@ -434,14 +469,23 @@ impl RawContacts {
 impl Contacts {
     /// Lists already in canonical order on the GPU, converted as they are (no sort, no dedup).
     pub fn from_gpu_bytes(bytes: ListBytes<'_>) -> Self {
-        Self {
-            triangle_pairs: records(bytes[0], pair),
-            vertex_face: records(bytes[1], |c: GpuVertexFace| vertex_face(&c)),
-            edge_edge: records(bytes[2], |c: GpuEdgeEdge| edge_edge(&c)),
-            vertex_face_ccd: records(bytes[3], vertex_face_ccd),
-            edge_edge_ccd: records(bytes[4], edge_edge_ccd),
-            ..Default::default()
-        }
+        let mut c = Self::default();
+        c.fill_from_gpu_bytes(bytes);
+        c
+    }
+
+    /// [`Self::from_gpu_bytes`] into these lists, reusing their allocations (`cloth_object` is
+    /// left as it is).
+    pub fn fill_from_gpu_bytes(&mut self, bytes: ListBytes<'_>) {
+        records_into(bytes[0], &mut self.triangle_pairs, pair);
+        records_into(bytes[1], &mut self.vertex_face, |c: GpuVertexFace| {
+            vertex_face(&c)
+        });
+        records_into(bytes[2], &mut self.edge_edge, |c: GpuEdgeEdge| {
+            edge_edge(&c)
+        });
+        records_into(bytes[3], &mut self.vertex_face_ccd, vertex_face_ccd);
+        records_into(bytes[4], &mut self.edge_edge_ccd, edge_edge_ccd);
     }
 
     /// Sorts every list into canonical order on the host (duplicates kept).

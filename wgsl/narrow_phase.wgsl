@@ -5,6 +5,10 @@
 //   the other triangle: owned vertices against the other face, owned edges against the other's
 //   owned edges. A contact is kept when its squared distance is <= h^2; its record keeps the
 //   distance and the closest-point parameters. Counters keep counting past capacity.
+//   Records are staged in workgroup memory and reserved once per workgroup and list, then copied
+//   out together: dense scenes have more contacts than pairs, and a global atomic per contact
+//   on two counters serialises them. A contact that finds the stage full takes its own global
+//   slot, as before, so nothing depends on the stage's size but speed.
 // Distances: wgsl/shared/geometry.wgsl. Mirrored line by line in src/cpu/narrow_phase.rs.
 
 @group(0) @binding(0) var<uniform> params: Params;
@@ -45,18 +49,67 @@ fn vertex(i: u32) -> vec3<f32> {
     return vec3<f32>(positions[o], positions[o + 1u], positions[o + 2u]);
 }
 
+// Sized for dense cloth (about one VF and two EE contacts per pair) within WebGPU's default
+// 16 KiB of workgroup storage: 128 * 24 + 256 * 32 bytes.
+const STAGE_VF: u32 = 128u;
+const STAGE_EE: u32 = 256u;
+var<workgroup> staged_vf: array<VertexFace, STAGE_VF>;
+var<workgroup> staged_ee: array<EdgeEdge, STAGE_EE>;
+var<workgroup> n_vf: atomic<u32>;
+var<workgroup> n_ee: atomic<u32>;
+var<workgroup> base_vf: u32;
+var<workgroup> base_ee: u32;
+
 fn emit_vf(v: u32, f: u32, r: vec4<f32>) {
+    let rec = VertexFace(v, f, sqrt(r.x), r.y, r.z, r.w);
+    let k = atomicAdd(&n_vf, 1u);
+    if (k < STAGE_VF) {
+        staged_vf[k] = rec;
+        return;
+    }
     let slot = count_add(C_VF, 1u, FLAG_WRAPPED);
     if (slot < params.cap_vf) {
-        vf[slot] = VertexFace(v, f, sqrt(r.x), r.y, r.z, r.w);
+        vf[slot] = rec;
     }
 }
 
 fn emit_ee(a0: u32, a1: u32, b0: u32, b1: u32, r: vec3<f32>) {
     let c = canonical_edges(a0, a1, b0, b1, r.yz);
+    let rec = EdgeEdge(c.e.x, c.e.y, c.e.z, c.e.w, sqrt(r.x), c.st.x, c.st.y, 0u);
+    let k = atomicAdd(&n_ee, 1u);
+    if (k < STAGE_EE) {
+        staged_ee[k] = rec;
+        return;
+    }
     let slot = count_add(C_EE, 1u, FLAG_WRAPPED);
     if (slot < params.cap_ee) {
-        ee[slot] = EdgeEdge(c.e.x, c.e.y, c.e.z, c.e.w, sqrt(r.x), c.st.x, c.st.y, 0u);
+        ee[slot] = rec;
+    }
+}
+
+// Reserves the staged records' slots (one thread) and copies them out (all threads).
+fn flush(lid: u32) {
+    workgroupBarrier();
+    let tv = min(atomicLoad(&n_vf), STAGE_VF);
+    let te = min(atomicLoad(&n_ee), STAGE_EE);
+    if (lid == 0u) {
+        if (tv > 0u) {
+            base_vf = count_add(C_VF, tv, FLAG_WRAPPED);
+        }
+        if (te > 0u) {
+            base_ee = count_add(C_EE, te, FLAG_WRAPPED);
+        }
+    }
+    workgroupBarrier();
+    for (var k = lid; k < tv; k += WG) {
+        if (base_vf + k < params.cap_vf) {
+            vf[base_vf + k] = staged_vf[k];
+        }
+    }
+    for (var k = lid; k < te; k += WG) {
+        if (base_ee + k < params.cap_ee) {
+            ee[base_ee + k] = staged_ee[k];
+        }
     }
 }
 
@@ -67,9 +120,13 @@ fn main(
     @builtin(num_workgroups) nwg: vec3<u32>,
 ) {
     let i = linear_workgroup(wid, nwg) * WG + lid.x;
-    if (i >= min(atomicLoad(&counters[C_PAIRS]), params.cap_pairs)) {
-        return;
+    if (i < min(atomicLoad(&counters[C_PAIRS]), params.cap_pairs)) {
+        test_pair(i);
     }
+    flush(lid.x);
+}
+
+fn test_pair(i: u32) {
     let pr = pairs[i];
     let fa = pr.x;
     let fb = pr.y & ~ADJACENT_BIT;

@@ -57,8 +57,9 @@ fn mm(median: f64, min: f64) -> String {
 /// The headline cells: detect wall, its runs and trips, GPU frame, its runs, CPU frame, ratio.
 fn lead(x: &FrameFigures) -> String {
     format!(
-        "{} | {} | {:.2} | {} | {}×{} | {} ({}) | {:.1}×",
+        "{} | {} | {} | {:.2} | {} | {}×{} | {} ({}) | {:.1}×",
         mm(x.detect_wall_ms, x.detect_wall_min_ms),
+        mm(x.detect_fresh_ms, x.detect_fresh_min_ms),
         x.detect_runs,
         x.round_trips,
         mm(x.gpu_frame_ms, x.gpu_frame_min_ms),
@@ -70,7 +71,7 @@ fn lead(x: &FrameFigures) -> String {
     )
 }
 
-const LEAD_HEAD: &str = "detect() wall, median (min) | detect runs | trips/detect | GPU frame, median (min) | GPU rounds×runs | CPU frame (runs) | CPU frame / detect";
+const LEAD_HEAD: &str = "detect_into() wall, median (min) | detect() new lists, median (min) | detect runs | trips/detect | GPU frame, median (min) | GPU rounds×runs | CPU frame (runs) | CPU frame / detect";
 
 fn header(s: &mut String, r: &Report) {
     let a = &r.adapter;
@@ -110,10 +111,10 @@ fn header(s: &mut String, r: &Report) {
 /// What a caller pays: end-to-end `detect` beside the GPU frame, every scaling and Newton row.
 fn headline(s: &mut String, r: &Report) {
     let _ = writeln!(s, "\n## Headline: what a caller pays per frame\n");
-    let _ = writeln!(s, "`detect()` end to end on a contacts-only detector (`Config::new(h)`: refit, traverse, narrow phase, canonical order, record copy and readback; one submission and one wait unless trips/detect > 1), host wall time of warm calls, beside the GPU time of the same frame from timestamps. Medians with the minimum in brackets; runs stated per row. All times in ms.\n");
+    let _ = writeln!(s, "`detect_into()` end to end on a contacts-only detector (`Config::new(h)`: refit, traverse, narrow phase, canonical order, record copy and readback; one submission and one wait unless trips/detect > 1), refilling one `Contacts` call after call as a per-frame caller does, host wall time of warm calls, beside the GPU time of the same frame from timestamps. Beside it `detect()`, which returns new lists each call (their page faults, and the drop of the last call's, are in its time), interleaved call for call with `detect_into()` (the same runs each). Medians with the minimum in brackets; runs stated per row. All times in ms.\n");
     let _ = writeln!(
         s,
-        "| scene | triangles | {LEAD_HEAD} | contacts | accuracy |\n|---|---:|---:|---:|---:|---:|---|---:|---:|---:|---|"
+        "| scene | triangles | {LEAD_HEAD} | contacts | accuracy |\n|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---|"
     );
     for x in &r.peer_scenes {
         let _ = writeln!(
@@ -147,7 +148,7 @@ fn newton(s: &mut String, r: &Report) {
         "\n## The peers' scenes: Newton's two sheets, Warp's pleated cloth\n"
     );
     let _ = writeln!(s, "Newton: two 256 × 256-vertex sheets at 0.01 spacing, 0.006 apart, h = 0.012 (`scene::two_sheets(256, 0.01, 0.006)`, every cell split along its (i, j)–(i+1, j+1) diagonal; the other diagonal gives the same counts), and 1024 copies of the 16 × 16 version a sheet's width apart (`scene::sheet_copies(16, 1024, 0.01, 0.006)`), checked against Newton's counts. Pleated cloth: `scene::pleated_cloth(n, 1)`, an accordion of walls 0.4 cells apart (about 0.8 h), h = half the median edge, checked against the f64 brute force where it fits, else the CPU path (the peer's own pleat generator is not ours: its counts are not comparable one to one). Frame passes are GPU medians (timestamps).\n");
-    let _ = writeln!(s, "| scene | triangles | h | {LEAD_HEAD} | refit | traverse | narrow | canonical order | build GPU | vertex-face | edge-edge | peer's counts | GPU = peer | CPU path = peer | accuracy | peer | peer's ms (H100) |\n|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---|---|---:|");
+    let _ = writeln!(s, "| scene | triangles | h | {LEAD_HEAD} | refit | traverse | narrow | canonical order | build GPU | vertex-face | edge-edge | peer's counts | GPU = peer | CPU path = peer | accuracy | peer | peer's ms (H100) |\n|---|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---|---|---:|");
     let yes = |b: Option<bool>| match b {
         Some(true) => "yes",
         Some(false) => "**no**",
@@ -244,7 +245,7 @@ fn scaling(s: &mut String, r: &Report) {
     let _ = writeln!(s, "| triangles | {LEAD_HEAD} | frame wall | build GPU | build wall | refit GPU | CPU build | bytes/triangle | pairs | contacts | accuracy |");
     let _ = writeln!(
         s,
-        "|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
+        "|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
     );
     for x in &r.scaling {
         let _ = writeln!(
@@ -341,7 +342,7 @@ fn real(s: &mut String, r: &Report) {
         s,
         "## Real frames (public CCD test suites), h = a tenth of the median edge\n"
     );
-    let _ = writeln!(s, "| frame | triangles | h | {LEAD_HEAD} | build GPU | CPU build | pairs | contacts | accuracy |\n|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---|");
+    let _ = writeln!(s, "| frame | triangles | h | {LEAD_HEAD} | build GPU | CPU build | pairs | contacts | accuracy |\n|---|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---|");
     for x in &r.real {
         let _ = writeln!(
             s,
@@ -365,7 +366,7 @@ fn speed_accuracy(s: &mut String, r: &Report) {
         s,
         "## Speed against accuracy\n\n![speed vs accuracy](speed_accuracy.svg)\n"
     );
-    let _ = writeln!(s, "Time per frame end to end: GPU = positions upload + `detect()` on a contacts-only detector; CPU path = build + frame + host sort; brute force = the f64 oracle. Recall against the f64 brute force at the frame times, and against the contacts present at any sub-step between frames (sub-steps of at most h/2 of vertex travel) (what a discrete method misses by tunneling). Extra = found contacts farther than h + δ. The brute force is the truth at the frame times, so it is not graded there (—, and no filled point in the chart); its swept recall is graded against the sub-steps. The CCD point reports the impacts over the step that ends at each frame (`vertex_face_ccd`, `edge_edge_ccd`): its recall counts the frame's contacts among them, and its extra counts impacts earlier in the step that are gone by the frame time (as a swept test should).\n");
+    let _ = writeln!(s, "Time per frame end to end: GPU = positions upload + `detect_into()` on a contacts-only detector; CPU path = build + frame + host sort; brute force = the f64 oracle. Recall against the f64 brute force at the frame times, and against the contacts present at any sub-step between frames (sub-steps of at most h/2 of vertex travel) (what a discrete method misses by tunneling). Extra = found contacts farther than h + δ. The brute force is the truth at the frame times, so it is not graded there (—, and no filled point in the chart); its swept recall is graded against the sub-steps. The CCD point reports the impacts over the step that ends at each frame (`vertex_face_ccd`, `edge_edge_ccd`): its recall counts the frame's contacts among them, and its extra counts impacts earlier in the step that are gone by the frame time (as a swept test should).\n");
     let _ = writeln!(s, "| scene | method | h | ms/frame (median of frames) | recall | recall (swept) | extra | true contacts |\n|---|---|---:|---:|---:|---:|---:|---:|");
     for p in &r.speed_accuracy {
         let _ = writeln!(

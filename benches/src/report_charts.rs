@@ -22,7 +22,7 @@ pub(crate) fn scaling_chart(r: &Report, path: &Path) -> Result<()> {
     let col = |f: fn(&ScaleRow) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
     let series: [(&str, Vec<f64>, RGBColor); 6] = [
         (
-            "detect() end to end (wall)",
+            "detect_into() end to end (wall)",
             col(|x| x.frame.detect_wall_ms),
             BLACK,
         ),

@@ -50,6 +50,9 @@ pub struct FrameFigures {
     /// (`Config::new(h)`): host wall time of warm calls, median and minimum over `detect_runs`.
     pub detect_wall_ms: f64,
     pub detect_wall_min_ms: f64,
+    /// `detect` with new lists each call, interleaved with the `detect_into` calls above.
+    pub detect_fresh_ms: f64,
+    pub detect_fresh_min_ms: f64,
     pub detect_runs: usize,
     /// Submit-and-wait trips per `detect` (1 + second trips per call).
     pub round_trips: f64,
@@ -80,6 +83,8 @@ impl FrameFigures {
         Self {
             detect_wall_ms: ms(detect.wall.median),
             detect_wall_min_ms: ms(detect.wall.min),
+            detect_fresh_ms: ms(detect.fresh.median),
+            detect_fresh_min_ms: ms(detect.fresh.min),
             detect_runs: detect.wall.runs,
             round_trips: detect.round_trips,
             host_sorts_per_detect: detect.host_sorts,

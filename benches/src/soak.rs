@@ -62,6 +62,8 @@ pub fn soak(
     } else {
         check_every.min(frames.saturating_sub(1))
     };
+    // One `Contacts` refilled every frame, as an engine would: steady host memory.
+    let mut got = selvedge::Contacts::default();
     let t0 = Instant::now();
     for f in 0..frames {
         // Back and forth so the motion never stops.
@@ -75,7 +77,7 @@ pub fn soak(
             &mut positions,
         );
         det.set_positions(queue, &positions)?;
-        let got = pollster::block_on(det.detect(device, queue))?;
+        pollster::block_on(det.detect_into(device, queue, &mut got))?;
         if f == baseline {
             let c = device.get_internal_counters().hal;
             report.gpu_bytes_first = c.buffer_memory.read() as i64;

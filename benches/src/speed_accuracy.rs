@@ -218,7 +218,7 @@ fn gpu_frames(
             ..Config::new(h)
         },
     )?;
-    pollster::block_on(det.detect(&ctx.device, &ctx.queue))?;
+    let mut c = pollster::block_on(det.detect(&ctx.device, &ctx.queue))?;
     let (mut times, mut found) = (vec![], vec![]);
     for (f, p) in positions.iter().enumerate().skip(1) {
         let t0 = Instant::now();
@@ -226,7 +226,7 @@ fn gpu_frames(
         if rebuild {
             det.request_rebuild();
         }
-        let c = pollster::block_on(det.detect(&ctx.device, &ctx.queue))?;
+        pollster::block_on(det.detect_into(&ctx.device, &ctx.queue, &mut c))?;
         let t = t0.elapsed();
         times.push(t);
         found.push(keys(&c));

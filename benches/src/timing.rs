@@ -362,7 +362,10 @@ pub async fn time_gpu(
 /// End-to-end [`Detector::detect`] wall time: what a caller pays per frame.
 #[derive(Clone, Debug, Default)]
 pub struct DetectTimes {
+    /// `detect_into` refilling one `Contacts` (the per-frame call).
     pub wall: Stat,
+    /// `detect` returning new lists, interleaved call for call with `wall`'s (same runs).
+    pub fresh: Stat,
     /// Submit-and-wait trips per call: 1 + the second trips the timed calls needed, per call.
     pub round_trips: f64,
     /// Calls that ordered their results on the host (the adapter cut the GPU ordering short),
@@ -395,27 +398,33 @@ pub async fn time_detect(
     };
     let mut contacts = det.detect(device, queue).await?;
     let (trips0, sorts0) = (det.second_trips(), det.host_sorts());
-    let mut rounds = vec![];
+    let (mut rounds, mut fresh_rounds) = (vec![], vec![]);
     let (started, mut done) = (Instant::now(), 0);
     for _ in 0..sampling.rounds {
-        let mut this = vec![];
+        let (mut this, mut fresh) = (vec![], vec![]);
         for _ in 0..sampling.per_round() {
             if sampling.spent(started, done) {
                 break;
             }
             done += 1;
             let t0 = Instant::now();
-            contacts = det.detect(device, queue).await?;
+            det.detect_into(device, queue, &mut contacts).await?;
             this.push(t0.elapsed());
+            // The last call's lists are dropped inside the timing, as a caller's would be.
+            let t0 = Instant::now();
+            drop(det.detect(device, queue).await?);
+            fresh.push(t0.elapsed());
         }
         rounds.push(this);
+        fresh_rounds.push(fresh);
     }
     let wall = Stat::of(&rounds);
-    let calls = wall.runs.max(1) as f64;
+    let calls = (2 * wall.runs).max(1) as f64;
     Ok(DetectTimes {
         round_trips: 1.0 + (det.second_trips() - trips0) as f64 / calls,
         host_sorts: (det.host_sorts() - sorts0) as f64 / calls,
         wall,
+        fresh: Stat::of(&fresh_rounds),
         warmup,
         contacts,
     })

@@ -3,7 +3,7 @@
 
 use super::Detector;
 use crate::config::{OverflowPolicy, PassMode};
-use crate::contacts::{ClothObjectContacts, Contacts, RawContacts};
+use crate::contacts::{Contacts, RawContacts};
 use crate::error::{Error, Result};
 use crate::gpu::map_read;
 use crate::sizes::Capacities;
@@ -181,6 +181,24 @@ impl Detector {
     /// # Errors
     /// As [`Detector::read_raw`], plus [`Error::CountOverflow`] past 2^32 - 1 records.
     pub async fn detect(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Contacts> {
+        let mut contacts = Contacts::default();
+        self.detect_into(device, queue, &mut contacts).await?;
+        Ok(contacts)
+    }
+
+    /// [`Detector::detect`] into `contacts`, every list replaced and its allocation kept: the
+    /// per-frame call. A list refilled in place touches no fresh memory, where `detect`'s new
+    /// lists page-fault on every page they fill (most of the host's share of a frame with
+    /// millions of contacts). On error `contacts` is left as it was.
+    ///
+    /// # Errors
+    /// As [`Detector::detect`].
+    pub async fn detect_into(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        contacts: &mut Contacts,
+    ) -> Result<()> {
         loop {
             // wgpu errors of this call (a lost device, say) come back as errors, not panics.
             let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
@@ -230,13 +248,10 @@ impl Detector {
             }
             let views = self.staged_bytes(need)?;
             let bytes = views.each_ref().map(bytes_of);
-            let mut contacts =
-                Contacts::from_gpu_bytes([bytes[0], bytes[1], bytes[2], bytes[3], bytes[4]]);
-            contacts.cloth_object =
-                ClothObjectContacts::from_gpu_bytes([bytes[5], bytes[6], bytes[7]]);
-            contacts
-                .cloth_object
-                .set_ccd_from_gpu_bytes([bytes[8], bytes[9], bytes[10]]);
+            contacts.fill_from_gpu_bytes([bytes[0], bytes[1], bytes[2], bytes[3], bytes[4]]);
+            let object = &mut contacts.cloth_object;
+            object.fill_from_gpu_bytes([bytes[5], bytes[6], bytes[7]]);
+            object.set_ccd_from_gpu_bytes([bytes[8], bytes[9], bytes[10]]);
             drop(views);
             self.unmap_staging();
             if c.flags & FLAG_UNORDERED != 0 {
@@ -246,7 +261,7 @@ impl Detector {
                 self.host_sorts += 1;
             }
             self.observe_visits(c.visits());
-            return Ok(contacts);
+            return Ok(());
         }
     }
 

@@ -84,9 +84,10 @@ pub async fn run(
             ms(t.frame_wall.median)
         );
         println!(
-            "GPU frame {}; detect() end to end {}, {:.2} round trips per call; GPU frame median per round {}",
+            "GPU frame {}; detect_into() end to end {}, detect() (new lists) {}, {:.2} round trips per call; GPU frame median per round {}",
             stat(t.frame()),
             stat(&d.wall),
+            stat(&d.fresh),
             d.round_trips,
             round_medians(t.frame())
         );

@@ -8,7 +8,9 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use plotters::prelude::*;
+use selvedge::cpu::brute_force;
 use selvedge::gpu;
+use selvedge::validate::{self, Comparison};
 use selvedge_cloth::render::{Image, Renderer};
 use selvedge_cloth::{FrameStats, Iterations, Run, Scene};
 
@@ -231,30 +233,91 @@ async fn report(run: &mut Run, device: &wgpu::Device, queue: &wgpu::Queue) -> Re
         println!("no GPU timestamps on this adapter: per-stage times unavailable");
     }
     let positions = run.positions(device, queue).await?;
-    let gpu_contacts = run.cloth.detector.detect(device, queue).await?;
-    let cpu_contacts = run.cpu_contacts(&positions)?;
-    let (g, c) = (&gpu_contacts.cloth_object, &cpu_contacts.cloth_object);
-    let same = gpu_contacts.vf_keys() == cpu_contacts.vf_keys()
-        && gpu_contacts.ee_keys() == cpu_contacts.ee_keys()
+    let gpu = run.cloth.detector.detect(device, queue).await?;
+    let cpu = run.cpu_contacts(&positions)?;
+    let (g, c) = (&gpu.cloth_object, &cpu.cloth_object);
+    let same = gpu.vf_keys() == cpu.vf_keys()
+        && gpu.ee_keys() == cpu.ee_keys()
         && g.vf_keys() == c.vf_keys()
         && g.fv_keys() == c.fv_keys()
         && g.ee_keys() == c.ee_keys();
     println!(
         "final state: GPU {} vertex-face, {} edge-edge, {} cloth-object; CPU path {} / {} / {}; {}",
-        gpu_contacts.vertex_face.len(),
-        gpu_contacts.edge_edge.len(),
+        gpu.vertex_face.len(),
+        gpu.edge_edge.len(),
         g.vertex_face.len() + g.face_vertex.len() + g.edge_edge.len(),
-        cpu_contacts.vertex_face.len(),
-        cpu_contacts.edge_edge.len(),
+        cpu.vertex_face.len(),
+        cpu.edge_edge.len(),
         c.vertex_face.len() + c.face_vertex.len() + c.edge_edge.len(),
         if same {
             "identical sets"
         } else {
-            "DIFFERENT sets"
+            "the sets differ"
         }
     );
-    if !same {
-        return Err("GPU and CPU contact sets differ".into());
+    // Both against the f64 oracle: a resting cloth sits at distance h from what it touches,
+    // so contacts inside the rounding band are many, and an adapter that rounds otherwise
+    // than the CPU (fused multiply-adds) may take either side of them.
+    let obstacle = run
+        .cloth
+        .obstacle
+        .is_some()
+        .then(|| run.scene.obstacle_mesh(run.step));
+    for (name, found) in [("GPU", &gpu), ("CPU path", &cpu)] {
+        let cmp = against_oracle(run, &positions, obstacle.as_ref(), found);
+        println!(
+            "{name} against the f64 brute force: {} missing, {} extra, {} inside the band (δ = {:.1e})",
+            cmp.0.missing.len() + cmp.1.missing.len(),
+            cmp.0.extra.len() + cmp.1.extra.len(),
+            cmp.0.borderline + cmp.1.borderline,
+            cmp.2,
+        );
+        for e in cmp.0.missing.iter().chain(&cmp.1.missing).take(5) {
+            println!("  missing {e}");
+        }
+        for e in cmp.0.extra.iter().chain(&cmp.1.extra).take(5) {
+            println!("  extra {e}");
+        }
+        if !(cmp.0.is_exact() && cmp.1.is_exact()) {
+            return Err(format!("{name} contacts differ from the f64 brute force").into());
+        }
     }
     Ok(())
+}
+
+/// `found` (self and cloth–object contacts) against the f64 brute force of the state
+/// `positions` (and the obstacle where it stands), with the band.
+fn against_oracle(
+    run: &Run,
+    positions: &[[f32; 3]],
+    obstacle: Option<&selvedge::Mesh>,
+    found: &selvedge::Contacts,
+) -> (Comparison, Comparison, f64) {
+    let cloth = selvedge::Mesh::new(positions.to_vec(), run.scene.mesh.triangles.clone());
+    let h = run.scene.h;
+    let mut all: Vec<[f32; 3]> = positions.to_vec();
+    all.extend(obstacle.iter().flat_map(|o| o.positions.iter().copied()));
+    let band = validate::band(&all, h);
+    let topo =
+        selvedge::Topology::new(cloth.num_vertices(), &cloth.triangles).expect("valid cloth");
+    let mut oracle = brute_force::contacts(&cloth, &topo, f64::from(h), band);
+    // Contacts only: the run's detector reads no triangle pairs.
+    oracle.pairs.clear();
+    let self_cmp = validate::compare_with_oracle(
+        &selvedge::Contacts {
+            triangle_pairs: Vec::new(),
+            ..found.clone()
+        },
+        &oracle,
+        band,
+    );
+    let object_cmp = match obstacle {
+        Some(o) => validate::compare_cloth_object(
+            &found.cloth_object,
+            &brute_force::cloth_object(&cloth, &[o], f64::from(h), band),
+            band,
+        ),
+        None => Comparison::default(),
+    };
+    (self_cmp, object_cmp, band)
 }
