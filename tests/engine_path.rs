@@ -46,6 +46,57 @@ fn contacts_only_by_default_in_canonical_order_in_one_trip() {
 }
 
 #[test]
+fn detect_into_refills_every_list_in_place() {
+    let g = gpu();
+    let (mesh, h) = fold(3_000);
+    let mut det = default_detector(&mesh, Config::new(h));
+    let fresh = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+    // Stale entries in every list, the ones this detector never fills included: all replaced.
+    let mut reused = fresh.clone();
+    reused.triangle_pairs = vec![
+        selvedge::TrianglePair {
+            a: 1,
+            b: 2,
+            adjacent: false
+        };
+        7
+    ];
+    reused.vertex_face_ccd = vec![
+        selvedge::VertexFaceCcd {
+            vertex: 3,
+            face: 4,
+            t: 0.5,
+            barycentric: [1.0, 0.0, 0.0]
+        };
+        5
+    ];
+    reused.cloth_object.vertex_face = vec![
+        selvedge::ObstacleVertexFace {
+            vertex: 5,
+            obstacle: 0,
+            face: 6,
+            distance: 0.0,
+            barycentric: [1.0, 0.0, 0.0]
+        };
+        3
+    ];
+    reused.vertex_face.truncate(10);
+    reused.edge_edge.extend_from_slice(&fresh.edge_edge[..20]);
+    pollster::block_on(det.detect_into(&g.device, &g.queue, &mut reused)).unwrap();
+    assert!(reused == fresh, "detect_into differs from detect");
+    // A steady frame keeps the lists' allocations.
+    let (vf, ee) = (reused.vertex_face.as_ptr(), reused.edge_edge.as_ptr());
+    pollster::block_on(det.detect_into(&g.device, &g.queue, &mut reused)).unwrap();
+    assert!(reused == fresh, "a second frame differs");
+    assert_eq!(
+        reused.vertex_face.as_ptr(),
+        vf,
+        "vertex-face list reallocated"
+    );
+    assert_eq!(reused.edge_edge.as_ptr(), ee, "edge-edge list reallocated");
+}
+
+#[test]
 fn frames_in_flight_are_read_without_stalling() {
     let g = gpu();
     let (mesh, h) = fold(2_000);
