@@ -25,6 +25,10 @@ pub struct SoakReport {
     /// Resident host memory at the second checked frame and at the end.
     pub host_bytes_first: u64,
     pub host_bytes_last: u64,
+    /// Growth of resident host memory from the baseline on, counting only the frames between
+    /// CPU-path checks: what the detector's own frames add (a check's CPU path allocates on
+    /// every rayon thread, and the allocator keeps some of it).
+    pub host_bytes_growth_outside_checks: i64,
     pub seconds: f64,
 }
 
@@ -64,6 +68,9 @@ pub fn soak(
     };
     // One `Contacts` refilled every frame, as an engine would: steady host memory.
     let mut got = selvedge::Contacts::default();
+    // Resident bytes after the last check (from the baseline on).
+    let mut since: Option<u64> = None;
+    let grown = |from: u64| crate::timing::resident_bytes() as i64 - from as i64;
     let t0 = Instant::now();
     for f in 0..frames {
         // Back and forth so the motion never stops.
@@ -83,8 +90,12 @@ pub fn soak(
             report.gpu_bytes_first = c.buffer_memory.read() as i64;
             report.gpu_buffers_first = c.buffers.read() as i64;
             report.host_bytes_first = crate::timing::resident_bytes();
+            since = Some(report.host_bytes_first);
         }
         if f % check_every == 0 {
+            if let Some(s) = since {
+                report.host_bytes_growth_outside_checks += grown(s);
+            }
             let mut cpu = CpuPipeline::new(&topo, &positions, true);
             let (raw, _) = cpu.frame(&topo, &positions, h);
             report.checked_frames += 1;
@@ -93,7 +104,13 @@ pub fn soak(
                 report.mismatches += 1;
                 report.first_mismatch.get_or_insert(f);
             }
+            if since.is_some() {
+                since = Some(crate::timing::resident_bytes());
+            }
         }
+    }
+    if let Some(s) = since {
+        report.host_bytes_growth_outside_checks += grown(s);
     }
     let c = device.get_internal_counters().hal;
     report.gpu_bytes_last = c.buffer_memory.read() as i64;

@@ -27,6 +27,12 @@ fn soak(frames: u32) {
         r.host_bytes_last < r.host_bytes_first + (64 << 20),
         "host memory grew: {r:?}"
     );
+    // The detector's own frames, checks aside, keep host memory flat: a leak of a few hundred
+    // bytes per frame shows here.
+    assert!(
+        r.host_bytes_growth_outside_checks < (1 << 20),
+        "host memory grew between checks: {r:?}"
+    );
 }
 
 #[test]
