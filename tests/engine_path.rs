@@ -86,7 +86,16 @@ fn detect_into_refills_every_list_in_place() {
     assert!(reused == fresh, "detect_into differs from detect");
     // A steady frame keeps the lists' allocations.
     let (vf, ee) = (reused.vertex_face.as_ptr(), reused.edge_edge.as_ptr());
+    let t0 = std::time::Instant::now();
     pollster::block_on(det.detect_into(&g.device, &g.queue, &mut reused)).unwrap();
+    // Its phases: each measured, together within the call's own wall time.
+    let p = det.last_detect_phases();
+    assert!(
+        p.record > std::time::Duration::ZERO && p.wait > std::time::Duration::ZERO,
+        "{p:?}"
+    );
+    assert!(p.convert > std::time::Duration::ZERO, "{p:?}");
+    assert!(p.total() <= t0.elapsed(), "{p:?}");
     assert!(reused == fresh, "a second frame differs");
     assert_eq!(
         reused.vertex_face.as_ptr(),

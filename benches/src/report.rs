@@ -137,6 +137,39 @@ fn headline(s: &mut String, r: &Report) {
             acc(&x.accuracy)
         );
     }
+    let _ = writeln!(s, "\nWhere `detect_into()`'s host time goes (`Detector::last_detect_phases`, medians of the same calls): record = recording and submitting the frame and the records' copy; wait = until the GPU has run both and the counters and records are mapped; convert = the mapped records into the caller's lists. Frame wall = the frame alone submitted and waited for (no records copied), so wait − frame wall ≈ the records' copy and mapping. All times in ms.\n");
+    let _ = writeln!(
+        s,
+        "| scene | triangles | contacts | record | wait | convert | frame wall | GPU frame |\n|---|---:|---:|---:|---:|---:|---:|---:|"
+    );
+    let rows = r
+        .peer_scenes
+        .iter()
+        .map(|x| {
+            (
+                x.scene.as_str(),
+                x.triangles,
+                x.vertex_face + x.edge_edge,
+                &x.frame,
+            )
+        })
+        .chain(
+            r.scaling
+                .iter()
+                .map(|x| ("folded cloth", x.triangles, x.contacts, &x.frame)),
+        );
+    for (scene, triangles, contacts, fig) in rows {
+        let [record, wait, convert] = fig.detect_phases_ms;
+        let _ = writeln!(
+            s,
+            "| {scene} | {triangles} | {contacts} | {} | {} | {} | {} | {} |",
+            f(record),
+            f(wait),
+            f(convert),
+            f(fig.gpu_frame_wall_ms),
+            f(fig.gpu_frame_ms),
+        );
+    }
 }
 
 fn newton(s: &mut String, r: &Report) {

@@ -53,6 +53,8 @@ pub struct FrameFigures {
     /// `detect` with new lists each call, interleaved with the `detect_into` calls above.
     pub detect_fresh_ms: f64,
     pub detect_fresh_min_ms: f64,
+    /// Medians of `detect_into`'s phases: record + submit, wait (GPU, copy, mapping), convert.
+    pub detect_phases_ms: [f64; 3],
     pub detect_runs: usize,
     /// Submit-and-wait trips per `detect` (1 + second trips per call).
     pub round_trips: f64,
@@ -85,6 +87,7 @@ impl FrameFigures {
             detect_wall_min_ms: ms(detect.wall.min),
             detect_fresh_ms: ms(detect.fresh.median),
             detect_fresh_min_ms: ms(detect.fresh.min),
+            detect_phases_ms: detect.phases.each_ref().map(|p| ms(p.median)),
             detect_runs: detect.wall.runs,
             round_trips: detect.round_trips,
             host_sorts_per_detect: detect.host_sorts,

@@ -366,6 +366,8 @@ pub struct DetectTimes {
     pub wall: Stat,
     /// `detect` returning new lists, interleaved call for call with `wall`'s (same runs).
     pub fresh: Stat,
+    /// `wall`'s calls by phase ([`selvedge::DetectPhases`]): record, wait, convert.
+    pub phases: [Stat; 3],
     /// Submit-and-wait trips per call: 1 + the second trips the timed calls needed, per call.
     pub round_trips: f64,
     /// Calls that ordered their results on the host (the adapter cut the GPU ordering short),
@@ -399,6 +401,7 @@ pub async fn time_detect(
     let mut contacts = det.detect(device, queue).await?;
     let (trips0, sorts0) = (det.second_trips(), det.host_sorts());
     let (mut rounds, mut fresh_rounds) = (vec![], vec![]);
+    let mut phases: [Vec<Duration>; 3] = Default::default();
     let (started, mut done) = (Instant::now(), 0);
     for _ in 0..sampling.rounds {
         let (mut this, mut fresh) = (vec![], vec![]);
@@ -410,6 +413,10 @@ pub async fn time_detect(
             let t0 = Instant::now();
             det.detect_into(device, queue, &mut contacts).await?;
             this.push(t0.elapsed());
+            let p = det.last_detect_phases();
+            for (all, d) in phases.iter_mut().zip([p.record, p.wait, p.convert]) {
+                all.push(d);
+            }
             // The last call's lists are dropped inside the timing, as a caller's would be.
             let t0 = Instant::now();
             drop(det.detect(device, queue).await?);
@@ -425,6 +432,7 @@ pub async fn time_detect(
         host_sorts: (det.host_sorts() - sorts0) as f64 / calls,
         wall,
         fresh: Stat::of(&fresh_rounds),
+        phases: phases.map(|p| Stat::of(&[p])),
         warmup,
         contacts,
     })

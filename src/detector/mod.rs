@@ -6,6 +6,7 @@
 mod bind;
 mod engine;
 mod obstacle;
+mod phases;
 mod policy;
 mod readback;
 mod record;
@@ -15,6 +16,7 @@ use std::sync::Arc;
 
 pub use engine::VertexBuffer;
 pub use obstacle::{ClothObjectBuffers, ObjectBuffers, ObstacleBuffers, ObstacleId};
+pub use phases::DetectPhases;
 pub use readback::Counts;
 pub use ring::FrameId;
 
@@ -88,6 +90,8 @@ pub struct Detector {
     mapped: [bool; readback::LISTS],
     second_trips: usize,
     host_sorts: usize,
+    /// Host time of the last `detect` call, by phase.
+    last_phases: DetectPhases,
     /// Bumped whenever the output buffers are replaced (bind groups over them go stale).
     generation: u64,
     /// Traversal cost of the first frame after the last build (None until measured).
@@ -199,6 +203,7 @@ impl Detector {
             mapped: [false; readback::LISTS],
             second_trips: 0,
             host_sorts: 0,
+            last_phases: DetectPhases::default(),
             generation: 0,
             visits_at_build: None,
             rebuilds: 0,

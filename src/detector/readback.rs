@@ -1,6 +1,7 @@
 //! Counters and records from the GPU to the host, and [`Detector::detect`], the one-call frame:
 //! one submission and one wait in the steady state, reading only what the caller asked for.
 
+use super::phases::{DetectPhases, Stopwatch};
 use super::Detector;
 use crate::config::{OverflowPolicy, PassMode};
 use crate::contacts::{Contacts, RawContacts};
@@ -199,6 +200,8 @@ impl Detector {
         queue: &wgpu::Queue,
         contacts: &mut Contacts,
     ) -> Result<()> {
+        let mut clock = Stopwatch::start();
+        self.last_phases = DetectPhases::default();
         loop {
             // wgpu errors of this call (a lost device, say) come back as errors, not panics.
             let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
@@ -220,8 +223,10 @@ impl Detector {
                 });
             }
             self.map_counts(frame);
+            self.last_phases.record += clock.lap();
             self.map_staging(device, guess).await?;
             let c = self.wait_counts(device, frame).await?;
+            self.last_phases.wait += clock.lap();
             self.last_counts = Some((frame, c));
             match self.check(&c) {
                 Err(Error::Overflow { .. }) if self.config.overflow == OverflowPolicy::Regrow => {
@@ -243,7 +248,9 @@ impl Detector {
                 let sorted = self.sorted_outputs();
                 self.copy_records(device, &mut encoder, sorted, need);
                 queue.submit([encoder.finish()]);
+                self.last_phases.record += clock.lap();
                 self.map_staging(device, need).await?;
+                self.last_phases.wait += clock.lap();
                 self.second_trips += 1;
             }
             let views = self.staged_bytes(need)?;
@@ -261,6 +268,7 @@ impl Detector {
                 self.host_sorts += 1;
             }
             self.observe_visits(c.visits());
+            self.last_phases.convert += clock.lap();
             return Ok(());
         }
     }
@@ -270,6 +278,12 @@ impl Detector {
     /// the adapter cut short (lavapipe ends loops after 65,535 iterations in all).
     pub fn host_sorts(&self) -> usize {
         self.host_sorts
+    }
+
+    /// Host time of the last [`Detector::detect`] (or `detect_into`) call by phase: recording,
+    /// waiting for the GPU and the mapping, converting the records.
+    pub fn last_detect_phases(&self) -> DetectPhases {
+        self.last_phases
     }
 
     /// How many `detect` calls needed a second round trip (their first guess was short).

@@ -84,9 +84,12 @@ pub async fn run(
             ms(t.frame_wall.median)
         );
         println!(
-            "GPU frame {}; detect_into() end to end {}, detect() (new lists) {}, {:.2} round trips per call; GPU frame median per round {}",
+            "GPU frame {}; detect_into() end to end {} (record {}, wait {}, convert {}), detect() (new lists) {}, {:.2} round trips per call; GPU frame median per round {}",
             stat(t.frame()),
             stat(&d.wall),
+            ms(d.phases[0].median).trim_start(),
+            ms(d.phases[1].median).trim_start(),
+            ms(d.phases[2].median).trim_start(),
             stat(&d.fresh),
             d.round_trips,
             round_medians(t.frame())

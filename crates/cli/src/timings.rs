@@ -68,9 +68,12 @@ pub async fn run(filter: Option<&str>) -> Res<()> {
         ms(cpu.frame.median)
     );
     println!(
-        "\nend to end, what a caller pays per frame:\n  detect_into() wall (contacts only): {}, {:.2} round trips per call\n  detect() wall (new lists):          {}\n  GPU frame (timestamps):             {}\n  CPU path frame:                     {}",
+        "\nend to end, what a caller pays per frame:\n  detect_into() wall (contacts only): {}, {:.2} round trips per call\n  detect_into() by phase (medians):   record {}, wait {}, convert {}\n  detect() wall (new lists):          {}\n  GPU frame (timestamps):             {}\n  CPU path frame:                     {}",
         stat(&detect.wall),
         detect.round_trips,
+        ms(detect.phases[0].median).trim_start(),
+        ms(detect.phases[1].median).trim_start(),
+        ms(detect.phases[2].median).trim_start(),
         stat(&detect.fresh),
         stat(fused.frame()),
         stat(&cpu.frame)
