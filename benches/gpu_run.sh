@@ -37,7 +37,9 @@ mark "bench starts"
 LEFT=$((TOTAL - (SECONDS - START) - SOAK_S))
 BUDGET=$((LEFT - LAST_ITEM))
 echo "# bench budget ${BUDGET} s, timeout ${LEFT} s" >> $OUT/frames/gpu.txt
-# BENCH_ARGS (e.g. "--sizes 2048,36156,1000000 --runs 10") for a short call.
+# BENCH_ARGS (e.g. "--sizes 2048,36156,1000000 --runs 10") for a short call; the whole suite
+# no longer fits one 600 s call: "--sections paper,peers,scaling" in one, "--sections real,speed"
+# (with JOB=0) in the next.
 timeout $LEFT $B bench --adapter nvidia --data .gpu --budget-s $BUDGET ${BENCH_ARGS:-} \
     --out $OUT/bench 2>&1 \
     | tr '\r' '\n' | tail -3

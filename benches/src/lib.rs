@@ -51,7 +51,20 @@ pub struct Options {
     /// Wall-time budget for the whole suite: once spent, the remaining sections (and sizes)
     /// are skipped with a note, and the report is still written.
     pub budget: Option<Duration>,
+    /// Which sections to run, by key ([`SECTIONS`]); empty: every one. The others are noted
+    /// in the report as not selected (a suite longer than one call on a shared machine runs in
+    /// two).
+    pub sections: Vec<String>,
 }
+
+/// The suite's sections, in order: (key for [`Options::sections`], name in the report).
+pub const SECTIONS: [(&str, &str); 5] = [
+    ("paper", "paper tables"),
+    ("peers", "peer scenes"),
+    ("scaling", "scaling, per-stage and peer"),
+    ("real", "real frames"),
+    ("speed", "speed vs accuracy"),
+];
 
 impl Default for Options {
     fn default() -> Self {
@@ -64,6 +77,7 @@ impl Default for Options {
             quick: false,
             data: None,
             budget: None,
+            sections: vec![],
         }
     }
 }
@@ -202,14 +216,20 @@ pub fn run(opts: Options) -> Result<Report> {
         + 2
         + usize::from(opts.data.is_some());
     ctx.bar.set_length(steps as u64);
-    let sections: [(&str, Section); 5] = [
-        ("paper tables", paper::run),
-        ("peer scenes", newton::run),
-        ("scaling, per-stage and peer", scaling::run),
-        ("real frames", real_frames::run),
-        ("speed vs accuracy", speed_accuracy::run),
+    let runs: [Section; 5] = [
+        paper::run,
+        newton::run,
+        scaling::run,
+        real_frames::run,
+        speed_accuracy::run,
     ];
-    for (name, section) in sections {
+    for ((key, name), section) in SECTIONS.into_iter().zip(runs) {
+        if !opts.sections.is_empty() && !opts.sections.iter().any(|s| s == key) {
+            report
+                .notes
+                .push(format!("{name}: not selected (--sections)"));
+            continue;
+        }
         if ctx.over_budget() {
             report
                 .notes

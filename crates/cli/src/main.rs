@@ -118,6 +118,10 @@ enum Command {
         /// skipped with a note in the report.
         #[arg(long)]
         budget_s: Option<f64>,
+        /// Only these sections (paper, peers, scaling, real, speed; default: all), e.g. to
+        /// split the suite over two calls of a time-limited machine.
+        #[arg(long, value_delimiter = ',', value_parser = clap::builder::PossibleValuesParser::new(selvedge_bench::SECTIONS.map(|s| s.0)))]
+        sections: Vec<String>,
     },
     /// Soak: many frames of refit + detect on a moving scene; memory must stay flat and every
     /// checked frame equal the CPU path.
@@ -223,6 +227,7 @@ fn main() {
             quick,
             data,
             budget_s,
+            sections,
         }) => {
             let opts = selvedge_bench::Options {
                 adapter: cli.adapter.clone(),
@@ -233,6 +238,7 @@ fn main() {
                 quick,
                 data,
                 budget: budget_s.map(Duration::from_secs_f64),
+                sections,
             };
             selvedge_bench::run(opts)
                 .map(|_| println!("report written to {}", out.join("report.md").display()))
