@@ -287,18 +287,7 @@ fn a_coarse_cloth_on_a_fine_obstacle_is_ordered_on_the_gpu_up_to_the_rank_limit(
         vec![[0, 1, 2]],
     );
     for (m, host_sorts) in [(42u32, 0), (56, 1)] {
-        let cell = 1.0 / m as f32;
-        let mut soup = Mesh::new(Vec::new(), Vec::new());
-        for i in 0..m * m {
-            let (x, y) = ((i % m) as f32 * cell, (i / m) as f32 * cell);
-            let at = soup.positions.len() as u32;
-            soup.positions.extend([
-                [x, y, -0.01],
-                [x + 0.3 * cell, y, -0.01],
-                [x, y + 0.3 * cell, -0.01],
-            ]);
-            soup.triangles.push([at, at + 1, at + 2]);
-        }
+        let soup = common::triangle_grid(m, -0.01);
         let mut det = with_obstacles(&cloth, &[&soup], Config::new(h));
         let found = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
         let c = &found.cloth_object;

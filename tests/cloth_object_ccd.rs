@@ -528,18 +528,7 @@ fn a_long_impact_segment_is_ordered_on_the_gpu_up_to_the_rank_limit() {
     );
     let end = shift(&cloth.positions, [0.0, 0.0, -0.2]);
     for (m, host_sorts) in [(42u32, 0), (56, 1)] {
-        let cell = 1.0 / m as f32;
-        let mut soup = Mesh::new(Vec::new(), Vec::new());
-        for i in 0..m * m {
-            let (x, y) = ((i % m) as f32 * cell, (i / m) as f32 * cell);
-            let at = soup.positions.len() as u32;
-            soup.positions.extend([
-                [x, y, 0.0],
-                [x + 0.3 * cell, y, 0.0],
-                [x, y + 0.3 * cell, 0.0],
-            ]);
-            soup.triangles.push([at, at + 1, at + 2]);
-        }
+        let soup = common::triangle_grid(m, 0.0);
         let mut det = Detector::new(
             &g.device,
             &g.queue,

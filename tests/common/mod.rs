@@ -59,6 +59,22 @@ pub fn fan(n: u32) -> Mesh {
     Mesh::new(positions, triangles)
 }
 
+/// An m × m grid of separate small triangles (each 0.3 of a cell, `3 m²` vertices) in the
+/// unit square at height z: many features under one large face, past what one owner's records
+/// may hold in `cloth_object_order` (m = 56).
+pub fn triangle_grid(m: u32, z: f32) -> Mesh {
+    let cell = 1.0 / m as f32;
+    let mut soup = Mesh::new(Vec::new(), Vec::new());
+    for i in 0..m * m {
+        let (x, y) = ((i % m) as f32 * cell, (i / m) as f32 * cell);
+        let at = soup.positions.len() as u32;
+        soup.positions
+            .extend([[x, y, z], [x + 0.3 * cell, y, z], [x, y + 0.3 * cell, z]]);
+        soup.triangles.push([at, at + 1, at + 2]);
+    }
+    soup
+}
+
 /// A detector that also reads the triangle pairs back (the tests compare them); the
 /// contacts-only default path has tests of its own in tests/gpu.rs.
 pub fn detector(mesh: &Mesh, config: Config) -> Detector {
