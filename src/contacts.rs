@@ -166,7 +166,7 @@ impl ClothObjectContacts {
     /// The continuous impacts from the GPU's records (vertex–face, face–vertex, edge–edge),
     /// converted as they are (no sort, no dedup; `cloth_object_order` ordered them), reusing
     /// the lists' allocations.
-    pub fn set_ccd_from_gpu_bytes(&mut self, bytes: [&[u8]; 3]) {
+    pub fn fill_ccd_from_gpu_bytes(&mut self, bytes: [&[u8]; 3]) {
         records_into(
             bytes[0],
             &mut self.vertex_face_ccd,

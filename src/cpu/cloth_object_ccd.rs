@@ -156,7 +156,7 @@ impl super::CpuPipeline {
             bytemuck::cast_slice(&raw.1),
             bytemuck::cast_slice(&raw.2),
         ]);
-        c.set_ccd_from_gpu_bytes([
+        c.fill_ccd_from_gpu_bytes([
             bytemuck::cast_slice(&impacts.0),
             bytemuck::cast_slice(&impacts.1),
             bytemuck::cast_slice(&impacts.2),

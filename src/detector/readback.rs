@@ -258,7 +258,7 @@ impl Detector {
             contacts.fill_from_gpu_bytes([bytes[0], bytes[1], bytes[2], bytes[3], bytes[4]]);
             let object = &mut contacts.cloth_object;
             object.fill_from_gpu_bytes([bytes[5], bytes[6], bytes[7]]);
-            object.set_ccd_from_gpu_bytes([bytes[8], bytes[9], bytes[10]]);
+            object.fill_ccd_from_gpu_bytes([bytes[8], bytes[9], bytes[10]]);
             drop(views);
             self.unmap_staging();
             if c.flags & FLAG_UNORDERED != 0 {

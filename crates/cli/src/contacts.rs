@@ -8,7 +8,7 @@ use selvedge::gpu;
 use selvedge::{Config, Contacts, Detector, Mesh, PassMode, Topology};
 use selvedge_bench::timing::{self, Sampling};
 
-use crate::{counts, ms, round_medians, stat, Res};
+use crate::{counts, ms, phases, round_medians, stat, Res};
 
 pub async fn run(
     path: &std::path::Path,
@@ -84,12 +84,10 @@ pub async fn run(
             ms(t.frame_wall.median)
         );
         println!(
-            "GPU frame {}; detect_into() end to end {} (record {}, wait {}, convert {}), detect() (new lists) {}, {:.2} round trips per call; GPU frame median per round {}",
+            "GPU frame {}; detect_into() end to end {} ({}), detect() (new lists) {}, {:.2} round trips per call; GPU frame median per round {}",
             stat(t.frame()),
             stat(&d.wall),
-            ms(d.phases[0].median).trim_start(),
-            ms(d.phases[1].median).trim_start(),
-            ms(d.phases[2].median).trim_start(),
+            phases(&d),
             stat(&d.fresh),
             d.round_trips,
             round_medians(t.frame())

@@ -288,6 +288,17 @@ fn ms(d: Duration) -> String {
     format!("{:9.3} ms", d.as_secs_f64() * 1e3)
 }
 
+/// `detect_into`'s phases, medians: "record X, wait Y, convert Z".
+fn phases(d: &selvedge_bench::timing::DetectTimes) -> String {
+    let [record, wait, convert] = d.phases.each_ref().map(|p| ms(p.median));
+    format!(
+        "record {}, wait {}, convert {}",
+        record.trim_start(),
+        wait.trim_start(),
+        convert.trim_start()
+    )
+}
+
 /// "median (min) over N runs".
 fn stat(s: &Stat) -> String {
     format!(

@@ -264,35 +264,34 @@ async fn report(run: &mut Run, device: &wgpu::Device, queue: &wgpu::Queue) -> Re
         .is_some()
         .then(|| run.scene.obstacle_mesh(run.step));
     for (name, found) in [("GPU", &gpu), ("CPU path", &cpu)] {
-        let cmp = against_oracle(run, &positions, obstacle.as_ref(), found);
+        let (cmp, band) = against_oracle(run, &positions, obstacle.as_ref(), found);
         println!(
-            "{name} against the f64 brute force: {} missing, {} extra, {} inside the band (δ = {:.1e})",
-            cmp.0.missing.len() + cmp.1.missing.len(),
-            cmp.0.extra.len() + cmp.1.extra.len(),
-            cmp.0.borderline + cmp.1.borderline,
-            cmp.2,
+            "{name} against the f64 brute force: {} missing, {} extra, {} inside the band (δ = {band:.1e})",
+            cmp.missing.len(),
+            cmp.extra.len(),
+            cmp.borderline,
         );
-        for e in cmp.0.missing.iter().chain(&cmp.1.missing).take(5) {
+        for e in cmp.missing.iter().take(5) {
             println!("  missing {e}");
         }
-        for e in cmp.0.extra.iter().chain(&cmp.1.extra).take(5) {
+        for e in cmp.extra.iter().take(5) {
             println!("  extra {e}");
         }
-        if !(cmp.0.is_exact() && cmp.1.is_exact()) {
+        if !cmp.is_exact() {
             return Err(format!("{name} contacts differ from the f64 brute force").into());
         }
     }
     Ok(())
 }
 
-/// `found` (self and cloth–object contacts) against the f64 brute force of the state
-/// `positions` (and the obstacle where it stands), with the band.
+/// `found` (self and cloth–object contacts, in one comparison) against the f64 brute force of
+/// the state `positions` (and the obstacle where it stands), with the band.
 fn against_oracle(
     run: &Run,
     positions: &[[f32; 3]],
     obstacle: Option<&selvedge::Mesh>,
     found: &selvedge::Contacts,
-) -> (Comparison, Comparison, f64) {
+) -> (Comparison, f64) {
     let cloth = selvedge::Mesh::new(positions.to_vec(), run.scene.mesh.triangles.clone());
     let h = run.scene.h;
     let mut all: Vec<[f32; 3]> = positions.to_vec();
@@ -303,7 +302,7 @@ fn against_oracle(
     let mut oracle = brute_force::contacts(&cloth, &topo, f64::from(h), band);
     // Contacts only: the run's detector reads no triangle pairs.
     oracle.pairs.clear();
-    let self_cmp = validate::compare_with_oracle(
+    let mut cmp = validate::compare_with_oracle(
         &selvedge::Contacts {
             triangle_pairs: Vec::new(),
             ..found.clone()
@@ -311,13 +310,15 @@ fn against_oracle(
         &oracle,
         band,
     );
-    let object_cmp = match obstacle {
-        Some(o) => validate::compare_cloth_object(
+    if let Some(o) = obstacle {
+        let object = validate::compare_cloth_object(
             &found.cloth_object,
             &brute_force::cloth_object(&cloth, &[o], f64::from(h), band),
             band,
-        ),
-        None => Comparison::default(),
-    };
-    (self_cmp, object_cmp, band)
+        );
+        cmp.missing.extend(object.missing);
+        cmp.extra.extend(object.extra);
+        cmp.borderline += object.borderline;
+    }
+    (cmp, band)
 }

@@ -8,7 +8,7 @@ use selvedge::{Config, Detector, PassMode, Pipelines, StageSet, Topology};
 use selvedge_bench::timing::{self, CpuSampling, CpuTimes, GpuTimes, Sampling};
 use selvedge_scenes as scene;
 
-use crate::{counts, ms, round_medians, stat, Res};
+use crate::{counts, ms, phases, round_medians, stat, Res};
 
 pub async fn run(filter: Option<&str>) -> Res<()> {
     let mesh = scene::folded_cloth(36_000, 1);
@@ -68,12 +68,10 @@ pub async fn run(filter: Option<&str>) -> Res<()> {
         ms(cpu.frame.median)
     );
     println!(
-        "\nend to end, what a caller pays per frame:\n  detect_into() wall (contacts only): {}, {:.2} round trips per call\n  detect_into() by phase (medians):   record {}, wait {}, convert {}\n  detect() wall (new lists):          {}\n  GPU frame (timestamps):             {}\n  CPU path frame:                     {}",
+        "\nend to end, what a caller pays per frame:\n  detect_into() wall (contacts only): {}, {:.2} round trips per call\n  detect_into() by phase (medians):   {}\n  detect() wall (new lists):          {}\n  GPU frame (timestamps):             {}\n  CPU path frame:                     {}",
         stat(&detect.wall),
         detect.round_trips,
-        ms(detect.phases[0].median).trim_start(),
-        ms(detect.phases[1].median).trim_start(),
-        ms(detect.phases[2].median).trim_start(),
+        phases(&detect),
         stat(&detect.fresh),
         stat(fused.frame()),
         stat(&cpu.frame)
