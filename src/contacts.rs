@@ -402,22 +402,41 @@ fn edge_edge_ccd(c: GpuEdgeEdgeCcd) -> EdgeEdgeCcd {
 }
 
 /// Records of type `T` packed in `bytes` (any alignment: a mapped GPU range), each read once.
-fn records<T: bytemuck::Pod, U>(bytes: &[u8], f: impl Fn(T) -> U) -> Vec<U> {
+fn records<T: bytemuck::Pod, U: Copy + Send>(bytes: &[u8], f: impl Fn(T) -> U + Sync) -> Vec<U> {
     let mut out = Vec::new();
     records_into(bytes, &mut out, f);
     out
 }
 
+/// Lists at least twice this long are converted in chunks of at least this on rayon's threads (with the
+/// `parallel` feature, natively): one thread converts ~7 GB/s, far below what the host's
+/// memory and the PCIe copy deliver, and millions of records cost tens of ms on one core.
+#[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
+const PARALLEL_CHUNK: usize = 8192;
+
 /// [`records`] into `out`, replacing what it held and keeping its allocation: a list refilled
 /// every frame touches no fresh pages (at millions of records, the page faults of a new
 /// allocation cost more than the copy).
-fn records_into<T: bytemuck::Pod, U>(bytes: &[u8], out: &mut Vec<U>, f: impl Fn(T) -> U) {
-    out.clear();
-    out.extend(
+fn records_into<T: bytemuck::Pod, U: Copy + Send>(
+    bytes: &[u8],
+    out: &mut Vec<U>,
+    f: impl Fn(T) -> U + Sync,
+) {
+    let size = std::mem::size_of::<T>();
+    let convert = |c: &[u8]| f(bytemuck::pod_read_unaligned(c));
+    #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
+    if bytes.len() >= 2 * PARALLEL_CHUNK * size {
+        use rayon::prelude::*;
+        // Written in place, in parallel (a fresh list's page faults too).
         bytes
-            .chunks_exact(std::mem::size_of::<T>())
-            .map(|c| f(bytemuck::pod_read_unaligned(c))),
-    );
+            .par_chunks_exact(size)
+            .with_min_len(PARALLEL_CHUNK)
+            .map(convert)
+            .collect_into_vec(out);
+        return;
+    }
+    out.clear();
+    out.extend(bytes.chunks_exact(size).map(convert));
 }
 
 impl RawContacts {
@@ -573,5 +592,55 @@ impl Contacts {
             && self.vf_ccd_keys() == other.vf_ccd_keys()
             && self.ee_ccd_keys() == other.ee_ccd_keys()
             && self.cloth_object.same_sets(&other.cloth_object)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Records with distinct fields, packed one byte past an aligned start (a mapped range
+    /// promises no alignment).
+    fn packed<T: bytemuck::Pod>(records: &[T]) -> Vec<u8> {
+        let mut bytes = vec![0u8];
+        bytes.extend_from_slice(bytemuck::cast_slice(records));
+        bytes
+    }
+
+    #[test]
+    fn long_lists_convert_record_for_record_whatever_the_list_held() {
+        // Past the parallel threshold, not a multiple of a chunk.
+        let n = 9 * 8192 + 7;
+        let vf: Vec<GpuVertexFace> = (0..n as u32)
+            .map(|i| GpuVertexFace {
+                v: i,
+                f: i ^ 0x5555,
+                dist: i as f32 * 0.5,
+                bary: [i as f32, 1.0, 2.0],
+            })
+            .collect();
+        let ee: Vec<GpuEdgeEdge> = (0..n as u32)
+            .map(|i| GpuEdgeEdge {
+                a: [i, i + 1],
+                b: [i + 7, i + 9],
+                dist: i as f32,
+                s: 0.25,
+                t: i as f32 * 2.0,
+                _pad: 0,
+            })
+            .collect();
+        let (vb, eb) = (packed(&vf), packed(&ee));
+        let empty: &[u8] = &[];
+        let want_vf: Vec<VertexFace> = vf.iter().map(vertex_face).collect();
+        let want_ee: Vec<EdgeEdge> = ee.iter().map(edge_edge).collect();
+        // Held nothing, more than n (stale tail) and fewer than n.
+        for held in [0, n + 1000, n / 3] {
+            let mut c = Contacts::default();
+            c.vertex_face = vec![want_vf[n - 1]; held];
+            c.edge_edge = vec![want_ee[0]; held];
+            c.fill_from_gpu_bytes([empty, &vb[1..], &eb[1..], empty, empty]);
+            assert_eq!(c.vertex_face, want_vf, "held {held}");
+            assert_eq!(c.edge_edge, want_ee, "held {held}");
+        }
     }
 }

@@ -21,7 +21,7 @@ pub use readback::Counts;
 pub use ring::FrameId;
 
 use crate::buffers::{Buffers, PositionBuffer};
-use crate::config::Config;
+use crate::config::{Config, PassMode};
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::pipelines::Pipelines;
@@ -97,6 +97,8 @@ pub struct Detector {
     /// Traversal cost of the first frame after the last build (None until measured).
     visits_at_build: Option<u32>,
     rebuilds: usize,
+    /// How [`Detector::record_frame`] splits its multi-step stages into passes.
+    frame_mode: PassMode,
 }
 
 impl Detector {
@@ -207,6 +209,7 @@ impl Detector {
             generation: 0,
             visits_at_build: None,
             rebuilds: 0,
+            frame_mode: PassMode::Fused,
         })
     }
 
@@ -291,6 +294,13 @@ impl Detector {
     pub fn topology(&self) -> &Topology {
         &self.topology
     }
+    /// [`PassMode::PerStage`]: [`Detector::record_frame`] gives each step of the canonical
+    /// ordering a timestamped pass of its own (`selvedge.canonical_order.count`, ...), for a
+    /// per-step profile; [`PassMode::Fused`] (the default): one pass for the ordering.
+    pub fn set_frame_pass_mode(&mut self, mode: PassMode) {
+        self.frame_mode = mode;
+    }
+
     pub fn plan(&self) -> &Plan {
         &self.plan
     }

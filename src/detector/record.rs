@@ -12,12 +12,46 @@ use crate::stages::{Kernels, ObjectKernels};
 /// Byte offset of `canonical_order`'s indirect grid in the args buffer (WGSL ARGS = word 4).
 const ORDER_ARGS: u64 = 16;
 
-/// `canonical_order` over one set of lists in its own pass, its buckets cleared first: `steps`
-/// are that set's `prepare`, `count`, `scatter`, `rank` and `check_order` (the contacts', or
-/// with CCD the impacts'); the bucket scan is the same for both.
+/// The ordering's pass label, and with `PassMode::PerStage` its steps' (prepare, count, the
+/// bucket scan, scatter, rank, check_order).
+struct OrderLabels {
+    pass: &'static str,
+    steps: [&'static str; 6],
+}
+
+const CONTACT_ORDER: OrderLabels = OrderLabels {
+    pass: "selvedge.canonical_order",
+    steps: [
+        "selvedge.canonical_order.prepare",
+        "selvedge.canonical_order.count",
+        "selvedge.canonical_order.scan",
+        "selvedge.canonical_order.scatter",
+        "selvedge.canonical_order.rank",
+        "selvedge.canonical_order.check_order",
+    ],
+};
+
+const IMPACT_ORDER: OrderLabels = OrderLabels {
+    pass: "selvedge.ccd_order",
+    steps: [
+        "selvedge.ccd_order.prepare",
+        "selvedge.ccd_order.count",
+        "selvedge.ccd_order.scan",
+        "selvedge.ccd_order.scatter",
+        "selvedge.ccd_order.rank",
+        "selvedge.ccd_order.check_order",
+    ],
+};
+
+/// `canonical_order` over one set of lists, its buckets cleared first: `steps` are that set's
+/// `prepare`, `count`, `scatter`, `rank` and `check_order` (the contacts', or with CCD the
+/// impacts'); the bucket scan is the same for both. One pass, or with `PassMode::PerStage` one
+/// timestamped pass per step.
+#[allow(clippy::too_many_arguments)]
 fn record_order(
     encoder: &mut wgpu::CommandEncoder,
-    label: &'static str,
+    labels: &OrderLabels,
+    mode: PassMode,
     profiler: &mut Option<&mut Profiler>,
     kn: &Kernels<Bound>,
     steps: [&Bound; 5],
@@ -26,19 +60,30 @@ fn record_order(
 ) {
     let [prepare, count, scatter, rank, check] = steps;
     encoder.clear_buffer(&b.buckets, 0, None);
-    let mut pass = Profiler::begin_pass(encoder, label, profiler);
     let one = Dispatch {
         slot: 0,
         groups: [1, 1],
     };
-    prepare.dispatch(&mut pass, 0, one);
-    count.dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
-    kn.scan_blocks.dispatch(&mut pass, 0, order.blocks);
-    kn.scan_sums.dispatch(&mut pass, 0, one);
-    kn.scan_add.dispatch(&mut pass, 0, order.blocks);
-    scatter.dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
-    rank.dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
-    check.dispatch_indirect(&mut pass, &b.args, ORDER_ARGS);
+    let run = |pass: &mut wgpu::ComputePass<'_>, step: usize| match step {
+        0 => prepare.dispatch(pass, 0, one),
+        1 => count.dispatch_indirect(pass, &b.args, ORDER_ARGS),
+        2 => {
+            kn.scan_blocks.dispatch(pass, 0, order.blocks);
+            kn.scan_sums.dispatch(pass, 0, one);
+            kn.scan_add.dispatch(pass, 0, order.blocks);
+        }
+        3 => scatter.dispatch_indirect(pass, &b.args, ORDER_ARGS),
+        4 => rank.dispatch_indirect(pass, &b.args, ORDER_ARGS),
+        _ => check.dispatch_indirect(pass, &b.args, ORDER_ARGS),
+    };
+    if mode == PassMode::PerStage {
+        for (i, label) in labels.steps.iter().enumerate() {
+            run(&mut Profiler::begin_pass(encoder, label, profiler), i);
+        }
+    } else {
+        let mut pass = Profiler::begin_pass(encoder, labels.pass, profiler);
+        (0..labels.steps.len()).for_each(|i| run(&mut pass, i));
+    }
 }
 
 fn wide(threads: u32) -> Dispatch {
@@ -171,8 +216,17 @@ impl Detector {
                 &kn.order_rank,
                 &kn.check_order,
             ];
-            let label = "selvedge.canonical_order";
-            record_order(encoder, label, &mut profiler, kn, contacts, b, order);
+            let mode = self.frame_mode;
+            record_order(
+                encoder,
+                &CONTACT_ORDER,
+                mode,
+                &mut profiler,
+                kn,
+                contacts,
+                b,
+                order,
+            );
             if let Some(ccd) = &self.ccd_kernels {
                 // The impact lists, the same way.
                 let impacts = [
@@ -182,8 +236,8 @@ impl Detector {
                     &ccd.order_rank,
                     &ccd.check_order,
                 ];
-                let label = "selvedge.ccd_order";
-                record_order(encoder, label, &mut profiler, kn, impacts, b, order);
+                let labels = &IMPACT_ORDER;
+                record_order(encoder, labels, mode, &mut profiler, kn, impacts, b, order);
             }
         }
         if k > 0 && !self.obstacles.is_empty() {

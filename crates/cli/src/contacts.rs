@@ -10,15 +10,28 @@ use selvedge_bench::timing::{self, Sampling};
 
 use crate::{counts, ms, phases, round_medians, stat, Res};
 
+/// What `contacts` does beside finding them: write JSON, use the CPU path, check against the
+/// brute force, print a pass-per-stage profile.
+pub struct Outputs {
+    pub json: Option<PathBuf>,
+    pub cpu: bool,
+    pub check: bool,
+    pub profile: bool,
+}
+
 pub async fn run(
     path: &std::path::Path,
     obstacle_paths: &[PathBuf],
     h: f32,
-    json: Option<PathBuf>,
-    use_cpu: bool,
-    check: bool,
+    out: Outputs,
     filter: Option<&str>,
 ) -> Res<()> {
+    let Outputs {
+        json,
+        cpu: use_cpu,
+        check,
+        profile,
+    } = out;
     let loaded = selvedge_scenes::mesh_io::load_mesh(path)?;
     let mesh: &Mesh = &loaded.mesh;
     selvedge::check_thickness(h)?;
@@ -92,6 +105,19 @@ pub async fn run(
             d.round_trips,
             round_medians(t.frame())
         );
+        if profile {
+            let p =
+                timing::time_gpu(&mut det, &device, &queue, PassMode::PerStage, sampling).await?;
+            let passes: Vec<String> = p
+                .passes
+                .iter()
+                .map(|(l, d)| format!("{} {}", l.trim_start_matches("selvedge."), ms(*d)))
+                .collect();
+            println!(
+                "pass-per-stage profile (GPU medians, pass overhead included): {}",
+                passes.join(", ")
+            );
+        }
         (info.name, c)
     };
     println!("{} in {} total", counts(&found), ms(t0.elapsed()));

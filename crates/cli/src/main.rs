@@ -60,6 +60,10 @@ enum Command {
         /// [f, o, v, t] and "edge_edge_ccd" [a, b, o, c, d, t] to "cloth_object".
         #[arg(long = "obstacle-to", requires = "to")]
         obstacles_to: Vec<PathBuf>,
+        /// Also time a pass-per-stage recording (each build level and each step of the
+        /// canonical ordering in a timestamped pass of its own) and print each pass's median.
+        #[arg(long, conflicts_with_all = ["to", "cpu"])]
+        profile: bool,
     },
     /// Run a cloth scene (drape, fold, crumple, twist) and write its pictures, OBJ frames, a
     /// per-frame CSV and a plot into --out; or write a static generated mesh (folded, crumpled,
@@ -152,6 +156,7 @@ fn main() {
             check,
             obstacles,
             obstacles_to,
+            ..
         }) => pollster::block_on(contacts::ccd(
             contacts::Step {
                 path: &mesh,
@@ -173,14 +178,18 @@ fn main() {
             cpu,
             check,
             obstacles,
+            profile,
             ..
         }) => pollster::block_on(contacts::run(
             &mesh,
             &obstacles,
             thickness,
-            json,
-            cpu,
-            check,
+            contacts::Outputs {
+                json,
+                cpu,
+                check,
+                profile,
+            },
             cli.adapter.as_deref(),
         )),
         Some(Command::Scene {
