@@ -626,7 +626,7 @@ mod tests {
                 dist: i as f32,
                 s: 0.25,
                 t: i as f32 * 2.0,
-                _pad: 0,
+                edge: i,
             })
             .collect();
         let (vb, eb) = (packed(&vf), packed(&ee));
@@ -635,9 +635,11 @@ mod tests {
         let want_ee: Vec<EdgeEdge> = ee.iter().map(edge_edge).collect();
         // Held nothing, more than n (stale tail) and fewer than n.
         for held in [0, n + 1000, n / 3] {
-            let mut c = Contacts::default();
-            c.vertex_face = vec![want_vf[n - 1]; held];
-            c.edge_edge = vec![want_ee[0]; held];
+            let mut c = Contacts {
+                vertex_face: vec![want_vf[n - 1]; held],
+                edge_edge: vec![want_ee[0]; held],
+                ..Default::default()
+            };
             c.fill_from_gpu_bytes([empty, &vb[1..], &eb[1..], empty, empty]);
             assert_eq!(c.vertex_face, want_vf, "held {held}");
             assert_eq!(c.edge_edge, want_ee, "held {held}");

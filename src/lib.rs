@@ -53,8 +53,8 @@ pub use contacts::{
     RawContacts, TrianglePair, VertexFace, VertexFaceCcd,
 };
 pub use detector::{
-    ClothObjectBuffers, Counts, DetectPhases, Detector, FrameId, ObstacleBuffers, ObstacleId,
-    OutputBuffers, VertexBuffer,
+    ClothObjectBuffers, ContactsView, Counts, DetectPhases, Detector, FrameId, ObstacleBuffers,
+    ObstacleId, OutputBuffers, VertexBuffer,
 };
 pub use error::{Error, Result};
 pub use mesh::Mesh;

@@ -373,7 +373,7 @@ pub struct BufferSizes {
     pub end_positions: u64,
     pub vf_ccd: u64,
     pub ee_ccd: u64,
-    /// `canonical_order`'s histogram (K + 2V buckets) and its scan's block sums.
+    /// `canonical_order`'s histogram ([`order_buckets`]) and its scan's block sums.
     pub buckets: u64,
     pub block_sums: u64,
     pub counters: u64,
@@ -388,10 +388,17 @@ pub struct OrderPlan {
     pub blocks: Dispatch,
 }
 
+/// `canonical_order`'s buckets: K pair buckets (by a), V vertex-face buckets (by v), then the
+/// edge-edge buckets, max(E, V): by the lower edge's id for contacts, by its low vertex for
+/// CCD impacts (whose records carry no edge id).
+pub fn order_buckets(triangles: u64, vertices: u64, edges: u64) -> u64 {
+    triangles + vertices + edges.max(vertices)
+}
+
 impl OrderPlan {
-    /// K pair buckets, V vertex-face and V edge-edge buckets.
-    pub fn new(triangles: u32, vertices: u32) -> Self {
-        let buckets = triangles + 2 * vertices;
+    /// One scan workgroup per block of [`order_buckets`].
+    pub fn new(triangles: u32, vertices: u32, edges: u32) -> Self {
+        let buckets = order_buckets(triangles.into(), vertices.into(), edges.into()) as u32;
         Self {
             blocks: Dispatch {
                 slot: 0,
@@ -565,7 +572,7 @@ impl BufferSizes {
     ) -> Self {
         let k = shape.triangles as u64;
         let v = num_vertices as u64;
-        let buckets = k + 2 * v;
+        let buckets = order_buckets(k, v, num_edges.into());
         let (split, n) = (plan.axis_split.is_some(), shape.virtual_len as u64);
         Self {
             positions: nz(12 * v),

@@ -2,15 +2,13 @@
 //! triangle's edge ids (edge s of a triangle runs from tri[s] to tri[(s + 1) % 3]). Edge
 //! enumeration runs here, once per topology; the R-triangle ownership itself runs on the GPU.
 
-use std::collections::HashMap;
-
 use crate::error::{Error, Result};
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Topology {
     pub num_vertices: u32,
     pub triangles: Vec<[u32; 3]>,
-    /// Unique undirected edges (low, high), numbered in first-seen order.
+    /// Unique undirected edges (low, high), numbered in ascending (low, high) order.
     pub edges: Vec<[u32; 2]>,
     /// Edge id of each triangle's edge s.
     pub tri_edges: Vec<[u32; 3]>,
@@ -49,21 +47,31 @@ impl Topology {
                 });
             }
         }
-        let mut ids: HashMap<(u32, u32), u32> = HashMap::with_capacity(triangles.len() * 3 / 2 + 1);
-        let mut edges = Vec::with_capacity(triangles.len() * 3 / 2 + 1);
-        let tri_edges = triangles
+        // Every triangle side as (low, high), sorted: equal sides meet, and the edges come
+        // out numbered in (low, high) order, which canonical_order relies on (an edge-edge
+        // record's major key is its lower edge's id, so ids must order as the edges do).
+        let mut sides: Vec<(u64, u32)> = triangles
             .iter()
-            .map(|tri| {
-                std::array::from_fn(|s| {
+            .enumerate()
+            .flat_map(|(t, tri)| {
+                (0..3).map(move |s| {
                     let (a, b) = (tri[s], tri[(s + 1) % 3]);
-                    let key = (a.min(b), a.max(b));
-                    *ids.entry(key).or_insert_with(|| {
-                        edges.push([key.0, key.1]);
-                        (edges.len() - 1) as u32
-                    })
+                    let key = (u64::from(a.min(b)) << 32) | u64::from(a.max(b));
+                    (key, (3 * t + s) as u32)
                 })
             })
             .collect();
+        sides.sort_unstable();
+        let mut edges: Vec<[u32; 2]> = Vec::with_capacity(triangles.len() * 3 / 2 + 1);
+        let mut tri_edges = vec![[0u32; 3]; triangles.len()];
+        let mut last = None;
+        for (key, side) in sides {
+            if last != Some(key) {
+                edges.push([(key >> 32) as u32, key as u32]);
+                last = Some(key);
+            }
+            tri_edges[side as usize / 3][side as usize % 3] = (edges.len() - 1) as u32;
+        }
         Ok(Self {
             num_vertices: num_vertices as u32,
             triangles: triangles.to_vec(),
@@ -115,6 +123,19 @@ mod tests {
         let t = Topology::new(4, &[[0, 1, 2], [2, 1, 3]]).unwrap();
         assert_eq!(t.edges.len(), 5);
         assert_eq!(t.tri_edges[0][1], t.tri_edges[1][0]); // edge (1, 2)
+    }
+
+    #[test]
+    fn edges_are_numbered_in_ascending_low_high_order() {
+        let tris = [[4, 1, 2], [2, 1, 3], [0, 3, 1], [5, 4, 2]];
+        let t = Topology::new(6, &tris).unwrap();
+        assert!(t.edges.windows(2).all(|w| w[0] < w[1]), "{:?}", t.edges);
+        for (tri, ids) in tris.iter().zip(&t.tri_edges) {
+            for s in 0..3 {
+                let (a, b) = (tri[s], tri[(s + 1) % 3]);
+                assert_eq!(t.edges[ids[s] as usize], [a.min(b), a.max(b)]);
+            }
+        }
     }
 
     #[test]

@@ -27,8 +27,11 @@ pub struct Params {
     /// Records each CCD list holds; 0: no continuous collision detection (no swept boxes, no
     /// `ccd` stage).
     pub cap_ccd: u32,
+    /// Unique edges of the mesh (`canonical_order`'s edge-edge buckets).
+    pub num_edges: u32,
+    pub _pad: [u32; 3],
 }
-const _: () = assert!(std::mem::size_of::<Params>() == 64);
+const _: () = assert!(std::mem::size_of::<Params>() == 80);
 
 /// Per-dispatch values (`PassParams` in WGSL), one [`PASS_SLOT`]-byte slot each.
 #[repr(C)]
@@ -82,7 +85,9 @@ pub struct GpuEdgeEdge {
     pub dist: f32,
     pub s: f32,
     pub t: f32,
-    pub _pad: u32,
+    /// Id of edge `a` in [`Topology::edges`](crate::Topology::edges): `canonical_order`'s
+    /// major key (ids order as the edges do).
+    pub edge: u32,
 }
 const _: () = assert!(std::mem::size_of::<GpuEdgeEdge>() == 32);
 

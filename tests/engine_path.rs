@@ -290,25 +290,25 @@ fn engine_buffers_past_the_binding_limit() {
     let _ = (g, NONE);
 }
 
-/// One vertex shared by every triangle of a tiny fan, with h larger than the fan: its
-/// edge-edge bucket holds ~160k records, past the longest segment `canonical_order::rank`
-/// orders (RANK_MAX, 8,192). The GPU copies it unordered, `check_order` flags it and the host
-/// sorts: the result is canonical either way, never silently out of order.
+/// One edge within h of 8,400 others (`needle`): its edge-edge segment is past the longest one
+/// `canonical_order::rank` orders (RANK_MAX, 8,192). The GPU copies it unordered,
+/// `check_order` flags it and the host sorts: the result is canonical either way, never
+/// silently out of order.
 #[test]
 fn a_bucket_too_long_for_the_adapter_is_ordered_on_the_host() {
     let g = gpu();
-    let mesh = fan(400);
     let h = 0.01;
+    let mesh = needle(2_800, h);
     let mut det = default_detector(&mesh, Config::new(h));
     let found = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
     let (_, cpu) = cpu_contacts(&mesh, h, true);
-    assert!(cpu.edge_edge.len() > 100_000, "{} EE", cpu.edge_edge.len());
+    let segment = cpu.edge_edge.iter().filter(|c| c.a == [0, 1]).count();
+    assert!(segment > 8_192, "{segment} EE on edge (0, 1)");
     assert!(found.is_canonical());
     assert_eq!(found.vf_keys(), cpu.vf_keys());
     assert_eq!(found.ee_keys(), cpu.ee_keys());
     eprintln!(
-        "fan: {} EE in one bucket; host sorts on {}: {}",
-        cpu.edge_edge.len(),
+        "needle: {segment} EE in one bucket; host sorts on {}: {}",
         g.info.name,
         det.host_sorts()
     );
@@ -316,6 +316,41 @@ fn a_bucket_too_long_for_the_adapter_is_ordered_on_the_host() {
         det.host_sorts(),
         1,
         "a segment past RANK_MAX is unordered: the fallback must fire"
+    );
+    // A view cannot sort in place: it says so, and its conversion sorts.
+    let view = pollster::block_on(det.detect_view(&g.device, &g.queue)).unwrap();
+    assert!(!view.in_canonical_order());
+    assert_eq!(view.to_contacts(), found);
+}
+
+/// `detect_view` reads in place what `detect` converts: the same lists, in canonical order in
+/// the mapped buffers themselves, each edge-edge record's `edge` naming its edge a; and the
+/// readback buffers are free again once the view drops (the next calls map them again).
+#[test]
+fn detect_view_reads_what_detect_returns_and_unmaps_on_drop() {
+    let g = gpu();
+    let (mesh, h) = fold(2_000);
+    let mut det = default_detector(&mesh, Config::new(h));
+    let want = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+    assert!(!want.vertex_face.is_empty() && !want.edge_edge.is_empty());
+    let edges = det.topology().edges.clone();
+    for _ in 0..2 {
+        let view = pollster::block_on(det.detect_view(&g.device, &g.queue)).unwrap();
+        assert!(view.in_canonical_order());
+        let (vf, ee) = (view.vertex_face(), view.edge_edge());
+        assert_eq!(
+            (vf.len(), ee.len()),
+            (want.vertex_face.len(), want.edge_edge.len())
+        );
+        assert!(vf.windows(2).all(|w| (w[0].v, w[0].f) < (w[1].v, w[1].f)));
+        assert!(ee.windows(2).all(|w| (w[0].a, w[0].b) < (w[1].a, w[1].b)));
+        assert!(ee.iter().all(|r| edges[r.edge as usize] == r.a));
+        assert!(view.pairs().is_empty() && view.cloth_object_vertex_face().is_empty());
+        assert_eq!(view.to_contacts(), want);
+    }
+    assert_eq!(
+        pollster::block_on(det.detect(&g.device, &g.queue)).unwrap(),
+        want
     );
 }
 

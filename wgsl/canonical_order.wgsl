@@ -6,7 +6,10 @@
 // `prepare` (1 thread): the indirect grid for `count` and `scatter` (records, clamped to
 //   capacity; pairs only when params.sort_pairs).
 // `count` (one thread per record): buckets[major] += 1. Buckets: K pair buckets (by a), V
-//   vertex-face buckets (by v), V edge-edge buckets (by the lower vertex of edge a).
+//   vertex-face buckets (by v), max(E, V) edge-edge buckets: by the id of edge a (the record's
+//   `edge`; Topology numbers edges in (low, high) order, so ids order as the edges do), or for
+//   CCD impacts, which carry no id, by its low vertex. An edge's segment is a third of its low
+//   vertex's on cloth, and `rank` costs a segment's length squared.
 // `scan_blocks`, `scan_sums`, `scan_add`: exclusive prefix sum over all buckets at once (blocks
 //   of 1024, then the block sums in one workgroup, then each block's offset added).
 // `scatter` (one thread per record): record -> scratch list at atomicAdd(buckets[major], 1) (its
@@ -62,7 +65,13 @@ fn impact_counts() -> vec3<u32> {
 }
 
 fn num_buckets() -> u32 {
-    return params.num_tris + 2u * params.num_verts;
+    return params.num_tris + params.num_verts + max(params.num_edges, params.num_verts);
+}
+
+// Edge-edge record j's bucket past the vertex-face ones: its edge id (contacts) or its low
+// vertex (impacts, `by_edge` false).
+fn ee_bucket(e: EdgeEdge, by_edge: bool) -> u32 {
+    return params.num_tris + params.num_verts + select(e.a0, e.edge, by_edge);
 }
 
 fn num_blocks() -> u32 {
@@ -99,7 +108,7 @@ fn list_of(i: u32, n: vec3<u32>) -> vec3<u32> {
 }
 
 // Record i's bucket and its index in its own list.
-fn locate(i: u32, n: vec3<u32>) -> vec2<u32> {
+fn locate(i: u32, n: vec3<u32>, by_edge: bool) -> vec2<u32> {
     let at = list_of(i, n);
     let j = at.y;
     if (at.x == 0u) {
@@ -108,7 +117,7 @@ fn locate(i: u32, n: vec3<u32>) -> vec2<u32> {
     if (at.x == 1u) {
         return vec2<u32>(params.num_tris + vf[j].v, j);
     }
-    return vec2<u32>(params.num_tris + params.num_verts + ee[j].a0, j);
+    return vec2<u32>(ee_bucket(ee[j], by_edge), j);
 }
 
 @compute @workgroup_size(256)
@@ -117,7 +126,7 @@ fn count(
     @builtin(workgroup_id) wid: vec3<u32>,
     @builtin(num_workgroups) nwg: vec3<u32>,
 ) {
-    count_for(linear_workgroup(wid, nwg) * WG + lid.x, contact_counts());
+    count_for(linear_workgroup(wid, nwg) * WG + lid.x, contact_counts(), true);
 }
 
 @compute @workgroup_size(256)
@@ -126,12 +135,12 @@ fn count_ccd(
     @builtin(workgroup_id) wid: vec3<u32>,
     @builtin(num_workgroups) nwg: vec3<u32>,
 ) {
-    count_for(linear_workgroup(wid, nwg) * WG + lid.x, impact_counts());
+    count_for(linear_workgroup(wid, nwg) * WG + lid.x, impact_counts(), false);
 }
 
-fn count_for(i: u32, n: vec3<u32>) {
+fn count_for(i: u32, n: vec3<u32>, by_edge: bool) {
     if (i < n.x + n.y + n.z) {
-        atomicAdd(&buckets[locate(i, n).x], 1u);
+        atomicAdd(&buckets[locate(i, n, by_edge).x], 1u);
     }
 }
 
@@ -241,7 +250,7 @@ fn scatter(
     @builtin(workgroup_id) wid: vec3<u32>,
     @builtin(num_workgroups) nwg: vec3<u32>,
 ) {
-    scatter_for(linear_workgroup(wid, nwg) * WG + lid.x, contact_counts());
+    scatter_for(linear_workgroup(wid, nwg) * WG + lid.x, contact_counts(), true);
 }
 
 @compute @workgroup_size(256)
@@ -250,14 +259,14 @@ fn scatter_ccd(
     @builtin(workgroup_id) wid: vec3<u32>,
     @builtin(num_workgroups) nwg: vec3<u32>,
 ) {
-    scatter_for(linear_workgroup(wid, nwg) * WG + lid.x, impact_counts());
+    scatter_for(linear_workgroup(wid, nwg) * WG + lid.x, impact_counts(), false);
 }
 
-fn scatter_for(i: u32, n: vec3<u32>) {
+fn scatter_for(i: u32, n: vec3<u32>, by_edge: bool) {
     if (i >= n.x + n.y + n.z) {
         return;
     }
-    let at = locate(i, n);
+    let at = locate(i, n, by_edge);
     // Slots are global over the three lists end to end; each list starts at its base.
     let slot = atomicAdd(&buckets[at.x], 1u);
     if (i < n.x) {
@@ -306,13 +315,25 @@ fn rank(
     @builtin(workgroup_id) wid: vec3<u32>,
     @builtin(num_workgroups) nwg: vec3<u32>,
 ) {
-    let s = linear_workgroup(wid, nwg) * WG + lid.x;
+    rank_for(linear_workgroup(wid, nwg) * WG + lid.x, true);
+}
+
+@compute @workgroup_size(256)
+fn rank_ccd(
+    @builtin(local_invocation_id) lid: vec3<u32>,
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+) {
+    rank_for(linear_workgroup(wid, nwg) * WG + lid.x, false);
+}
+
+fn rank_for(s: u32, by_edge: bool) {
     let k = params.num_tris;
     let v = params.num_verts;
     // Each list's slots in the global numbering end where its last bucket does.
-    let end_pairs = segment_end(k - 1u);
+    let end_pairs = select(0u, segment_end(k - 1u), k > 0u);
     let end_vf = segment_end(k + v - 1u);
-    if (s >= segment_end(k + 2u * v - 1u)) {
+    if (s >= segment_end(num_buckets() - 1u)) {
         return;
     }
     var list = 2u;
@@ -332,7 +353,7 @@ fn rank(
     } else if (list == 1u) {
         b = k + vf_sorted[j].v;
     } else {
-        b = k + v + ee_sorted[j].a0;
+        b = ee_bucket(ee_sorted[j], by_edge);
     }
     let start = select(0u, segment_end(b - 1u), b > 0u) - base;
     let end = segment_end(b) - base;

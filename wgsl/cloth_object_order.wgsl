@@ -3,7 +3,7 @@
 // (a0, a1, obstacle, b0, b1)), the way canonical_order orders the self lists: a counting sort
 // by the cloth index into the `*_sorted` scratch lists, then every record ranked within its
 // segment by the rest of the key and written back, in order, over the narrow phase's lists
-// (the outputs). It reuses the cloth's K + 2V buckets (cleared again after canonical_order)
+// (the outputs). It reuses K + 2V of the cloth's buckets (cleared again after canonical_order)
 // and canonical_order's scan entry points over them: V vertex-face buckets (by v), K
 // face-vertex buckets (by f), V edge-edge buckets (by a0).
 // `prepare` (1 thread): the indirect grid of the other four at args[0..3].

@@ -20,6 +20,7 @@
 @group(0) @binding(6) var<storage, read_write> vf: array<VertexFace>;
 @group(0) @binding(7) var<storage, read_write> ee: array<EdgeEdge>;
 @group(0) @binding(8) var<storage, read_write> args: array<u32>;
+@group(0) @binding(9) var<storage, read> tri_edges: array<u32>;
 
 const WG: u32 = 64u;
 const MAX_X: u32 = 65535u;
@@ -73,9 +74,12 @@ fn emit_vf(v: u32, f: u32, r: vec4<f32>) {
     }
 }
 
-fn emit_ee(a0: u32, a1: u32, b0: u32, b1: u32, r: vec3<f32>) {
+// `ids`: the two edges' ids; the record keeps the lower edge's (canonical_order's key).
+fn emit_ee(a0: u32, a1: u32, b0: u32, b1: u32, ids: vec2<u32>, r: vec3<f32>) {
     let c = canonical_edges(a0, a1, b0, b1, r.yz);
-    let rec = EdgeEdge(c.e.x, c.e.y, c.e.z, c.e.w, sqrt(r.x), c.st.x, c.st.y, 0u);
+    // The edges share no vertex, so the pair was swapped iff a's low end moved.
+    let edge = select(ids.x, ids.y, c.e.x != min(a0, a1));
+    let rec = EdgeEdge(c.e.x, c.e.y, c.e.z, c.e.w, sqrt(r.x), c.st.x, c.st.y, edge);
     let k = atomicAdd(&n_ee, 1u);
     if (k < STAGE_EE) {
         staged_ee[k] = rec;
@@ -168,7 +172,7 @@ fn test_pair(i: u32) {
             }
             let r = segment_segment(pa[s], pa[(s + 1u) % 3u], pb[u], pb[(u + 1u) % 3u]);
             if (r.x <= h2) {
-                emit_ee(a0, a1, b0, b1, r);
+                emit_ee(a0, a1, b0, b1, vec2<u32>(tri_edges[3u * fa + s], tri_edges[3u * fb + u]), r);
             }
         }
     }

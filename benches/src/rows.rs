@@ -53,6 +53,9 @@ pub struct FrameFigures {
     /// `detect` with new lists each call, interleaved with the `detect_into` calls above.
     pub detect_fresh_ms: f64,
     pub detect_fresh_min_ms: f64,
+    /// `detect_view()` (records read in place), interleaved with `detect_wall`'s calls.
+    pub detect_view_ms: f64,
+    pub detect_view_min_ms: f64,
     /// Medians of `detect_into`'s phases: record + submit, wait (GPU, copy, mapping), convert.
     pub detect_phases_ms: [f64; 3],
     pub detect_runs: usize,
@@ -87,6 +90,8 @@ impl FrameFigures {
             detect_wall_min_ms: ms(detect.wall.min),
             detect_fresh_ms: ms(detect.fresh.median),
             detect_fresh_min_ms: ms(detect.fresh.min),
+            detect_view_ms: ms(detect.view.median),
+            detect_view_min_ms: ms(detect.view.min),
             detect_phases_ms: detect.phases.each_ref().map(|p| ms(p.median)),
             detect_runs: detect.wall.runs,
             round_trips: detect.round_trips,

@@ -370,6 +370,9 @@ pub struct DetectTimes {
     pub wall: Stat,
     /// `detect` returning new lists, interleaved call for call with `wall`'s (same runs).
     pub fresh: Stat,
+    /// `detect_view`: the records in place in the mapped readback buffers (no conversion;
+    /// reading them is the caller's), interleaved the same way, the view dropped in the time.
+    pub view: Stat,
     /// `wall`'s calls by phase ([`selvedge::DetectPhases`]): record, wait, convert.
     pub phases: [Stat; 3],
     /// Submit-and-wait trips per call: 1 + the second trips the timed calls needed, per call.
@@ -404,11 +407,11 @@ pub async fn time_detect(
     };
     let mut contacts = det.detect(device, queue).await?;
     let (trips0, sorts0) = (det.second_trips(), det.host_sorts());
-    let (mut rounds, mut fresh_rounds) = (vec![], vec![]);
+    let (mut rounds, mut fresh_rounds, mut view_rounds) = (vec![], vec![], vec![]);
     let mut phases: [Vec<Duration>; 3] = Default::default();
     let (started, mut done) = (Instant::now(), 0);
     for _ in 0..sampling.rounds {
-        let (mut this, mut fresh) = (vec![], vec![]);
+        let (mut this, mut fresh, mut view) = (vec![], vec![], vec![]);
         for _ in 0..sampling.per_round() {
             if sampling.spent(started, done) {
                 break;
@@ -425,17 +428,22 @@ pub async fn time_detect(
             let t0 = Instant::now();
             drop(det.detect(device, queue).await?);
             fresh.push(t0.elapsed());
+            let t0 = Instant::now();
+            drop(det.detect_view(device, queue).await?);
+            view.push(t0.elapsed());
         }
         rounds.push(this);
         fresh_rounds.push(fresh);
+        view_rounds.push(view);
     }
     let wall = Stat::of(&rounds);
-    let calls = (2 * wall.runs).max(1) as f64;
+    let calls = (3 * wall.runs).max(1) as f64;
     Ok(DetectTimes {
         round_trips: 1.0 + (det.second_trips() - trips0) as f64 / calls,
         host_sorts: (det.host_sorts() - sorts0) as f64 / calls,
         wall,
         fresh: Stat::of(&fresh_rounds),
+        view: Stat::of(&view_rounds),
         phases: phases.map(|p| Stat::of(&[p])),
         warmup,
         contacts,

@@ -1,5 +1,5 @@
 //! Mirror of `wgsl/canonical_order.wgsl`: a counting sort of the records by their major key
-//! (pairs by a, vertex-face by v, edge-edge by the lower vertex of edge a) over one bucket
+//! (pairs by a, vertex-face by v, edge-edge by the id of edge a) over one bucket
 //! array, an exclusive scan, a scatter, and each bucket's segment ordered by the rest of the
 //! key. The GPU's atomics scatter a bucket's records in any order; ranking them within the
 //! segment (here: sorting it) makes the result the same.
@@ -12,19 +12,25 @@ use crate::types::ADJACENT_BIT;
 pub fn canonical_order(
     num_triangles: u32,
     num_vertices: u32,
+    num_edges: u32,
     raw: &RawContacts,
     sort_pairs: bool,
 ) -> RawContacts {
-    let (k, v) = (num_triangles as usize, num_vertices as usize);
+    let (k, v, e) = (
+        num_triangles as usize,
+        num_vertices as usize,
+        num_edges as usize,
+    );
     let pairs: &[[u32; 2]] = if sort_pairs { &raw.pairs } else { &[] };
-    // count: K pair buckets, V vertex-face buckets, V edge-edge buckets, end to end.
+    // count: K pair buckets, V vertex-face buckets, max(E, V) edge-edge buckets (by edge id),
+    // end to end.
     let bucket_of = |list: usize, i: usize| match list {
         0 => pairs[i][0] as usize,
         1 => k + raw.vertex_face[i].v as usize,
-        _ => k + v + raw.edge_edge[i].a[0] as usize,
+        _ => k + v + raw.edge_edge[i].edge as usize,
     };
     let lens = [pairs.len(), raw.vertex_face.len(), raw.edge_edge.len()];
-    let mut buckets = vec![0u32; k + 2 * v];
+    let mut buckets = vec![0u32; k + v + e.max(v)];
     for (list, &n) in lens.iter().enumerate() {
         for i in 0..n {
             buckets[bucket_of(list, i)] += 1;
@@ -87,9 +93,11 @@ mod tests {
             f,
             ..Default::default()
         };
+        // Edge ids in (low, high) order, as Topology numbers them.
         let ee = |a: [u32; 2], b: [u32; 2]| GpuEdgeEdge {
             a,
             b,
+            edge: 5 * a[0] + a[1],
             ..Default::default()
         };
         let raw = RawContacts {
@@ -103,7 +111,7 @@ mod tests {
             ],
             ..Default::default()
         };
-        let got = canonical_order(5, 5, &raw, true);
+        let got = canonical_order(5, 5, 25, &raw, true);
         assert_eq!(got.clone().into_contacts(), raw.into_contacts());
         assert!(got.clone().into_contacts().is_canonical());
         let mut expect = got.clone();

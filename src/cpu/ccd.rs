@@ -130,7 +130,8 @@ pub fn vf_record(v: u32, f: u32, s: &Quad, e: &Quad, t: f32) -> GpuVertexFaceCcd
 pub fn ee_record(e4: [u32; 4], s: &Quad, e: &Quad, t: f32) -> GpuEdgeEdgeCcd {
     let m = lerp_quad(s, e, t);
     let (d2, ps, pu) = segment_segment(m[0], m[1], m[2], m[3]);
-    let c = super::narrow_phase::canonical_ee(e4[0], e4[1], e4[2], e4[3], d2, ps, pu);
+    // Impacts carry no edge id (canonical_order buckets them by low vertex).
+    let c = super::narrow_phase::canonical_ee(e4[0], e4[1], e4[2], e4[3], [0, 0], d2, ps, pu);
     GpuEdgeEdgeCcd {
         a: c.a,
         b: c.b,

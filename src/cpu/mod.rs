@@ -222,8 +222,14 @@ impl CpuPipeline {
         let (nodes, finite) = refit(positions, &topo.triangles, &self.tree, &self.plan, h);
         let (pairs, visits) = traverse::traverse(&nodes, &topo.triangles);
         self.visits = visits;
-        let (vertex_face, edge_edge) =
-            narrow_phase::narrow_phase(positions, &topo.triangles, &self.owned, &pairs, h * h);
+        let (vertex_face, edge_edge) = narrow_phase::narrow_phase(
+            positions,
+            &topo.triangles,
+            &topo.tri_edges,
+            &self.owned,
+            &pairs,
+            h * h,
+        );
         (
             RawContacts {
                 pairs,
@@ -248,8 +254,14 @@ impl CpuPipeline {
             refit_swept(start, Some(end), &topo.triangles, &self.tree, &self.plan, h);
         let (pairs, visits) = traverse::traverse(&nodes, &topo.triangles);
         self.visits = visits;
-        let (vertex_face, edge_edge) =
-            narrow_phase::narrow_phase(start, &topo.triangles, &self.owned, &pairs, h * h);
+        let (vertex_face, edge_edge) = narrow_phase::narrow_phase(
+            start,
+            &topo.triangles,
+            &topo.tri_edges,
+            &self.owned,
+            &pairs,
+            h * h,
+        );
         let (vertex_face_ccd, edge_edge_ccd) =
             ccd::ccd(start, end, &topo.triangles, &self.owned, &pairs, h);
         (

@@ -116,15 +116,28 @@ macro_rules! distance_functions {
 distance_functions!(f32x, f32, glam::Vec3);
 distance_functions!(f64x, f64, glam::DVec3);
 
-/// Canonical edge–edge record: each edge (low, high), the lower edge first; s and t follow.
-pub fn canonical_ee(a0: u32, a1: u32, b0: u32, b1: u32, d2: f32, s: f32, t: f32) -> GpuEdgeEdge {
+/// Canonical edge–edge record: each edge (low, high), the lower edge first; s and t follow,
+/// and `ids` (the edges' ids, a's then b's) gives the lower edge's id.
+#[allow(clippy::too_many_arguments)]
+pub fn canonical_ee(
+    a0: u32,
+    a1: u32,
+    b0: u32,
+    b1: u32,
+    ids: [u32; 2],
+    d2: f32,
+    s: f32,
+    t: f32,
+) -> GpuEdgeEdge {
     let mut ea = [a0.min(a1), a0.max(a1)];
     let mut eb = [b0.min(b1), b0.max(b1)];
     let mut s = if a0 > a1 { 1.0 - s } else { s };
     let mut t = if b0 > b1 { 1.0 - t } else { t };
+    let mut edge = ids[0];
     if eb < ea {
         std::mem::swap(&mut ea, &mut eb);
         std::mem::swap(&mut s, &mut t);
+        edge = ids[1];
     }
     GpuEdgeEdge {
         a: ea,
@@ -132,7 +145,7 @@ pub fn canonical_ee(a0: u32, a1: u32, b0: u32, b1: u32, d2: f32, s: f32, t: f32)
         dist: d2.sqrt(),
         s,
         t,
-        _pad: 0,
+        edge,
     }
 }
 
@@ -140,6 +153,7 @@ pub fn canonical_ee(a0: u32, a1: u32, b0: u32, b1: u32, d2: f32, s: f32, t: f32)
 pub fn narrow_phase(
     positions: &[[f32; 3]],
     triangles: &[[u32; 3]],
+    tri_edges: &[[u32; 3]],
     owned: &[u32],
     pairs: &[[u32; 2]],
     h2: f32,
@@ -190,7 +204,8 @@ pub fn narrow_phase(
                 }
                 let (d2, ps, pt) = segment_segment(pa[s], pa[(s + 1) % 3], pb[u], pb[(u + 1) % 3]);
                 if d2 <= h2 {
-                    ee.push(canonical_ee(a0, a1, b0, b1, d2, ps, pt));
+                    let ids = [tri_edges[fa as usize][s], tri_edges[fb as usize][u]];
+                    ee.push(canonical_ee(a0, a1, b0, b1, ids, d2, ps, pt));
                 }
             }
         }

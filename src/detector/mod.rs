@@ -11,6 +11,7 @@ mod policy;
 mod readback;
 mod record;
 mod ring;
+mod view;
 
 use std::sync::Arc;
 
@@ -19,6 +20,7 @@ pub use obstacle::{ClothObjectBuffers, ObjectBuffers, ObstacleBuffers, ObstacleI
 pub use phases::DetectPhases;
 pub use readback::Counts;
 pub use ring::FrameId;
+pub use view::ContactsView;
 
 use crate::buffers::{Buffers, PositionBuffer};
 use crate::config::{Config, PassMode};
@@ -179,7 +181,11 @@ impl Detector {
             ..mesh_params(&topology, &shape, &buffers.positions, &config)
         };
         queue.write_buffer(&buffers.params, 0, bytemuck::bytes_of(&params));
-        let order = OrderPlan::new(shape.triangles, topology.num_vertices);
+        let order = OrderPlan::new(
+            shape.triangles,
+            topology.num_vertices,
+            topology.edges.len() as u32,
+        );
         Ok(Self {
             pipelines,
             topology,
@@ -374,6 +380,7 @@ fn mesh_params(
         half_h: config.thickness * 0.5,
         h2: config.thickness * config.thickness,
         pad_rel: PAD_REL,
+        num_edges: topology.edges.len() as u32,
         ..Default::default()
     }
 }

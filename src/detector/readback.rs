@@ -2,6 +2,7 @@
 //! one submission and one wait in the steady state, reading only what the caller asked for.
 
 use super::phases::{DetectPhases, Stopwatch};
+use super::view::ContactsView;
 use super::Detector;
 use crate::config::{OverflowPolicy, PassMode};
 use crate::contacts::{Contacts, RawContacts};
@@ -101,7 +102,7 @@ impl Counts {
     }
 }
 
-fn bytes_of(view: &Option<wgpu::BufferView>) -> &[u8] {
+pub(super) fn bytes_of(view: &Option<wgpu::BufferView>) -> &[u8] {
     view.as_deref().unwrap_or(&[])
 }
 
@@ -109,7 +110,7 @@ fn bytes_of(view: &Option<wgpu::BufferView>) -> &[u8] {
 /// vertex-face, face-vertex and edge-edge lists, then their CCD lists.
 pub(super) const LISTS: usize = 11;
 /// Records to copy per list.
-type Lens = [u64; LISTS];
+pub(super) type Lens = [u64; LISTS];
 const RECORD_BYTES: Lens = [8, 24, 32, 24, 32, 32, 32, 32, 32, 32, 32];
 
 impl Detector {
@@ -201,6 +202,65 @@ impl Detector {
         contacts: &mut Contacts,
     ) -> Result<()> {
         let mut clock = Stopwatch::start();
+        let (c, need) = self.detect_mapped(device, queue, &mut clock).await?;
+        let views = self.staged_bytes(need)?;
+        let bytes = views.each_ref().map(bytes_of);
+        contacts.fill_from_gpu_bytes([bytes[0], bytes[1], bytes[2], bytes[3], bytes[4]]);
+        let object = &mut contacts.cloth_object;
+        object.fill_from_gpu_bytes([bytes[5], bytes[6], bytes[7]]);
+        object.fill_ccd_from_gpu_bytes([bytes[8], bytes[9], bytes[10]]);
+        drop(views);
+        self.unmap_staging();
+        if c.flags & FLAG_UNORDERED != 0 {
+            // The adapter cut canonical_order or cloth_object_order short (see their
+            // shaders): order every list here.
+            contacts.sort();
+            self.host_sorts += 1;
+        }
+        self.observe_visits(c.visits());
+        self.last_phases.convert += clock.lap();
+        Ok(())
+    }
+
+    /// [`Detector::detect`] without the copy into host lists: the records as the GPU wrote
+    /// them, read in place from the mapped readback buffers until the view is dropped (which
+    /// unmaps them; the next call needs it dropped). What an engine that walks the contacts
+    /// once per frame pays least for: no conversion, no allocation.
+    ///
+    /// [`ContactsView::in_canonical_order`] is false when the adapter cut the GPU ordering
+    /// short (a segment past 8,192 records, or a loop an adapter ended early): the lists are
+    /// then complete but unordered, and [`ContactsView::to_contacts`] sorts them.
+    ///
+    /// # Errors
+    /// As [`Detector::detect`].
+    pub async fn detect_view(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+    ) -> Result<ContactsView<'_>> {
+        let mut clock = Stopwatch::start();
+        let (c, need) = self.detect_mapped(device, queue, &mut clock).await?;
+        let views = match self.staged_bytes(need) {
+            Ok(v) => v,
+            Err(e) => {
+                self.unmap_staging();
+                return Err(e);
+            }
+        };
+        self.observe_visits(c.visits());
+        self.last_phases.convert += clock.lap();
+        ContactsView::new(self, views, c.flags & FLAG_UNORDERED == 0)
+    }
+
+    /// One frame with its records copied and mapped (one submission and one wait unless the
+    /// guess was short; regrown and rerun on overflow per the policy): the counts and the
+    /// records mapped per list.
+    async fn detect_mapped(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        clock: &mut Stopwatch,
+    ) -> Result<(Counts, Lens)> {
         self.last_phases = DetectPhases::default();
         loop {
             // wgpu errors of this call (a lost device, say) come back as errors, not panics.
@@ -253,23 +313,7 @@ impl Detector {
                 self.last_phases.wait += clock.lap();
                 self.second_trips += 1;
             }
-            let views = self.staged_bytes(need)?;
-            let bytes = views.each_ref().map(bytes_of);
-            contacts.fill_from_gpu_bytes([bytes[0], bytes[1], bytes[2], bytes[3], bytes[4]]);
-            let object = &mut contacts.cloth_object;
-            object.fill_from_gpu_bytes([bytes[5], bytes[6], bytes[7]]);
-            object.fill_ccd_from_gpu_bytes([bytes[8], bytes[9], bytes[10]]);
-            drop(views);
-            self.unmap_staging();
-            if c.flags & FLAG_UNORDERED != 0 {
-                // The adapter cut canonical_order or cloth_object_order short (see their
-                // shaders): order every list here.
-                contacts.sort();
-                self.host_sorts += 1;
-            }
-            self.observe_visits(c.visits());
-            self.last_phases.convert += clock.lap();
-            return Ok(());
+            return Ok((c, need));
         }
     }
 
@@ -418,7 +462,7 @@ impl Detector {
         Ok(views)
     }
 
-    fn unmap_staging(&mut self) {
+    pub(super) fn unmap_staging(&mut self) {
         for (s, mapped) in self.staging.iter().zip(&mut self.mapped) {
             if std::mem::take(mapped) {
                 if let Some(s) = s {

@@ -150,6 +150,7 @@ pub const SCATTER_CCD: Entry = Entry {
 };
 
 pub const RANK_CCD: Entry = Entry {
+    function: "rank_ccd",
     bindings: &impacts(RANK_BINDINGS),
     ..RANK
 };

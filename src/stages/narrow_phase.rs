@@ -30,5 +30,6 @@ pub const MAIN: Entry = Entry {
         b(5, Counters, ReadWrite),
         b(6, VertexFace, ReadWrite),
         b(7, EdgeEdge, ReadWrite),
+        b(9, TriEdges, Read),
     ],
 };

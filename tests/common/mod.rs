@@ -59,6 +59,24 @@ pub fn fan(n: u32) -> Mesh {
     Mesh::new(positions, triangles)
 }
 
+/// One long thin triangle (vertices 0, 1, 2: its edge (0, 1), the mesh's lowest, along x) and
+/// `n` separate tiny triangles strung along that edge, h/2 above it and 1.5 h apart (never
+/// within h of each other): edge (0, 1) meets 3 n edges within h, every one of those
+/// edge-edge records in its canonical_order segment.
+pub fn needle(n: u32, h: f32) -> Mesh {
+    let (step, size) = (1.5 * h, 0.1 * h);
+    let len = step * n as f32;
+    let mut positions = vec![[0.0f32, 0.0, 0.0], [len, 0.0, 0.0], [0.5 * len, -5.0, 0.0]];
+    let mut triangles = vec![[0, 1, 2]];
+    for i in 0..n {
+        let (x, z) = (step * (i as f32 + 0.5), 0.5 * h);
+        let at = positions.len() as u32;
+        positions.extend([[x, 0.0, z], [x + size, 0.0, z], [x, size, z]]);
+        triangles.push([at, at + 1, at + 2]);
+    }
+    Mesh::new(positions, triangles)
+}
+
 /// An m × m grid of separate small triangles (each 0.3 of a cell, `3 m²` vertices) in the
 /// unit square at height z: many features under one large face, past what one owner's records
 /// may hold in `cloth_object_order` (m = 56).

@@ -19,6 +19,10 @@ struct Params {
     cap_vf: u32,
     cap_ee: u32,
     cap_ccd: u32,       // records per ccd list; 0: no CCD (no swept boxes, no ccd stage)
+    num_edges: u32,     // unique edges (canonical_order's edge-edge buckets)
+    pad0: u32,
+    pad1: u32,
+    pad2: u32,
 }
 
 // Per-dispatch values, one 256-byte slot each in a prebuilt table, picked by dynamic offset.
@@ -60,7 +64,7 @@ struct EdgeEdge {
     dist: f32,
     s: f32,
     t: f32,
-    _pad: u32,
+    edge: u32,          // id of edge (a0, a1): canonical_order's major key
 }
 
 // Continuous impacts (ccd): earliest time t in [0, 1] and the closest point's weights at t.

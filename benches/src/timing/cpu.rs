@@ -87,8 +87,14 @@ fn cpu_frame(topo: &Topology, positions: &[[f32; 3]], h: f32, t: &CpuTree) -> (C
     let t2 = Instant::now();
     let (pairs, _) = cpu::traverse::traverse(&nodes, &topo.triangles);
     let t3 = Instant::now();
-    let (vertex_face, edge_edge) =
-        cpu::narrow_phase::narrow_phase(positions, &topo.triangles, &t.owned, &pairs, h * h);
+    let (vertex_face, edge_edge) = cpu::narrow_phase::narrow_phase(
+        positions,
+        &topo.triangles,
+        &topo.tri_edges,
+        &t.owned,
+        &pairs,
+        h * h,
+    );
     let t4 = Instant::now();
     let raw = selvedge::RawContacts {
         pairs,

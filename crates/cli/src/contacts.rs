@@ -97,11 +97,12 @@ pub async fn run(
             ms(t.frame_wall.median)
         );
         println!(
-            "GPU frame {}; detect_into() end to end {} ({}), detect() (new lists) {}, {:.2} round trips per call; GPU frame median per round {}",
+            "GPU frame {}; detect_into() end to end {} ({}), detect() (new lists) {}, detect_view() (in place) {}, {:.2} round trips per call; GPU frame median per round {}",
             stat(t.frame()),
             stat(&d.wall),
             phases(&d),
             stat(&d.fresh),
+            stat(&d.view),
             d.round_trips,
             round_medians(t.frame())
         );
