@@ -4,8 +4,10 @@
 //! stage and an f64 brute-force oracle (feature `cpu`).
 //!
 //! The engine brings its device, queue and (optionally) vertex buffer; selvedge records its
-//! passes into the engine's encoder or runs a whole frame with [`Detector::detect`]. Nothing in
-//! the crate blocks or reads a clock, so it runs the same natively and on the web.
+//! passes into the engine's encoder or runs a whole frame with [`Detector::detect`] (or reads it
+//! in place with [`Detector::detect_view`]). Nothing in the crate blocks, and the one clock it
+//! reads (the phases of a `detect` call) reads zero on wasm32, so it runs the same natively and
+//! on the web.
 //!
 //! # Examples
 //! ```no_run
