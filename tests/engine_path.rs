@@ -43,6 +43,8 @@ fn contacts_only_by_default_in_canonical_order_in_one_trip() {
     // than that, so only the first frame takes a second trip.
     assert!(cpu.edge_edge.len() > mesh.num_triangles());
     assert_eq!(det.second_trips(), 1, "steady frames take one round trip");
+    // Canonical because the GPU ordered it, not because the host fell back to sorting.
+    assert_eq!(det.host_sorts(), 0, "the GPU ordering was cut short");
 }
 
 #[test]

@@ -43,13 +43,14 @@ const IMPACT_ORDER: OrderLabels = OrderLabels {
     ],
 };
 
-/// `canonical_order` over one set of lists, its buckets cleared first: `steps` are that set's
-/// `prepare`, `count`, `scatter`, `rank` and `check_order` (the contacts', or with CCD the
-/// impacts'); the bucket scan is the same for both. One pass, or with `PassMode::PerStage` one
-/// timestamped pass per step.
+/// `canonical_order` over one set of lists (the caller has cleared the buckets): `steps` are
+/// that set's `prepare`, `count`, `scatter`, `rank` and `check_order` (the contacts', or with
+/// CCD the impacts'); the bucket scan is the same for both. Into the frame's `shared` pass, or
+/// a pass of its own, or with `PassMode::PerStage` one timestamped pass per step.
 #[allow(clippy::too_many_arguments)]
 fn record_order(
     encoder: &mut wgpu::CommandEncoder,
+    shared: &mut Option<wgpu::ComputePass<'static>>,
     labels: &OrderLabels,
     mode: PassMode,
     profiler: &mut Option<&mut Profiler>,
@@ -59,7 +60,6 @@ fn record_order(
     order: &OrderPlan,
 ) {
     let [prepare, count, scatter, rank, check] = steps;
-    encoder.clear_buffer(&b.buckets, 0, None);
     let one = Dispatch {
         slot: 0,
         groups: [1, 1],
@@ -76,13 +76,30 @@ fn record_order(
         4 => rank.dispatch_indirect(pass, &b.args, ORDER_ARGS),
         _ => check.dispatch_indirect(pass, &b.args, ORDER_ARGS),
     };
-    if mode == PassMode::PerStage {
+    if let Some(pass) = shared {
+        (0..labels.steps.len()).for_each(|i| run(pass, i));
+    } else if mode == PassMode::PerStage {
         for (i, label) in labels.steps.iter().enumerate() {
             run(&mut Profiler::begin_pass(encoder, label, profiler), i);
         }
     } else {
         let mut pass = Profiler::begin_pass(encoder, labels.pass, profiler);
         (0..labels.steps.len()).for_each(|i| run(&mut pass, i));
+    }
+}
+
+/// The frame's `shared` pass when it has one, else a pass of its own (held in `own`, ended
+/// when the caller drops it).
+fn stage_pass<'a>(
+    encoder: &mut wgpu::CommandEncoder,
+    label: &'static str,
+    profiler: &mut Option<&mut Profiler>,
+    shared: &'a mut Option<wgpu::ComputePass<'static>>,
+    own: &'a mut Option<wgpu::ComputePass<'static>>,
+) -> &'a mut wgpu::ComputePass<'static> {
+    match shared {
+        Some(pass) => pass,
+        None => own.insert(Profiler::begin_pass(encoder, label, profiler)),
     }
 }
 
@@ -161,7 +178,9 @@ impl Detector {
     /// `cloth_object` per obstacle, and a copy of the counters into a ring
     /// slot of their own (read with [`Detector::map_counts`] + [`Detector::try_counts`], or
     /// [`Detector::counts`]). Allocates nothing, unless more frames are in flight than the ring
-    /// has slots (it then grows by one).
+    /// has slots (it then grows by one). The self-contact stages share one compute pass; with a
+    /// `profiler` each gets a timestamped pass of its own (and each step of the ordering with
+    /// [`Detector::set_frame_pass_mode`]`(PassMode::PerStage)`).
     ///
     /// # Panics
     /// If [`Detector::record_build`] was never recorded.
@@ -178,35 +197,48 @@ impl Detector {
         let k = self.plan.shape.triangles;
         encoder.clear_buffer(&b.counters, 0, None);
         if k > 0 {
+            encoder.clear_buffer(&b.buckets, 0, None);
+            // Without timestamps every stage shares one pass: a pass costs far more than a
+            // dispatch (~15 against ~3 µs on the H100, ../shared/GPU.md), and the dispatches
+            // inside one are still ordered and synchronised.
+            let mode = self.frame_mode;
+            let mut shared = (profiler.is_none() && mode == PassMode::Fused)
+                .then(|| Profiler::begin_pass(encoder, "selvedge.frame", &mut None));
             {
-                let mut pass = Profiler::begin_pass(encoder, "selvedge.refit", &mut profiler);
+                let mut own = None;
+                let label = "selvedge.refit";
+                let pass = stage_pass(encoder, label, &mut profiler, &mut shared, &mut own);
                 let refit = match &self.ccd_kernels {
                     Some(ccd) => &ccd.refit_swept,
                     None => &kn.refit,
                 };
-                record_refit(&mut pass, &self.plan, refit);
+                record_refit(pass, &self.plan, refit);
             }
             {
-                let mut pass = Profiler::begin_pass(encoder, "selvedge.traverse", &mut profiler);
+                let mut own = None;
+                let label = "selvedge.traverse";
+                let pass = stage_pass(encoder, label, &mut profiler, &mut shared, &mut own);
                 let groups = fold_groups(k, WG_TRAVERSE);
-                kn.traverse
-                    .dispatch(&mut pass, 0, Dispatch { slot: 0, groups });
+                kn.traverse.dispatch(pass, 0, Dispatch { slot: 0, groups });
             }
             {
-                let mut pass =
-                    Profiler::begin_pass(encoder, "selvedge.narrow_phase", &mut profiler);
+                let mut own = None;
+                let label = "selvedge.narrow_phase";
+                let pass = stage_pass(encoder, label, &mut profiler, &mut shared, &mut own);
                 // One thread turns the pair count into the indirect grid.
                 let one = Dispatch {
                     slot: 0,
                     groups: [1, 1],
                 };
-                kn.narrow_prepare.dispatch(&mut pass, 0, one);
-                kn.narrow_phase.dispatch_indirect(&mut pass, &b.args, 0);
+                kn.narrow_prepare.dispatch(pass, 0, one);
+                kn.narrow_phase.dispatch_indirect(pass, &b.args, 0);
             }
             if let Some(ccd) = &self.ccd_kernels {
                 // The same pairs, on the grid narrow_prepare wrote.
-                let mut pass = Profiler::begin_pass(encoder, "selvedge.ccd", &mut profiler);
-                ccd.ccd.dispatch_indirect(&mut pass, &b.args, 0);
+                let mut own = None;
+                let label = "selvedge.ccd";
+                let pass = stage_pass(encoder, label, &mut profiler, &mut shared, &mut own);
+                ccd.ccd.dispatch_indirect(pass, &b.args, 0);
             }
             let order = &self.order;
             let contacts = [
@@ -216,10 +248,11 @@ impl Detector {
                 &kn.order_rank,
                 &kn.check_order,
             ];
-            let mode = self.frame_mode;
+            let labels = &CONTACT_ORDER;
             record_order(
                 encoder,
-                &CONTACT_ORDER,
+                &mut shared,
+                labels,
                 mode,
                 &mut profiler,
                 kn,
@@ -227,6 +260,8 @@ impl Detector {
                 b,
                 order,
             );
+            // The buckets are cleared again for the impacts: outside any pass.
+            drop(shared);
             if let Some(ccd) = &self.ccd_kernels {
                 // The impact lists, the same way.
                 let impacts = [
@@ -236,8 +271,19 @@ impl Detector {
                     &ccd.order_rank,
                     &ccd.check_order,
                 ];
+                encoder.clear_buffer(&b.buckets, 0, None);
                 let labels = &IMPACT_ORDER;
-                record_order(encoder, labels, mode, &mut profiler, kn, impacts, b, order);
+                record_order(
+                    encoder,
+                    &mut None,
+                    labels,
+                    mode,
+                    &mut profiler,
+                    kn,
+                    impacts,
+                    b,
+                    order,
+                );
             }
         }
         if k > 0 && !self.obstacles.is_empty() {
