@@ -110,7 +110,7 @@ pub(super) fn bytes_of(view: &Option<wgpu::BufferView>) -> &[u8] {
 /// vertex-face, face-vertex and edge-edge lists, then their CCD lists.
 pub(super) const LISTS: usize = 11;
 /// Records to copy per list.
-pub(super) type Lens = [u64; LISTS];
+type Lens = [u64; LISTS];
 const RECORD_BYTES: Lens = [8, 24, 32, 24, 32, 32, 32, 32, 32, 32, 32];
 
 impl Detector {
@@ -201,23 +201,16 @@ impl Detector {
         queue: &wgpu::Queue,
         contacts: &mut Contacts,
     ) -> Result<()> {
+        // The view's lists converted (and sorted, if the adapter cut the GPU ordering short:
+        // see canonical_order and cloth_object_order) into the caller's.
+        let view = self.detect_view(device, queue).await?;
         let mut clock = Stopwatch::start();
-        let (c, need) = self.detect_mapped(device, queue, &mut clock).await?;
-        let views = self.staged_bytes(need)?;
-        let bytes = views.each_ref().map(bytes_of);
-        contacts.fill_from_gpu_bytes([bytes[0], bytes[1], bytes[2], bytes[3], bytes[4]]);
-        let object = &mut contacts.cloth_object;
-        object.fill_from_gpu_bytes([bytes[5], bytes[6], bytes[7]]);
-        object.fill_ccd_from_gpu_bytes([bytes[8], bytes[9], bytes[10]]);
-        drop(views);
-        self.unmap_staging();
-        if c.flags & FLAG_UNORDERED != 0 {
-            // The adapter cut canonical_order or cloth_object_order short (see their
-            // shaders): order every list here.
-            contacts.sort();
+        view.fill(contacts);
+        let ordered = view.in_canonical_order();
+        drop(view);
+        if !ordered {
             self.host_sorts += 1;
         }
-        self.observe_visits(c.visits());
         self.last_phases.convert += clock.lap();
         Ok(())
     }
