@@ -3,7 +3,8 @@
 # the dense scenes the peer issue targets (Newton's 260k two sheets, the 250k pleat) and the
 # folded 1M cloth, each pass and each step of the canonical ordering timed in a pass of its
 # own, then `selvedge timings` (36k) for detect's phases. Set up as benches/gpu_run.sh says;
-# with .gpu/selvedge_base (another commit's binary) each scene alternates between the two.
+# with .gpu/selvedge_base (another commit's binary) each scene alternates between the two, or
+# between the binaries BINS names.
 # Everything into $OUT/profile.txt and $OUT/clocks.csv.
 set -u
 START=$SECONDS
@@ -21,8 +22,12 @@ nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv > $A
 H=$(grep "folded1m" $A | sed 's/.*median edge //' | awk '{print $1/2}')
 ./.gpu/selvedge scene pleated --triangles 250000 --out /tmp/pleat250k.obj >> $A 2>&1
 HP=$(grep "pleat250k" $A | sed 's/.*median edge //' | awk '{print $1/2}')
-BINS="selvedge"
-[ -x .gpu/selvedge_base ] && BINS="selvedge_base selvedge selvedge_base selvedge"
+# BINS: the binaries under .gpu/ to compare, each list run twice in turn.
+if [ -z "${BINS:-}" ]; then
+    BINS="selvedge"
+    [ -x .gpu/selvedge_base ] && BINS="selvedge_base selvedge"
+fi
+BINS="$BINS $BINS"
 run() { # binary, label, mesh, h
     at "$1 $2, h = $4"
     timeout 60 ./.gpu/$1 --adapter nvidia contacts $3 --thickness $4 --profile 2>&1 \

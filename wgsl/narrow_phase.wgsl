@@ -22,7 +22,7 @@
 @group(0) @binding(8) var<storage, read_write> args: array<u32>;
 @group(0) @binding(9) var<storage, read> tri_edges: array<u32>;
 
-const WG: u32 = 64u;
+const WG: u32 = 128u;
 const MAX_X: u32 = 65535u;
 
 // counters[c] += n, flagging a wrap past 2^32 - 1 so a count is never silently small. Returns
@@ -51,7 +51,9 @@ fn vertex(i: u32) -> vec3<f32> {
 }
 
 // Sized for dense cloth (about one VF and two EE contacts per pair) within WebGPU's default
-// 16 KiB of workgroup storage: 128 * 24 + 256 * 32 bytes.
+// 16 KiB of workgroup storage: 128 * 24 + 256 * 32 bytes, shared by 128 threads (with 64, the
+// stage bounded an SM to ~40 resident warps; 128 took Newton's 260k sheets' narrow phase from
+// 2.46 to 1.56 ms on the H200: benches/results/nvidia-h200/ab_narrow_wg128.txt).
 const STAGE_VF: u32 = 128u;
 const STAGE_EE: u32 = 256u;
 var<workgroup> staged_vf: array<VertexFace, STAGE_VF>;
@@ -117,7 +119,7 @@ fn flush(lid: u32) {
     }
 }
 
-@compute @workgroup_size(64)
+@compute @workgroup_size(128)
 fn main(
     @builtin(local_invocation_id) lid: vec3<u32>,
     @builtin(workgroup_id) wid: vec3<u32>,

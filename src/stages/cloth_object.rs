@@ -3,7 +3,7 @@
 
 use super::{b, Access::*, Entry, Res::*};
 use crate::shaders::{stage_shader, Shader};
-use crate::sizes::{WG_NARROW, WG_TRAVERSE};
+use crate::sizes::{WG_OBJECT, WG_TRAVERSE};
 
 pub const SHADER: Shader = stage_shader!("cloth_object");
 
@@ -40,7 +40,7 @@ pub const PREPARE: Entry = Entry {
 pub const NARROW_PHASE: Entry = Entry {
     shader: &SHADER,
     function: "narrow_phase",
-    workgroup_size: WG_NARROW,
+    workgroup_size: WG_OBJECT,
     bindings: &[
         b(0, Params, Uniform),
         b(1, ObjectParams, Uniform),

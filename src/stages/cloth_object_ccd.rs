@@ -3,7 +3,7 @@
 
 use super::{b, Access::*, Binding, Entry, Res::*};
 use crate::shaders::{stage_shader, Shader};
-use crate::sizes::WG_NARROW;
+use crate::sizes::WG_OBJECT;
 
 pub const SHADER: Shader = stage_shader!("cloth_object_ccd");
 
@@ -33,7 +33,7 @@ const EDGE_EDGE_BINDINGS: &[Binding] = inputs!(b(11, ObjectEdgeEdgeCcd, ReadWrit
 pub const VERTEX_FACE: Entry = Entry {
     shader: &SHADER,
     function: "vertex_face",
-    workgroup_size: WG_NARROW,
+    workgroup_size: WG_OBJECT,
     bindings: VERTEX_FACE_BINDINGS,
 };
 
@@ -41,7 +41,7 @@ pub const VERTEX_FACE: Entry = Entry {
 pub const FACE_VERTEX: Entry = Entry {
     shader: &SHADER,
     function: "face_vertex",
-    workgroup_size: WG_NARROW,
+    workgroup_size: WG_OBJECT,
     bindings: FACE_VERTEX_BINDINGS,
 };
 
@@ -49,6 +49,6 @@ pub const FACE_VERTEX: Entry = Entry {
 pub const EDGE_EDGE: Entry = Entry {
     shader: &SHADER,
     function: "edge_edge",
-    workgroup_size: WG_NARROW,
+    workgroup_size: WG_OBJECT,
     bindings: EDGE_EDGE_BINDINGS,
 };
