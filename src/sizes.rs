@@ -12,9 +12,9 @@ pub const MERGE_STEPS: u32 = 3;
 /// Workgroup sizes (keep in sync with the WGSL `@workgroup_size`s; checked by tests/shaders.rs).
 pub const WG_WIDE: u32 = 256;
 pub const WG_TRAVERSE: u32 = 64;
-/// The self-contact narrow phase and `ccd` (one grid, from the pair count): 128 threads share
+/// The self-contact narrow phase and `ccd` (one grid, from the pair count): 256 threads share
 /// one stage of records in workgroup memory, whose size bounds how many workgroups an SM holds.
-pub const WG_NARROW: u32 = 128;
+pub const WG_NARROW: u32 = 256;
 /// cloth_object's narrow phase and continuous tests.
 pub const WG_OBJECT: u32 = 64;
 /// Slots one `subtree` workgroup builds in workgroup memory (keep in sync with subtree.wgsl ST).

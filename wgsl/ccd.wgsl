@@ -28,7 +28,7 @@
 @group(0) @binding(7) var<storage, read_write> vf_ccd: array<VertexFaceCcd>;
 @group(0) @binding(8) var<storage, read_write> ee_ccd: array<EdgeEdgeCcd>;
 
-const WG: u32 = 128u;
+const WG: u32 = 256u;
 
 fn count_add(c: u32, n: u32, flag: u32) -> u32 {
     let old = atomicAdd(&counters[c], n);
@@ -79,7 +79,7 @@ fn test_ee(a0: u32, a1: u32, b0: u32, b1: u32, s: Quad, e: Quad) {
     }
 }
 
-@compute @workgroup_size(128)
+@compute @workgroup_size(256)
 fn main(
     @builtin(local_invocation_id) lid: vec3<u32>,
     @builtin(workgroup_id) wid: vec3<u32>,

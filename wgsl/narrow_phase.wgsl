@@ -22,7 +22,7 @@
 @group(0) @binding(8) var<storage, read_write> args: array<u32>;
 @group(0) @binding(9) var<storage, read> tri_edges: array<u32>;
 
-const WG: u32 = 128u;
+const WG: u32 = 256u;
 const MAX_X: u32 = 65535u;
 
 // counters[c] += n, flagging a wrap past 2^32 - 1 so a count is never silently small. Returns
@@ -50,12 +50,13 @@ fn vertex(i: u32) -> vec3<f32> {
     return vec3<f32>(positions[o], positions[o + 1u], positions[o + 2u]);
 }
 
-// Sized for dense cloth (about one VF and two EE contacts per pair) within WebGPU's default
-// 16 KiB of workgroup storage: 128 * 24 + 256 * 32 bytes, shared by 128 threads (with 64, the
-// stage bounded an SM to ~40 resident warps; 128 took Newton's 260k sheets' narrow phase from
-// 2.46 to 1.56 ms on the H200: benches/results/nvidia-h200/ab_narrow_wg128.txt).
-const STAGE_VF: u32 = 128u;
-const STAGE_EE: u32 = 256u;
+// Sized for dense cloth (Newton's sheets: ~0.35 VF and ~0.9 EE contacts per pair) within
+// WebGPU's default 16 KiB of workgroup storage: 192 * 24 + 320 * 32 bytes, shared by 256
+// threads. With 64 threads a stage of 11 KiB bounded an SM to ~40 resident warps; 128 and then
+// 256 took Newton's 260k sheets' narrow phase from 2.46 to 1.56 ms (H200) and 1.57 to 1.35 ms
+// (H100): benches/results/nvidia-h200/ab_narrow_wg128.txt, nvidia-h100/ab_narrow_wg256.txt.
+const STAGE_VF: u32 = 192u;
+const STAGE_EE: u32 = 320u;
 var<workgroup> staged_vf: array<VertexFace, STAGE_VF>;
 var<workgroup> staged_ee: array<EdgeEdge, STAGE_EE>;
 var<workgroup> n_vf: atomic<u32>;
@@ -119,7 +120,7 @@ fn flush(lid: u32) {
     }
 }
 
-@compute @workgroup_size(128)
+@compute @workgroup_size(256)
 fn main(
     @builtin(local_invocation_id) lid: vec3<u32>,
     @builtin(workgroup_id) wid: vec3<u32>,
