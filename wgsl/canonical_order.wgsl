@@ -12,9 +12,8 @@
 //   vertex's on cloth, and `rank` costs a segment's length squared.
 // `scan_blocks`, `scan_sums`, `scan_add`: exclusive prefix sum over all buckets at once (blocks
 //   of 1024, then the block sums in one workgroup, then each block's offset added).
-// `scatter` (one thread per record): record -> scratch list at a slot of its segment (in any
-//   order), one atomicAdd per run of equal buckets in the workgroup's records sorted by bucket;
-//   the buckets then hold each segment's end, the previous its start.
+// `scatter` (one thread per record): record -> scratch list at atomicAdd(buckets[major], 1) (its
+//   segment, in any order); the buckets then hold each segment's end, the previous its start.
 // `rank` (one thread per scratch slot): counts the records of its segment with a smaller key
 //   and writes its record to segment start + that rank in the narrow phase's list (those are
 //   the outputs; the scratch lists are not read after). Neighbouring threads share a segment,
@@ -251,7 +250,7 @@ fn scatter(
     @builtin(workgroup_id) wid: vec3<u32>,
     @builtin(num_workgroups) nwg: vec3<u32>,
 ) {
-    scatter_for(lid.x, linear_workgroup(wid, nwg) * WG + lid.x, contact_counts(), true);
+    scatter_for(linear_workgroup(wid, nwg) * WG + lid.x, contact_counts(), true);
 }
 
 @compute @workgroup_size(256)
@@ -260,69 +259,22 @@ fn scatter_ccd(
     @builtin(workgroup_id) wid: vec3<u32>,
     @builtin(num_workgroups) nwg: vec3<u32>,
 ) {
-    scatter_for(lid.x, linear_workgroup(wid, nwg) * WG + lid.x, impact_counts(), false);
+    scatter_for(linear_workgroup(wid, nwg) * WG + lid.x, impact_counts(), false);
 }
 
-// A slot past every bucket: sorts after all of them and reserves nothing.
-const NO_BUCKET: u32 = 0xffffffffu;
-var<workgroup> wg_bucket: array<u32, 256>;
-var<workgroup> wg_record: array<u32, 256>;
-var<workgroup> wg_base: array<u32, 256>;
-
-// The workgroup's records sorted by bucket (bitonic, in workgroup memory), then one atomic per
-// run of equal buckets reserving the run's slots: neighbouring records share owners, and one
-// atomic with return per record on their buckets cost four times the count pass.
-fn scatter_for(lid: u32, i: u32, n: vec3<u32>, by_edge: bool) {
-    var b = NO_BUCKET;
-    if (i < n.x + n.y + n.z) {
-        b = locate(i, n, by_edge).x;
-    }
-    wg_bucket[lid] = b;
-    wg_record[lid] = i;
-    workgroupBarrier();
-    for (var k = 2u; k <= WG; k *= 2u) {
-        for (var j = k / 2u; j > 0u; j /= 2u) {
-            let p = lid ^ j;
-            if (p > lid) {
-                let x = wg_bucket[lid];
-                let y = wg_bucket[p];
-                if ((x > y) == ((lid & k) == 0u)) {
-                    wg_bucket[lid] = y;
-                    wg_bucket[p] = x;
-                    let r = wg_record[lid];
-                    wg_record[lid] = wg_record[p];
-                    wg_record[p] = r;
-                }
-            }
-            workgroupBarrier();
-        }
-    }
-    let mine = wg_bucket[lid];
-    // Position in the run, and at its head the run's length and first slot.
-    var at = 0u;
-    while (at < lid && wg_bucket[lid - at - 1u] == mine) {
-        at += 1u;
-    }
-    if (at == 0u && mine != NO_BUCKET) {
-        var len = 1u;
-        while (lid + len < WG && wg_bucket[lid + len] == mine) {
-            len += 1u;
-        }
-        wg_base[lid] = atomicAdd(&buckets[mine], len);
-    }
-    workgroupBarrier();
-    if (mine == NO_BUCKET) {
+fn scatter_for(i: u32, n: vec3<u32>, by_edge: bool) {
+    if (i >= n.x + n.y + n.z) {
         return;
     }
+    let at = locate(i, n, by_edge);
     // Slots are global over the three lists end to end; each list starts at its base.
-    let slot = wg_base[lid - at] + at;
-    let at_list = list_of(wg_record[lid], n);
-    if (at_list.x == 0u) {
-        pairs_sorted[slot] = pairs[at_list.y];
-    } else if (at_list.x == 1u) {
-        vf_sorted[slot - n.x] = vf[at_list.y];
+    let slot = atomicAdd(&buckets[at.x], 1u);
+    if (i < n.x) {
+        pairs_sorted[slot] = pairs[at.y];
+    } else if (i < n.x + n.y) {
+        vf_sorted[slot - n.x] = vf[at.y];
     } else {
-        ee_sorted[slot - n.x - n.y] = ee[at_list.y];
+        ee_sorted[slot - n.x - n.y] = ee[at.y];
     }
 }
 
