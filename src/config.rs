@@ -44,6 +44,14 @@ pub struct Config {
     /// or [`Detector::with_vertex_buffers`](crate::Detector::with_vertex_buffers)) and the `ccd`
     /// stage's earliest impacts within h (`Contacts::vertex_face_ccd`/`edge_edge_ccd`).
     pub ccd: bool,
+    /// Order the records on the GPU (`canonical_order`, and `cloth_object_order` with
+    /// obstacles; on by default). Off, the frame skips the ordering, most of a dense frame
+    /// (Newton's two sheets on the H100: 3.73 of 6.31 ms), and flags itself `FLAG_UNORDERED`:
+    /// the records stay in the narrow phase's order, each still once;
+    /// [`ContactsView::in_canonical_order`](crate::ContactsView::in_canonical_order) is false
+    /// and [`Detector::detect`](crate::Detector::detect) sorts on the host. For engines that
+    /// read the contacts on the GPU and need no fixed order.
+    pub order_on_gpu: bool,
 }
 
 impl Config {
@@ -57,6 +65,7 @@ impl Config {
             schedule: Schedule::default(),
             read_pairs: false,
             ccd: false,
+            order_on_gpu: true,
         }
     }
 }

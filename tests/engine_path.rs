@@ -48,6 +48,39 @@ fn contacts_only_by_default_in_canonical_order_in_one_trip() {
 }
 
 #[test]
+fn without_the_gpu_ordering_the_same_contacts_arrive_flagged_unordered() {
+    let g = gpu();
+    let (mesh, h) = fold(3_000);
+    let mut ordered = default_detector(&mesh, Config::new(h));
+    let want = pollster::block_on(ordered.detect(&g.device, &g.queue)).unwrap();
+    let config = Config {
+        order_on_gpu: false,
+        ..Config::new(h)
+    };
+    let mut det = default_detector(&mesh, config);
+    for _ in 0..2 {
+        let view = pollster::block_on(det.detect_view(&g.device, &g.queue)).unwrap();
+        assert!(
+            !view.in_canonical_order(),
+            "the frame must say it is unordered"
+        );
+        // As the narrow phase wrote them: thousands of records, not ascending.
+        let keys: Vec<_> = view.vertex_face().iter().map(|c| (c.v, c.f)).collect();
+        assert!(keys.windows(2).any(|w| w[0] > w[1]), "ordered all the same");
+        let got = view.to_contacts();
+        assert!(got.is_canonical());
+        assert_eq!(got.vf_keys(), want.vf_keys());
+        assert_eq!(got.ee_keys(), want.ee_keys());
+    }
+    // detect sorts on the host (and counts it); the GPU-ordered detector never does.
+    let got = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+    assert!(got.is_canonical());
+    assert_eq!(got.vf_keys(), want.vf_keys());
+    assert_eq!(got.ee_keys(), want.ee_keys());
+    assert_eq!((det.host_sorts(), ordered.host_sorts()), (1, 0));
+}
+
+#[test]
 fn detect_into_refills_every_list_in_place() {
     let g = gpu();
     let (mesh, h) = fold(3_000);

@@ -24,6 +24,8 @@
 //   keeps every thread's loop short, since some adapters end long loops early — lavapipe
 //   stops an invocation after 65,535 loop iterations in all); the host then sorts what it
 //   read instead of returning a wrong order.
+// `mark_unordered` (1 thread), with Config::order_on_gpu off in place of all of the above: flags
+//   the frame FLAG_UNORDERED (the records stay in the narrow phase's order).
 // Keys are unique (R-triangle ownership reports each contact once), so the order is total and
 // the result deterministic; without ownership equal keys rank by slot. Mirrored in
 // src/cpu/canonical_order.rs.
@@ -420,4 +422,9 @@ fn check_for(i: u32, n: vec3<u32>) {
     if (at.y + 1u < at.z && !in_order(at.x, at.y)) {
         atomicOr(&counters[C_FLAGS], FLAG_UNORDERED);
     }
+}
+
+@compute @workgroup_size(1)
+fn mark_unordered() {
+    atomicOr(&counters[C_FLAGS], FLAG_UNORDERED);
 }

@@ -37,7 +37,9 @@ use policy::check_limits;
 /// The GPU outputs, for callers who keep results on the GPU. Record counts are in `counters`
 /// (u32 each: pairs, vertex_face, edge_edge, flags, visits, the cloth–object counts,
 /// vertex_face_ccd, edge_edge_ccd: see `types::C_*`); records past capacity were not
-/// written. The contact lists are in canonical order; `pairs` is the traversal's candidate
+/// written. The contact lists are in canonical order unless the frame's flags have
+/// `FLAG_UNORDERED` ([`Config::order_on_gpu`] off, or an ordering the adapter cut short: then
+/// complete, each record once, in no fixed order); `pairs` is the traversal's candidate
 /// list (in canonical order too with [`Config::read_pairs`], else unordered); the CCD lists are
 /// in canonical order too. Bind groups over these buffers stay valid while `generation` does not
 /// change ([`Detector::grow`] replaces them).

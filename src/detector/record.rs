@@ -9,6 +9,12 @@ use crate::profile::Profiler;
 use crate::sizes::{fold_groups, Dispatch, OrderPlan, Plan, SortStep, WG_TRAVERSE, WG_WIDE};
 use crate::stages::{Kernels, ObjectKernels};
 
+/// One workgroup, for the one-thread steps (indirect grids, the unordered flag).
+const ONE: Dispatch = Dispatch {
+    slot: 0,
+    groups: [1, 1],
+};
+
 /// Byte offset of `canonical_order`'s indirect grid in the args buffer (WGSL ARGS = word 4).
 const ORDER_ARGS: u64 = 16;
 
@@ -60,16 +66,12 @@ fn record_order(
     order: &OrderPlan,
 ) {
     let [prepare, count, scatter, rank, check] = steps;
-    let one = Dispatch {
-        slot: 0,
-        groups: [1, 1],
-    };
     let run = |pass: &mut wgpu::ComputePass<'_>, step: usize| match step {
-        0 => prepare.dispatch(pass, 0, one),
+        0 => prepare.dispatch(pass, 0, ONE),
         1 => count.dispatch_indirect(pass, &b.args, ORDER_ARGS),
         2 => {
             kn.scan_blocks.dispatch(pass, 0, order.blocks);
-            kn.scan_sums.dispatch(pass, 0, one);
+            kn.scan_sums.dispatch(pass, 0, ONE);
             kn.scan_add.dispatch(pass, 0, order.blocks);
         }
         3 => scatter.dispatch_indirect(pass, &b.args, ORDER_ARGS),
@@ -174,7 +176,8 @@ impl Detector {
 
     /// Records one frame: refit (chunks of levels, deepest first; swept boxes with CCD),
     /// traversal, narrow phase, the continuous tests (with [`Config::ccd`](crate::Config::ccd)),
-    /// the canonical ordering of the records, then with obstacles the refit of moved ones and
+    /// the canonical ordering of the records (with [`Config::order_on_gpu`](crate::Config::order_on_gpu)
+    /// off, only the frame's `FLAG_UNORDERED`), then with obstacles the refit of moved ones and
     /// `cloth_object` per obstacle, and a copy of the counters into a ring
     /// slot of their own (read with [`Detector::map_counts`] + [`Detector::try_counts`], or
     /// [`Detector::counts`]). Allocates nothing, unless more frames are in flight than the ring
@@ -196,8 +199,11 @@ impl Detector {
         let (b, kn) = (&self.buffers, &self.kernels);
         let k = self.plan.shape.triangles;
         encoder.clear_buffer(&b.counters, 0, None);
+        let ordered = self.config.order_on_gpu;
         if k > 0 {
-            encoder.clear_buffer(&b.buckets, 0, None);
+            if ordered {
+                encoder.clear_buffer(&b.buckets, 0, None);
+            }
             // Without timestamps every stage shares one pass: a pass costs far more than a
             // dispatch (~15 against ~3 µs on the H100, ../shared/GPU.md), and the dispatches
             // inside one are still ordered and synchronised.
@@ -226,11 +232,7 @@ impl Detector {
                 let label = "selvedge.narrow_phase";
                 let pass = stage_pass(encoder, label, &mut profiler, &mut shared, &mut own);
                 // One thread turns the pair count into the indirect grid.
-                let one = Dispatch {
-                    slot: 0,
-                    groups: [1, 1],
-                };
-                kn.narrow_prepare.dispatch(pass, 0, one);
+                kn.narrow_prepare.dispatch(pass, 0, ONE);
                 kn.narrow_phase.dispatch_indirect(pass, &b.args, 0);
             }
             if let Some(ccd) = &self.ccd_kernels {
@@ -239,6 +241,13 @@ impl Detector {
                 let label = "selvedge.ccd";
                 let pass = stage_pass(encoder, label, &mut profiler, &mut shared, &mut own);
                 ccd.ccd.dispatch_indirect(pass, &b.args, 0);
+            }
+            if !ordered {
+                // The records stay as the narrow phase wrote them; the flag tells every reader.
+                let mut own = None;
+                let label = "selvedge.canonical_order";
+                let pass = stage_pass(encoder, label, &mut profiler, &mut shared, &mut own);
+                kn.mark_unordered.dispatch(pass, 0, ONE);
             }
             let order = &self.order;
             let contacts = [
@@ -249,20 +258,22 @@ impl Detector {
                 &kn.check_order,
             ];
             let labels = &CONTACT_ORDER;
-            record_order(
-                encoder,
-                &mut shared,
-                labels,
-                mode,
-                &mut profiler,
-                kn,
-                contacts,
-                b,
-                order,
-            );
+            if ordered {
+                record_order(
+                    encoder,
+                    &mut shared,
+                    labels,
+                    mode,
+                    &mut profiler,
+                    kn,
+                    contacts,
+                    b,
+                    order,
+                );
+            }
             // The buckets are cleared again for the impacts: outside any pass.
             drop(shared);
-            if let Some(ccd) = &self.ccd_kernels {
+            if let Some(ccd) = self.ccd_kernels.as_ref().filter(|_| ordered) {
                 // The impact lists, the same way.
                 let impacts = [
                     &ccd.order_prepare,
@@ -314,16 +325,12 @@ impl Detector {
         }
         let k = self.plan.shape.triangles;
         let mut pass = Profiler::begin_pass(encoder, "selvedge.cloth_object", profiler);
-        let one = Dispatch {
-            slot: 0,
-            groups: [1, 1],
-        };
         for (i, o) in self.obstacles.iter().enumerate() {
             let kn = o.object.as_ref().expect("cloth_object bound");
             let groups = fold_groups(k, WG_TRAVERSE);
             kn.traverse
                 .dispatch(&mut pass, 0, Dispatch { slot: 0, groups });
-            kn.prepare.dispatch(&mut pass, 0, one);
+            kn.prepare.dispatch(&mut pass, 0, ONE);
             let grid = 16 * (i as u64 + 1);
             kn.narrow_phase
                 .dispatch_indirect(&mut pass, &self.object.args, grid);
@@ -337,6 +344,9 @@ impl Detector {
         drop(pass);
         // cloth_object_order over the cloth's buckets, with canonical_order's scan; with CCD
         // again over the impact lists (their own uniform and bind groups).
+        if !self.config.order_on_gpu {
+            return;
+        }
         let kn = self.obstacles[0]
             .object
             .as_ref()
@@ -362,16 +372,12 @@ impl Detector {
     ) {
         let (b, cloth, order, args) =
             (&self.buffers, &self.kernels, &self.order, &self.object.args);
-        let one = Dispatch {
-            slot: 0,
-            groups: [1, 1],
-        };
         encoder.clear_buffer(&b.buckets, 0, None);
         let mut pass = Profiler::begin_pass(encoder, label, profiler);
-        kn.order_prepare.dispatch(&mut pass, 0, one);
+        kn.order_prepare.dispatch(&mut pass, 0, ONE);
         kn.order_count.dispatch_indirect(&mut pass, args, 0);
         cloth.scan_blocks.dispatch(&mut pass, 0, order.blocks);
-        cloth.scan_sums.dispatch(&mut pass, 0, one);
+        cloth.scan_sums.dispatch(&mut pass, 0, ONE);
         cloth.scan_add.dispatch(&mut pass, 0, order.blocks);
         kn.order_scatter.dispatch_indirect(&mut pass, args, 0);
         kn.order_rank.dispatch_indirect(&mut pass, args, 0);

@@ -160,3 +160,11 @@ pub const CHECK_ORDER_CCD: Entry = Entry {
     bindings: &impacts(CHECK_BINDINGS),
     ..CHECK_ORDER
 };
+
+/// With `Config::order_on_gpu` off, in place of the ordering: flags the frame unordered.
+pub const MARK_UNORDERED: Entry = Entry {
+    shader: &SHADER,
+    function: "mark_unordered",
+    workgroup_size: 1,
+    bindings: &[b(1, Counters, ReadWrite)],
+};

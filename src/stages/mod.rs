@@ -192,6 +192,8 @@ entry_table! {
         order_scatter,
         order_rank,
         check_order,
+        /// In place of the ordering, with `Config::order_on_gpu` off.
+        mark_unordered,
     }
 }
 
@@ -296,4 +298,5 @@ pub const KERNELS: Kernels<&'static Entry> = Kernels {
     order_scatter: &canonical_order::SCATTER,
     order_rank: &canonical_order::RANK,
     check_order: &canonical_order::CHECK_ORDER,
+    mark_unordered: &canonical_order::MARK_UNORDERED,
 };

@@ -11,12 +11,13 @@ use selvedge_bench::timing::{self, Sampling};
 use crate::{counts, ms, phases, round_medians, stat, Res};
 
 /// What `contacts` does beside finding them: write JSON, use the CPU path, check against the
-/// brute force, print a pass-per-stage profile.
+/// brute force, print a pass-per-stage profile; `unordered`: without the GPU ordering.
 pub struct Outputs {
     pub json: Option<PathBuf>,
     pub cpu: bool,
     pub check: bool,
     pub profile: bool,
+    pub unordered: bool,
 }
 
 pub async fn run(
@@ -31,6 +32,7 @@ pub async fn run(
         cpu: use_cpu,
         check,
         profile,
+        unordered,
     } = out;
     let loaded = selvedge_scenes::mesh_io::load_mesh(path)?;
     let mesh: &Mesh = &loaded.mesh;
@@ -79,7 +81,14 @@ pub async fn run(
         let info = adapter.get_info();
         println!("adapter: {}", gpu::describe(&info));
         let sampling = Sampling::for_adapter(&info, 6);
-        let mut det = Detector::new(&device, &queue, pipelines, mesh, Config::new(h))?;
+        let config = Config {
+            order_on_gpu: !unordered,
+            ..Config::new(h)
+        };
+        if unordered {
+            println!("GPU ordering off (Config::order_on_gpu): detect sorts on the host");
+        }
+        let mut det = Detector::new(&device, &queue, pipelines, mesh, config)?;
         for o in &obstacles {
             det.add_obstacle(&queue, o)?;
         }

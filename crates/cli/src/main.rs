@@ -64,6 +64,10 @@ enum Command {
         /// canonical ordering in a timestamped pass of its own) and print each pass's median.
         #[arg(long, conflicts_with_all = ["to", "cpu"])]
         profile: bool,
+        /// Skip the GPU ordering (`Config::order_on_gpu` off): frames without it, `detect`
+        /// sorting on the host.
+        #[arg(long, conflicts_with_all = ["to", "cpu"])]
+        unordered: bool,
     },
     /// Run a cloth scene (drape, fold, crumple, twist) and write its pictures, OBJ frames, a
     /// per-frame CSV and a plot into --out; or write a static generated mesh (folded, crumpled,
@@ -179,6 +183,7 @@ fn main() {
             check,
             obstacles,
             profile,
+            unordered,
             ..
         }) => pollster::block_on(contacts::run(
             &mesh,
@@ -189,6 +194,7 @@ fn main() {
                 cpu,
                 check,
                 profile,
+                unordered,
             },
             cli.adapter.as_deref(),
         )),
