@@ -396,10 +396,13 @@ fn real(s: &mut String, r: &Report) {
 }
 
 fn speed_accuracy(s: &mut String, r: &Report) {
-    let _ = writeln!(
-        s,
-        "## Speed against accuracy\n\n![speed vs accuracy](speed_accuracy.svg)\n"
-    );
+    // The chart is drawn only when the section ran (`--sections`): no link to a missing file.
+    let chart = if r.speed_accuracy.is_empty() {
+        ""
+    } else {
+        "![speed vs accuracy](speed_accuracy.svg)\n"
+    };
+    let _ = writeln!(s, "## Speed against accuracy\n\n{chart}");
     let _ = writeln!(s, "Time per frame end to end: GPU = positions upload + `detect_into()` on a contacts-only detector; CPU path = build + frame + host sort; brute force = the f64 oracle. Recall against the f64 brute force at the frame times, and against the contacts present at any sub-step between frames (sub-steps of at most h/2 of vertex travel) (what a discrete method misses by tunneling). Extra = found contacts farther than h + δ. The brute force is the truth at the frame times, so it is not graded there (—, and no filled point in the chart); its swept recall is graded against the sub-steps. The CCD point reports the impacts over the step that ends at each frame (`vertex_face_ccd`, `edge_edge_ccd`): its recall counts the frame's contacts among them, and its extra counts impacts earlier in the step that are gone by the frame time (as a swept test should).\n");
     let _ = writeln!(s, "| scene | method | h | ms/frame (median of frames) | recall | recall (swept) | extra | true contacts |\n|---|---|---:|---:|---:|---:|---:|---:|");
     for p in &r.speed_accuracy {

@@ -279,9 +279,9 @@ pub async fn warm_up(
 /// Times builds and frames of a detector: a warm-up per `sampling`, then rounds of runs, each
 /// run one build and one frame, each submitted and waited for.
 /// `build_mode`: `Fused` for the real cost, `PerStage` for the per-stage breakdown (the
-/// frame's canonical ordering split into its steps too, restored to `Fused` on return). Its frames'
-/// counters are read here, so [`Detector::read_raw`] after it has no frame to read: read the
-/// records of a `detect` before timing.
+/// frame's canonical ordering split into its steps too, restored to `Fused` on return, an
+/// error's included). Its frames' counters are read here, so [`Detector::read_raw`] after it
+/// has no frame to read: read the records of a `detect` before timing.
 ///
 /// # Errors
 /// GPU errors from polling or mapping.
@@ -294,6 +294,18 @@ pub async fn time_gpu(
 ) -> Result<GpuTimes> {
     // Per stage, the frame's orderings (contacts, impacts) give each step a pass too.
     det.set_frame_pass_mode(build_mode);
+    let times = time_gpu_in(det, device, queue, build_mode, sampling).await;
+    det.set_frame_pass_mode(PassMode::Fused);
+    times
+}
+
+async fn time_gpu_in(
+    det: &mut Detector,
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    build_mode: PassMode,
+    sampling: Sampling,
+) -> Result<GpuTimes> {
     let passes_needed = 9 + 12 + 4 * det.plan().levels.len() as u32;
     let mut profiler = Profiler::new(device, queue, passes_needed);
     let has_timestamps = profiler.is_some();
@@ -349,7 +361,6 @@ pub async fn time_gpu(
         }
     }
     let [bg, fg, bw, fw] = rounds.map(|r| Stat::of(&r));
-    det.set_frame_pass_mode(PassMode::Fused);
     Ok(GpuTimes {
         passes: per.into_iter().map(|(l, v)| (l, median(v))).collect(),
         build_sequence: sequence.into_iter().map(|(l, v)| (l, median(v))).collect(),
