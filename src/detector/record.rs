@@ -242,34 +242,31 @@ impl Detector {
                 let pass = stage_pass(encoder, label, &mut profiler, &mut shared, &mut own);
                 ccd.ccd.dispatch_indirect(pass, &b.args, 0);
             }
-            if !ordered {
-                // The records stay as the narrow phase wrote them; the flag tells every reader.
-                let mut own = None;
-                let label = "selvedge.canonical_order";
-                let pass = stage_pass(encoder, label, &mut profiler, &mut shared, &mut own);
-                kn.mark_unordered.dispatch(pass, 0, ONE);
-            }
-            let order = &self.order;
-            let contacts = [
-                &kn.order_prepare,
-                &kn.order_count,
-                &kn.order_scatter,
-                &kn.order_rank,
-                &kn.check_order,
-            ];
-            let labels = &CONTACT_ORDER;
             if ordered {
+                let contacts = [
+                    &kn.order_prepare,
+                    &kn.order_count,
+                    &kn.order_scatter,
+                    &kn.order_rank,
+                    &kn.check_order,
+                ];
                 record_order(
                     encoder,
                     &mut shared,
-                    labels,
+                    &CONTACT_ORDER,
                     mode,
                     &mut profiler,
                     kn,
                     contacts,
                     b,
-                    order,
+                    &self.order,
                 );
+            } else {
+                // The records stay as the narrow phase wrote them; the flag tells every reader.
+                let mut own = None;
+                let label = CONTACT_ORDER.pass;
+                let pass = stage_pass(encoder, label, &mut profiler, &mut shared, &mut own);
+                kn.mark_unordered.dispatch(pass, 0, ONE);
             }
             // The buckets are cleared again for the impacts: outside any pass.
             drop(shared);
@@ -283,17 +280,16 @@ impl Detector {
                     &ccd.check_order,
                 ];
                 encoder.clear_buffer(&b.buckets, 0, None);
-                let labels = &IMPACT_ORDER;
                 record_order(
                     encoder,
                     &mut None,
-                    labels,
+                    &IMPACT_ORDER,
                     mode,
                     &mut profiler,
                     kn,
                     impacts,
                     b,
-                    order,
+                    &self.order,
                 );
             }
         }
