@@ -4,7 +4,8 @@
 # folded 1M cloth, each pass and each step of the canonical ordering timed in a pass of its
 # own, then `selvedge timings` (36k) for detect's phases. Set up as benches/gpu_run.sh says;
 # with .gpu/selvedge_base (another commit's binary) each scene alternates between the two, or
-# between the binaries BINS names.
+# between the binaries BINS names. UNORDERED=1 then times the first binary without the GPU
+# ordering (`contacts --unordered`) on Newton's two scenes (260,100 and 921,600 triangles).
 # Everything into $OUT/profile.txt and $OUT/clocks.csv.
 set -u
 START=$SECONDS
@@ -41,6 +42,15 @@ for b in $BINS; do
     timeout 40 ./.gpu/$b --adapter nvidia timings >> $A 2>&1
     [ $((SECONDS - START)) -gt ${TOTAL:-200} ] && break
 done
+if [ -n "${UNORDERED:-}" ]; then
+    b=${BINS%% *}
+    ./.gpu/$b scene newton-copies --triangles 921600 --out /tmp/copies.obj >> $A 2>&1
+    for m in newton copies newton copies; do
+        at "$b $m --unordered"
+        timeout 60 ./.gpu/$b --adapter nvidia contacts /tmp/$m.obj --thickness 0.012 \
+            --unordered --profile 2>&1 | grep -v XDG >> $A
+    done
+fi
 at "done"
 kill $C
 grep -E "^##|GPU frame|profile" $A | cut -c1-400

@@ -25,6 +25,10 @@ pub const REFIT_SPAN: u32 = 9;
 pub const SCAN_BLOCK: u32 = 1024;
 /// Slots one `axis_split::flags` workgroup scans (keep in sync with WGSL SPLIT_BLOCK).
 pub const SPLIT_BLOCK: u32 = 1024;
+/// Slots one `radix_sort` workgroup counts and scatters (keep in sync with WGSL TILE).
+pub const RADIX_TILE: u32 = 2048;
+/// `radix_sort`'s passes: 4-bit digits of a 32-bit key (keep in sync with WGSL DIGITS).
+pub const RADIX_PASSES: u32 = 8;
 /// Default [`Schedule::axis_split_min_levels`].
 pub const AXIS_SPLIT_MIN_LEVELS: u32 = 6;
 /// Deepest tree `axis_split` builds: 3 * 2^22 keys of 8 bytes fit a 128 MiB binding.
@@ -111,12 +115,13 @@ fn sort_steps(table: &mut Vec<PassParams>, slot: u32, slots: u32) -> Vec<SortSte
     sort
 }
 
-/// `axis_split`'s dispatches: one three-array sort, then per level above `subtree` `flags`
-/// and `scatter` (both one workgroup per [`SPLIT_BLOCK`] of the 3 * 2^L slots), at the
-/// level's pass-table slot.
+/// `axis_split`'s dispatches: `radix_sort`'s passes over the three arrays (`count` then
+/// `scatter`, one workgroup per [`RADIX_TILE`] triangles of each array, at each pass's slot),
+/// then per level above `subtree` `flags` and `scatter` (both one workgroup per
+/// [`SPLIT_BLOCK`] of the 3 * 2^L slots), at the level's pass-table slot.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct AxisSplitPlan {
-    pub sort: Vec<SortStep>,
+    pub radix: Vec<Dispatch>,
     pub flags: [u32; 2],
     pub scatter: [u32; 2],
 }
@@ -266,13 +271,21 @@ impl Plan {
             })
             .filter(|_| shape.levels <= AXIS_SPLIT_MAX_LEVELS)
             .map(|_| {
-                let slot = table.len() as u32;
-                table.push(PassParams {
-                    mode: 2,
-                    ..levels[0].params
-                });
+                let groups = fold_groups(3 * shape.triangles.div_ceil(RADIX_TILE), 1);
+                let radix = (0..RADIX_PASSES)
+                    .map(|pass| {
+                        let slot = table.len() as u32;
+                        table.push(PassParams {
+                            // Pass 0 makes its keys from the centroids; pass p sorts digit p.
+                            mode: (pass == 0) as u32,
+                            j: 4 * pass,
+                            ..Default::default()
+                        });
+                        Dispatch { slot, groups }
+                    })
+                    .collect();
                 AxisSplitPlan {
-                    sort: sort_steps(&mut table, slot, 3 * n),
+                    radix,
                     flags: fold_groups(3 * n, SPLIT_BLOCK),
                     scatter: fold_groups(3 * n, SPLIT_BLOCK),
                 }
@@ -337,8 +350,8 @@ impl Plan {
     /// stages per level (the sort one or more), and the subtree.
     pub fn build_dispatches(&self) -> usize {
         let levels: usize = match &self.axis_split {
-            // One sort, then flags and scatter per level.
-            Some(a) => a.sort.len() + 2 * self.per_level().len(),
+            // The radix passes (count + scatter each), then flags and scatter per level.
+            Some(a) => 2 * a.radix.len() + 2 * self.per_level().len(),
             None => self.per_level().iter().map(|l| 3 + l.sort.len()).sum(),
         };
         1 + 2 + levels + self.subtree.is_some() as usize
@@ -740,8 +753,15 @@ mod tests {
         };
         assert_eq!(steps(&l0.sort), 1 + 2 + 3 + 4 + 5);
         let axes = p.axis_split.as_ref().unwrap();
-        assert_eq!(axes.sort.len(), l0.sort.len());
-        assert_eq!(steps(&axes.sort), 1 + 2 + 3 + 4 + 5);
+        assert_eq!(axes.radix.len(), RADIX_PASSES as usize);
+        // 36,000 triangles: 18 tiles per array.
+        assert!(axes.radix.iter().all(|d| d.groups == [54, 1]));
+        let shifts: Vec<_> = axes
+            .radix
+            .iter()
+            .map(|d| p.table[d.slot as usize].j)
+            .collect();
+        assert_eq!(shifts, [0, 4, 8, 12, 16, 20, 24, 28]);
         assert!(p.levels[5..].iter().all(|l| l.sort.len() == 1));
         assert!(p.table.len() < 200);
     }
@@ -753,12 +773,12 @@ mod tests {
             ..Schedule::default()
         };
         let count = |k, s| Plan::new(TreeShape::new(k), s).build_dispatches();
-        // 36k (L = 16): centroids + ownership (3), the three-array sort (13), six levels of
-        // flags + scatter (12), subtree (1); a sort per level needs 61.
-        assert_eq!(count(36_000, Schedule::default()), 29);
+        // 36k (L = 16): centroids + ownership (3), the radix sort's 8 passes (16), six levels
+        // of flags + scatter (12), subtree (1); a sort per level needs 61.
+        assert_eq!(count(36_000, Schedule::default()), 32);
         assert_eq!(count(36_000, old), 61);
-        // 1M (L = 20): 3 + 28 + 20 + 1.
-        assert_eq!(count(1_000_000, Schedule::default()), 52);
+        // 1M (L = 20): 3 + 16 + 20 + 1.
+        assert_eq!(count(1_000_000, Schedule::default()), 40);
         assert_eq!(count(1_000_000, old), 161);
         // A frame: refit chunks (2 at 36k, 3 at 1M) + traverse + narrow phase (2) + ordering (8).
         let frame = |k| Plan::new(TreeShape::new(k), Schedule::default()).frame_dispatches();
@@ -770,5 +790,8 @@ mod tests {
         let n = shape.virtual_len as u64;
         assert_eq!(2 * b.axis_keys + b.split_scan, 60 * n);
         assert_eq!(b.split_sums, 4 * 3 * n / SPLIT_BLOCK as u64);
+        // split_scan holds radix_sort's histograms first: 16 digits per tile of each array.
+        let tiles = 36_000u64.div_ceil(RADIX_TILE as u64);
+        assert!(b.split_scan >= 4 * 3 * 16 * tiles);
     }
 }

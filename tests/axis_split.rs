@@ -109,7 +109,8 @@ fn check(name: &str, mesh: &Mesh) {
     // Above 1024 triangles subtree leaves levels above it: axis_split builds those.
     assert_eq!(det.plan().axis_split.is_some(), k > 1024, "{name}");
     assert!(old.plan().axis_split.is_none());
-    if k > 1024 {
+    // radix_sort's 16 dispatches pay off from the default's six levels above subtree.
+    if det.plan().per_level().len() >= 6 {
         assert!(det.plan().build_dispatches() <= old.plan().build_dispatches());
     }
     assert!(

@@ -77,6 +77,7 @@ fn every_stage_file_is_named_after_its_stage() {
             "r_triangle",
             "longest_axis",
             "bitonic_sort",
+            "radix_sort",
             "axis_split",
             "subdivide",
             "subtree",
@@ -260,6 +261,13 @@ fn shader_constants_match_rust() {
         "const MERGE_SLOTS: u32 = {}u;",
         1u32 << selvedge::low_level::sizes::MERGE_STEPS
     )));
+    assert!(body("radix_sort").contains(&format!(
+        "const TILE: u32 = {}u;",
+        selvedge::low_level::sizes::RADIX_TILE
+    )));
+    // 4-bit digits: 16 of them, RADIX_PASSES passes over a 32-bit key.
+    assert!(body("radix_sort").contains("const DIGITS: u32 = 16u;"));
+    assert_eq!(4 * selvedge::low_level::sizes::RADIX_PASSES, 32);
     assert!(body("axis_split").contains(&format!(
         "const SPLIT_BLOCK: u32 = {}u;",
         selvedge::low_level::sizes::SPLIT_BLOCK

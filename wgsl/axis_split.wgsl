@@ -1,4 +1,4 @@
-// axis_split: the levels above `subtree` without a sort per level. bitonic_sort sorts the
+// axis_split: the levels above `subtree` without a sort per level. radix_sort sorts the
 // triangles once per axis (three arrays of 2^L slots in axis_keys, each by (ordered_bits of the
 // centroid on its axis, triangle)); here each level splits every node's segment
 // [x, x + count) of all three arrays by a stable partition, so the children's segments stay

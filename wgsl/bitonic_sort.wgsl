@@ -6,8 +6,6 @@
 // `sort_local` (one workgroup per TILE slots): mode 0 loads triangle ids, makes the keys
 //   (ordered bits of the centroid coordinate) and runs every stage up to min(B, TILE) in
 //   workgroup memory; mode 1 finishes stage `kk` for steps j < TILE after `merge_global`.
-//   Modes 2 and 3 (the same, bound over axis_keys): three arrays of 2^L slots, array a keyed by the
-//   centroid on axis a, made from the triangle count alone (axis_split's one sort).
 // `merge_global` (one thread per 2^span slots): steps j .. j >> (span - 1) of stage kk, j >= TILE.
 
 @group(0) @binding(0) var<uniform> params: Params;
@@ -20,15 +18,6 @@ const TILE: u32 = 2048u;
 const PER_THREAD: u32 = 8u; // TILE / 256
 
 var<workgroup> wg_keys: array<vec2<u32>, TILE>;
-
-fn three_axes() -> bool {
-    return (pass_params.mode & 2u) != 0u;
-}
-
-// Slots sorted: one padded layout, or three.
-fn slots() -> u32 {
-    return select(params.virtual_len, 3u * params.virtual_len, three_axes());
-}
 
 fn local_step(base: u32, lid: u32, kk: u32, j: u32) {
     for (var i = 0u; i < PER_THREAD / 2u; i++) {
@@ -57,12 +46,7 @@ fn sort_local(
         let p = lid.x + i * 256u;
         let v = base + p;
         var e = vec2<u32>(NONE, NONE);
-        if (fresh && three_axes() && v < slots()) {
-            let t = v & (params.virtual_len - 1u);
-            if (t < params.num_tris) {
-                e = vec2<u32>(ordered_bits(centroids[t][v >> params.levels]), t);
-            }
-        } else if (v < slots()) {
+        if (v < params.virtual_len) {
             e = keys[v];
             if (fresh && e.y != NONE) {
                 let node = pass_params.first_node + v / seg;
@@ -91,7 +75,7 @@ fn sort_local(
     for (var i = 0u; i < PER_THREAD; i++) {
         let p = lid.x + i * 256u;
         let v = base + p;
-        if (v < slots()) {
+        if (v < params.virtual_len) {
             keys[v] = wg_keys[p];
         }
     }
@@ -111,7 +95,7 @@ fn merge_global(
     let steps = pass_params.span;
     let per = 1u << steps;
     let q = linear_workgroup(wid, nwg) * 256u + lid.x;
-    if (q >= slots() >> steps) {
+    if (q >= params.virtual_len >> steps) {
         return;
     }
     let low = pass_params.j >> (steps - 1u);

@@ -1,27 +1,10 @@
-//! CPU mirror of `wgsl/axis_split.wgsl` (with bitonic_sort's three-array mode): the levels above
+//! CPU mirror of `wgsl/axis_split.wgsl` (after radix_sort's one sort per axis): the levels above
 //! `subtree` from one sort per axis and a stable partition of every node's segment per level.
 
 use crate::types::{ordered_bits, PassParams, NONE};
 
 use super::longest_axis::axis_of;
 use super::subdivide::left_count;
-
-/// bitonic_sort modes 2 and 3: three arrays of `n` slots, array a sorted by (centroid on axis a,
-/// triangle), sentinels last.
-pub fn sort_axes(num_tris: u32, n: u32, centroids: &[[f32; 4]]) -> Vec<[u32; 2]> {
-    (0..3)
-        .flat_map(|a| {
-            let mut keys: Vec<[u32; 2]> = (0..n)
-                .map(|t| match t < num_tris {
-                    true => [ordered_bits(centroids[t as usize][a]), t],
-                    false => [NONE, NONE],
-                })
-                .collect();
-            keys.sort_unstable();
-            keys
-        })
-        .collect()
-}
 
 /// The outputs `flags` writes per node.
 pub struct NodeArrays<'a> {

@@ -13,6 +13,7 @@ pub mod cloth_object_ccd;
 pub mod longest_axis;
 pub mod narrow_phase;
 pub mod r_triangle;
+pub mod radix_sort;
 pub mod refit;
 pub mod subdivide;
 pub mod traverse;
@@ -96,7 +97,7 @@ fn build_from(positions: &[[f32; 3]], triangles: &[[u32; 3]], plan: &Plan, split
     // steps on blocks that share no node, so one loop over every level mirrors both.
     let mut from = 0;
     if let (true, Some(_), Some((first, _))) = (split, &plan.axis_split, plan.subtree) {
-        let mut axis_keys = axis_split::sort_axes(k, shape.virtual_len, &centroids);
+        let mut axis_keys = radix_sort::sort_axes(k, shape.virtual_len, &centroids);
         let mut next = axis_keys.clone();
         for level in &plan.levels[..first as usize] {
             let mut out = axis_split::NodeArrays {

@@ -433,14 +433,12 @@ fn record_tree(
     };
     // Above subtree, from one sort per axis: per level axis_split's flags -> scatter.
     if let Some(split) = plan.axis_split.as_ref().filter(|_| subtree.is_some()) {
-        pass_for("selvedge.bitonic_sort", encoder, &mut fused, &mut |p| {
-            record_sort(
-                p,
-                0,
-                &split.sort,
-                &kn.axis_sort_local,
-                &kn.axis_merge_global,
-            )
+        pass_for("selvedge.radix_sort", encoder, &mut fused, &mut |p| {
+            // Pass p reads the array pass p - 1 wrote: the bind groups swap them by parity.
+            for (pass, &d) in split.radix.iter().enumerate() {
+                kn.radix_count.dispatch(p, pass % 2, d);
+                kn.radix_scatter.dispatch(p, pass % 2, d);
+            }
         });
         for lp in levels {
             let parity = (lp.level % 2) as usize;
@@ -497,7 +495,7 @@ fn record_refit(pass: &mut wgpu::ComputePass<'_>, plan: &Plan, kernel: &Bound) {
     }
 }
 
-/// One bitonic sort's steps (a level's, or axis_split's three arrays).
+/// One level's bitonic sort steps.
 fn record_sort(
     pass: &mut wgpu::ComputePass<'_>,
     parity: usize,

@@ -1,5 +1,5 @@
-//! `wgsl/axis_split.wgsl`: the levels above `subtree` from one sort per axis (bitonic_sort's
-//! three-array mode): per level the split flags with a block scan, then a stable partition of
+//! `wgsl/axis_split.wgsl`: the levels above `subtree` from one sort per axis (`radix_sort`):
+//! per level the split flags with a block scan, then a stable partition of
 //! every node's segment in all three arrays.
 
 use super::{b, Access::*, Entry, Res::*};

@@ -32,29 +32,3 @@ pub const MERGE_GLOBAL: Entry = Entry {
         b(4, Keys, ReadWrite),
     ],
 };
-
-/// `sort_local` over the three per-axis arrays (`axis_split`'s one sort; modes 2 and 3).
-pub const AXIS_SORT_LOCAL: Entry = Entry {
-    shader: &SHADER,
-    function: "sort_local",
-    workgroup_size: WG_WIDE,
-    bindings: &[
-        b(0, Params, Uniform),
-        b(1, PassTable, UniformDynamic),
-        b(2, Centroids, Read),
-        b(3, NodeAxis, Read),
-        b(4, AxisKeys, ReadWrite),
-    ],
-};
-
-/// `merge_global` over the three per-axis arrays.
-pub const AXIS_MERGE_GLOBAL: Entry = Entry {
-    shader: &SHADER,
-    function: "merge_global",
-    workgroup_size: WG_WIDE,
-    bindings: &[
-        b(0, Params, Uniform),
-        b(1, PassTable, UniformDynamic),
-        b(4, AxisKeys, ReadWrite),
-    ],
-};

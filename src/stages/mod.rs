@@ -15,6 +15,7 @@ pub mod cloth_object_order;
 pub mod longest_axis;
 pub mod narrow_phase;
 pub mod r_triangle;
+pub mod radix_sort;
 pub mod refit;
 pub mod subdivide;
 pub mod subtree;
@@ -41,10 +42,12 @@ pub enum Res {
     Keys,
     /// The next level's.
     NextKeys,
-    /// `axis_split`'s three per-axis sorted arrays (ping-pong by level parity).
+    /// `axis_split`'s three per-axis sorted arrays (ping-pong by level parity, and by pass
+    /// parity in `radix_sort`, which sorts them).
     AxisKeys,
     NextAxisKeys,
-    /// `axis_split`'s per-slot left counts (flag in bit 31) and their block sums.
+    /// `axis_split`'s per-slot left counts (flag in bit 31) and their block sums; before
+    /// them, `radix_sort`'s tile histograms.
     SplitScan,
     SplitSums,
     NodeBounds,
@@ -174,8 +177,8 @@ entry_table! {
         longest_axis,
         sort_local,
         merge_global,
-        axis_sort_local,
-        axis_merge_global,
+        radix_count,
+        radix_scatter,
         split_flags,
         split_scatter,
         subdivide,
@@ -280,8 +283,8 @@ pub const KERNELS: Kernels<&'static Entry> = Kernels {
     longest_axis: &longest_axis::MAIN,
     sort_local: &bitonic_sort::SORT_LOCAL,
     merge_global: &bitonic_sort::MERGE_GLOBAL,
-    axis_sort_local: &bitonic_sort::AXIS_SORT_LOCAL,
-    axis_merge_global: &bitonic_sort::AXIS_MERGE_GLOBAL,
+    radix_count: &radix_sort::COUNT,
+    radix_scatter: &radix_sort::SCATTER,
     split_flags: &axis_split::FLAGS,
     split_scatter: &axis_split::SCATTER,
     subdivide: &subdivide::MAIN,

@@ -71,9 +71,10 @@ enum Command {
     },
     /// Run a cloth scene (drape, fold, crumple, twist) and write its pictures, OBJ frames, a
     /// per-frame CSV and a plot into --out; or write a static generated mesh (folded, crumpled,
-    /// pleated, random, newton) as one OBJ file --out.
+    /// pleated, random, newton, newton-copies) as one OBJ file --out.
     Scene {
-        /// drape, fold, crumple, twist; or folded, crumpled, pleated, random, newton (static OBJ).
+        /// drape, fold, crumple, twist; or folded, crumpled, pleated, random, newton, newton-copies
+        /// (static OBJ).
         kind: String,
         /// About this many triangles (default: 2244 for cloth scenes, 36000 for static meshes).
         #[arg(long)]
@@ -391,9 +392,14 @@ fn write_scene(kind: &str, triangles: usize, seed: u64, out: &std::path::Path) -
             let n = ((triangles as f64 / 4.0).sqrt().round() as usize + 1).max(2);
             selvedge_scenes::newton::two_sheets(n, 0.01, 0.006)
         }
+        // Its second scene: copies of the 16 x 16 two-sheet version laid apart (900 triangles
+        // each; 921,600 triangles for --triangles 921600).
+        "newton-copies" => {
+            selvedge_scenes::newton::sheet_copies(16, triangles.div_ceil(900).max(1), 0.01, 0.006)
+        }
         other => {
             return Err(format!(
-                "unknown scene {other:?} (drape, fold, crumple, twist; static: folded, crumpled, pleated, random, newton)"
+                "unknown scene {other:?} (drape, fold, crumple, twist; static: folded, crumpled, pleated, random, newton, newton-copies)"
             )
             .into())
         }

@@ -1,0 +1,36 @@
+//! `wgsl/radix_sort.wgsl`: `axis_split`'s one sort, the three per-axis arrays by an LSD radix
+//! sort of 4-bit digits (per pass a tile histogram, then a stable scatter).
+
+use super::{b, Access::*, Entry, Res::*};
+use crate::shaders::{stage_shader, Shader};
+use crate::sizes::WG_WIDE;
+
+pub const SHADER: Shader = stage_shader!("radix_sort");
+
+/// The tile histograms go to `split_scan`, which `axis_split` fills only after the sort.
+pub const COUNT: Entry = Entry {
+    shader: &SHADER,
+    function: "count",
+    workgroup_size: WG_WIDE,
+    bindings: &[
+        b(0, Params, Uniform),
+        b(1, PassTable, UniformDynamic),
+        b(2, Centroids, Read),
+        b(3, AxisKeys, Read),
+        b(4, SplitScan, ReadWrite),
+    ],
+};
+
+pub const SCATTER: Entry = Entry {
+    shader: &SHADER,
+    function: "scatter",
+    workgroup_size: WG_WIDE,
+    bindings: &[
+        b(0, Params, Uniform),
+        b(1, PassTable, UniformDynamic),
+        b(2, Centroids, Read),
+        b(3, AxisKeys, Read),
+        b(4, SplitScan, ReadWrite),
+        b(5, NextAxisKeys, ReadWrite),
+    ],
+};
