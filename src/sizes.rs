@@ -333,9 +333,9 @@ impl Plan {
     /// Dispatches a frame records (for reports and tests).
     pub fn frame_dispatches(&self) -> usize {
         // refit chunks, traverse, narrow_phase prepare + indirect main, and canonical_order's
-        // prepare, count, three scan steps, scatter, rank and check_order (and ccd's one
+        // prepare, count, three scan steps, scatter and rank (and ccd's one
         // indirect dispatch when on: see Detector::record_frame).
-        self.refit.len() + 3 + 8
+        self.refit.len() + 3 + 7
     }
 
     /// Levels built one dispatch per stage: all of them, or those above `subtree`'s.
@@ -780,9 +780,9 @@ mod tests {
         // 1M (L = 20): 3 + 16 + 20 + 1.
         assert_eq!(count(1_000_000, Schedule::default()), 40);
         assert_eq!(count(1_000_000, old), 161);
-        // A frame: refit chunks (2 at 36k, 3 at 1M) + traverse + narrow phase (2) + ordering (8).
+        // A frame: refit chunks (2 at 36k, 3 at 1M) + traverse + narrow phase (2) + ordering (7).
         let frame = |k| Plan::new(TreeShape::new(k), Schedule::default()).frame_dispatches();
-        assert_eq!((frame(36_000), frame(1_000_000)), (13, 14));
+        assert_eq!((frame(36_000), frame(1_000_000)), (12, 13));
         // Bytes per slot it adds: two sets of three arrays of (key, id), the scan and its sums.
         let shape = TreeShape::new(36_000);
         let plan = Plan::new(shape, Schedule::default());

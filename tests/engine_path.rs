@@ -327,7 +327,7 @@ fn engine_buffers_past_the_binding_limit() {
 
 /// One edge within h of 8,400 others (`needle`): its edge-edge segment is past the longest one
 /// `canonical_order::rank` orders (RANK_MAX, 8,192). The GPU copies it unordered,
-/// `check_order` flags it and the host sorts: the result is canonical either way, never
+/// `rank` flags it and the host sorts: the result is canonical either way, never
 /// silently out of order.
 #[test]
 fn a_bucket_too_long_for_the_adapter_is_ordered_on_the_host() {

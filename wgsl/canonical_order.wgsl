@@ -18,12 +18,16 @@
 //   and writes its record to segment start + that rank in the narrow phase's list (those are
 //   the outputs; the scratch lists are not read after). Neighbouring threads share a segment,
 //   so their loops run in step; a segment costs n^2 key reads in all, n per thread, where a
-//   heap sort by one thread per segment took n log n dependent record swaps in a row.
-// `check_order` (one thread per record): flags FLAG_UNORDERED if a record does not follow its
-//   predecessor. A segment longer than RANK_MAX is copied as it is (complete, unordered: this
-//   keeps every thread's loop short, since some adapters end long loops early — lavapipe
-//   stops an invocation after 65,535 loop iterations in all); the host then sorts what it
-//   read instead of returning a wrong order.
+//   heap sort by one thread per segment took n log n dependent record swaps in a row. It
+//   flags FLAG_UNORDERED (the host then sorts what it read instead of returning a wrong order)
+//   where the order could be wrong: a segment longer than RANK_MAX, copied as it is (complete,
+//   unordered: this keeps every thread's loop short, since some adapters end long loops early —
+//   lavapipe stops an invocation after 65,535 loop iterations in all); a loop that ended
+//   before its segment did; with ownership, a key met twice (each contact is owned once, so a
+//   repeat is a bug that must not pass as ordered). The ranks of one segment are a permutation
+//   of it and segments follow their buckets' order, so nothing else can be out of order: a
+//   pass that compared every record with its successor (`check_order`, 0.29 ms of Newton's
+//   260k sheets on the H100) found nothing these do not.
 // `mark_unordered` (1 thread), with Config::order_on_gpu off in place of all of the above: flags
 //   the frame FLAG_UNORDERED (the records stay in the narrow phase's order).
 // Keys are unique (R-triangle ownership reports each contact once), so the order is total and
@@ -361,65 +365,23 @@ fn rank_for(s: u32, by_edge: bool) {
     let end = segment_end(b) - base;
     if (end - start > RANK_MAX) {
         put(list, j, j);
+        atomicOr(&counters[C_FLAGS], FLAG_UNORDERED);
         return;
     }
     let me = minor(list, j);
     var r = 0u;
-    for (var t = start; t < end; t++) {
+    var repeats = false;
+    var t = start;
+    for (; t < end; t++) {
         let o = minor(list, t);
-        if (before(o, me) || (all(o == me) && t < j)) {
+        let same = all(o == me);
+        repeats = repeats || (same && t != j);
+        if (before(o, me) || (same && t < j)) {
             r += 1u;
         }
     }
     put(list, j, start + r);
-}
-
-// Whether record i + 1 of `list` may follow record i: strictly greater with ownership (each
-// contact once), not smaller without it (a contact repeats once per pair holding it).
-fn in_order(list: u32, i: u32) -> bool {
-    var a = vec4<u32>();
-    var b = vec4<u32>();
-    if (list == 0u) {
-        a = vec4<u32>(pairs[i].x, pairs[i].y & ~ADJACENT_BIT, 0u, 0u);
-        b = vec4<u32>(pairs[i + 1u].x, pairs[i + 1u].y & ~ADJACENT_BIT, 0u, 0u);
-    } else if (list == 1u) {
-        a = vec4<u32>(vf[i].v, vf[i].f, 0u, 0u);
-        b = vec4<u32>(vf[i + 1u].v, vf[i + 1u].f, 0u, 0u);
-    } else {
-        let x = ee[i];
-        let y = ee[i + 1u];
-        a = vec4<u32>(x.a0, x.a1, x.b0, x.b1);
-        b = vec4<u32>(y.a0, y.a1, y.b0, y.b1);
-    }
-    for (var c = 0u; c < 4u; c++) {
-        if (a[c] != b[c]) {
-            return a[c] < b[c];
-        }
-    }
-    return params.ownership == 0u;
-}
-
-@compute @workgroup_size(256)
-fn check_order(
-    @builtin(local_invocation_id) lid: vec3<u32>,
-    @builtin(workgroup_id) wid: vec3<u32>,
-    @builtin(num_workgroups) nwg: vec3<u32>,
-) {
-    check_for(linear_workgroup(wid, nwg) * WG + lid.x, contact_counts());
-}
-
-@compute @workgroup_size(256)
-fn check_order_ccd(
-    @builtin(local_invocation_id) lid: vec3<u32>,
-    @builtin(workgroup_id) wid: vec3<u32>,
-    @builtin(num_workgroups) nwg: vec3<u32>,
-) {
-    check_for(linear_workgroup(wid, nwg) * WG + lid.x, impact_counts());
-}
-
-fn check_for(i: u32, n: vec3<u32>) {
-    let at = list_of(i, n);
-    if (at.y + 1u < at.z && !in_order(at.x, at.y)) {
+    if (t != end || (repeats && params.ownership != 0u)) {
         atomicOr(&counters[C_FLAGS], FLAG_UNORDERED);
     }
 }

@@ -19,10 +19,10 @@ const ONE: Dispatch = Dispatch {
 const ORDER_ARGS: u64 = 16;
 
 /// The ordering's pass label, and with `PassMode::PerStage` its steps' (prepare, count, the
-/// bucket scan, scatter, rank, check_order).
+/// bucket scan, scatter, rank).
 struct OrderLabels {
     pass: &'static str,
-    steps: [&'static str; 6],
+    steps: [&'static str; 5],
 }
 
 const CONTACT_ORDER: OrderLabels = OrderLabels {
@@ -33,7 +33,6 @@ const CONTACT_ORDER: OrderLabels = OrderLabels {
         "selvedge.canonical_order.scan",
         "selvedge.canonical_order.scatter",
         "selvedge.canonical_order.rank",
-        "selvedge.canonical_order.check_order",
     ],
 };
 
@@ -45,12 +44,11 @@ const IMPACT_ORDER: OrderLabels = OrderLabels {
         "selvedge.ccd_order.scan",
         "selvedge.ccd_order.scatter",
         "selvedge.ccd_order.rank",
-        "selvedge.ccd_order.check_order",
     ],
 };
 
 /// `canonical_order` over one set of lists (the caller has cleared the buckets): `steps` are
-/// that set's `prepare`, `count`, `scatter`, `rank` and `check_order` (the contacts', or with
+/// that set's `prepare`, `count`, `scatter` and `rank` (the contacts', or with
 /// CCD the impacts'); the bucket scan is the same for both. Into the frame's `shared` pass, or
 /// a pass of its own, or with `PassMode::PerStage` one timestamped pass per step.
 #[allow(clippy::too_many_arguments)]
@@ -61,11 +59,11 @@ fn record_order(
     mode: PassMode,
     profiler: &mut Option<&mut Profiler>,
     kn: &Kernels<Bound>,
-    steps: [&Bound; 5],
+    steps: [&Bound; 4],
     b: &Buffers,
     order: &OrderPlan,
 ) {
-    let [prepare, count, scatter, rank, check] = steps;
+    let [prepare, count, scatter, rank] = steps;
     let run = |pass: &mut wgpu::ComputePass<'_>, step: usize| match step {
         0 => prepare.dispatch(pass, 0, ONE),
         1 => count.dispatch_indirect(pass, &b.args, ORDER_ARGS),
@@ -75,8 +73,7 @@ fn record_order(
             kn.scan_add.dispatch(pass, 0, order.blocks);
         }
         3 => scatter.dispatch_indirect(pass, &b.args, ORDER_ARGS),
-        4 => rank.dispatch_indirect(pass, &b.args, ORDER_ARGS),
-        _ => check.dispatch_indirect(pass, &b.args, ORDER_ARGS),
+        _ => rank.dispatch_indirect(pass, &b.args, ORDER_ARGS),
     };
     if let Some(pass) = shared {
         (0..labels.steps.len()).for_each(|i| run(pass, i));
@@ -248,7 +245,6 @@ impl Detector {
                     &kn.order_count,
                     &kn.order_scatter,
                     &kn.order_rank,
-                    &kn.check_order,
                 ];
                 record_order(
                     encoder,
@@ -277,7 +273,6 @@ impl Detector {
                     &ccd.order_count,
                     &ccd.order_scatter,
                     &ccd.order_rank,
-                    &ccd.check_order,
                 ];
                 encoder.clear_buffer(&b.buckets, 0, None);
                 record_order(

@@ -81,23 +81,9 @@ pub const SCATTER: Entry = Entry {
     bindings: &SCATTER_BINDINGS,
 };
 
-const CHECK_BINDINGS: [Binding; 5] = [
+const RANK_BINDINGS: [Binding; 9] = [
     b(0, Params, Uniform),
     b(1, Counters, ReadWrite),
-    b(2, Pairs, ReadWrite),
-    b(3, VertexFace, ReadWrite),
-    b(4, EdgeEdge, ReadWrite),
-];
-
-pub const CHECK_ORDER: Entry = Entry {
-    shader: &SHADER,
-    function: "check_order",
-    workgroup_size: WG_WIDE,
-    bindings: &CHECK_BINDINGS,
-};
-
-const RANK_BINDINGS: [Binding; 8] = [
-    b(0, Params, Uniform),
     b(2, Pairs, ReadWrite),
     b(3, VertexFace, ReadWrite),
     b(4, EdgeEdge, ReadWrite),
@@ -107,7 +93,8 @@ const RANK_BINDINGS: [Binding; 8] = [
     b(9, EdgeEdgeSorted, ReadWrite),
 ];
 
-/// Reads the scratch lists `scatter` grouped by segment, writes the outputs in order.
+/// Reads the scratch lists `scatter` grouped by segment, writes the outputs in order, and flags
+/// the frame unordered where it could not order a segment.
 pub const RANK: Entry = Entry {
     shader: &SHADER,
     function: "rank",
@@ -153,12 +140,6 @@ pub const RANK_CCD: Entry = Entry {
     function: "rank_ccd",
     bindings: &impacts(RANK_BINDINGS),
     ..RANK
-};
-
-pub const CHECK_ORDER_CCD: Entry = Entry {
-    function: "check_order_ccd",
-    bindings: &impacts(CHECK_BINDINGS),
-    ..CHECK_ORDER
 };
 
 /// With `Config::order_on_gpu` off, in place of the ordering: flags the frame unordered.

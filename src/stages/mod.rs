@@ -194,7 +194,6 @@ entry_table! {
         scan_add,
         order_scatter,
         order_rank,
-        check_order,
         /// In place of the ordering, with `Config::order_on_gpu` off.
         mark_unordered,
     }
@@ -212,7 +211,6 @@ entry_table! {
         order_count,
         order_scatter,
         order_rank,
-        check_order,
     }
 }
 
@@ -224,7 +222,6 @@ pub const CCD_KERNELS: CcdKernels<&'static Entry> = CcdKernels {
     order_count: &canonical_order::COUNT_CCD,
     order_scatter: &canonical_order::SCATTER_CCD,
     order_rank: &canonical_order::RANK_CCD,
-    check_order: &canonical_order::CHECK_ORDER_CCD,
 };
 
 entry_table! {
@@ -300,6 +297,5 @@ pub const KERNELS: Kernels<&'static Entry> = Kernels {
     scan_add: &canonical_order::SCAN_ADD,
     order_scatter: &canonical_order::SCATTER,
     order_rank: &canonical_order::RANK,
-    check_order: &canonical_order::CHECK_ORDER,
     mark_unordered: &canonical_order::MARK_UNORDERED,
 };
