@@ -41,6 +41,13 @@ fn item(a: u32, i: u32) -> vec2<u32> {
     return axis_keys[a * params.virtual_len + i];
 }
 
+// The workgroup's array and tile (the grid is 3 * tiles() workgroups, folded; x = 3 past it).
+fn array_tile(wid: vec3<u32>, nwg: vec3<u32>) -> vec2<u32> {
+    let g = linear_workgroup(wid, nwg);
+    let t = tiles();
+    return select(vec2<u32>(g / t, g % t), vec2<u32>(3u, 0u), g >= 3u * t);
+}
+
 fn digit(key: u32) -> u32 {
     return (key >> pass_params.j) & (DIGITS - 1u);
 }
@@ -53,13 +60,13 @@ fn count(
     @builtin(workgroup_id) wid: vec3<u32>,
     @builtin(num_workgroups) nwg: vec3<u32>,
 ) {
-    let g = linear_workgroup(wid, nwg);
-    let t = tiles();
-    if (g >= 3u * t) {
+    let at = array_tile(wid, nwg);
+    if (at.x >= 3u) {
         return;
     }
-    let a = g / t;
-    let tile = g % t;
+    let a = at.x;
+    let tile = at.y;
+    let t = tiles();
     if (lid.x < DIGITS) {
         atomicStore(&wg_hist[lid.x], 0u);
     }
@@ -95,13 +102,13 @@ fn scatter(
     @builtin(workgroup_id) wid: vec3<u32>,
     @builtin(num_workgroups) nwg: vec3<u32>,
 ) {
-    let g = linear_workgroup(wid, nwg);
-    let t = tiles();
-    if (g >= 3u * t) {
+    let at = array_tile(wid, nwg);
+    if (at.x >= 3u) {
         return;
     }
-    let a = g / t;
-    let tile = g % t;
+    let a = at.x;
+    let tile = at.y;
+    let t = tiles();
     let k = params.num_tris;
     let first = tile * TILE + lid.x * ITEMS;
     var keys: array<vec2<u32>, ITEMS>;

@@ -1,36 +1,33 @@
 //! `wgsl/radix_sort.wgsl`: `axis_split`'s one sort, the three per-axis arrays by an LSD radix
 //! sort of 4-bit digits (per pass a tile histogram, then a stable scatter).
 
-use super::{b, Access::*, Entry, Res::*};
+use super::{b, Access::*, Binding, Entry, Res::*};
 use crate::shaders::{stage_shader, Shader};
 use crate::sizes::WG_WIDE;
 
 pub const SHADER: Shader = stage_shader!("radix_sort");
 
-/// The tile histograms go to `split_scan`, which `axis_split` fills only after the sort.
+/// `scatter`'s; `count` binds all but the output. The tile histograms go to `split_scan`,
+/// which `axis_split` fills only after the sort.
+const BINDINGS: [Binding; 6] = [
+    b(0, Params, Uniform),
+    b(1, PassTable, UniformDynamic),
+    b(2, Centroids, Read),
+    b(3, AxisKeys, Read),
+    b(4, SplitScan, ReadWrite),
+    b(5, NextAxisKeys, ReadWrite),
+];
+
 pub const COUNT: Entry = Entry {
     shader: &SHADER,
     function: "count",
     workgroup_size: WG_WIDE,
-    bindings: &[
-        b(0, Params, Uniform),
-        b(1, PassTable, UniformDynamic),
-        b(2, Centroids, Read),
-        b(3, AxisKeys, Read),
-        b(4, SplitScan, ReadWrite),
-    ],
+    bindings: BINDINGS.split_at(5).0,
 };
 
 pub const SCATTER: Entry = Entry {
     shader: &SHADER,
     function: "scatter",
     workgroup_size: WG_WIDE,
-    bindings: &[
-        b(0, Params, Uniform),
-        b(1, PassTable, UniformDynamic),
-        b(2, Centroids, Read),
-        b(3, AxisKeys, Read),
-        b(4, SplitScan, ReadWrite),
-        b(5, NextAxisKeys, ReadWrite),
-    ],
+    bindings: &BINDINGS,
 };
