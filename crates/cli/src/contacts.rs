@@ -92,11 +92,16 @@ pub async fn run(
         for o in &obstacles {
             det.add_obstacle(&queue, o)?;
         }
-        let d = timing::time_detect(&mut det, &device, &queue, sampling).await?;
-        // The pairs of the last `detect` (before `time_gpu` records frames of its own).
-        let c = selvedge_bench::measure::with_pairs(&mut det, &device, &queue, d.contacts.clone())
-            .await?;
+        // GPU timings first: the detect calls' host work (with --unordered a host sort of every
+        // record, seconds on dense scenes) idles the GPU, and its clock drops for the timings
+        // that follow (../shared/GPU.md; benches/results/nvidia-h100/ab_radix_sort.txt).
         let t = timing::time_gpu(&mut det, &device, &queue, PassMode::Fused, sampling).await?;
+        let per_stage = match profile {
+            true => Some(
+                timing::time_gpu(&mut det, &device, &queue, PassMode::PerStage, sampling).await?,
+            ),
+            false => None,
+        };
         println!(
             "GPU: build {} frame {} (GPU time{}); host wall build {} frame {}",
             ms(t.build_gpu.median),
@@ -105,19 +110,7 @@ pub async fn run(
             ms(t.build_wall.median),
             ms(t.frame_wall.median)
         );
-        println!(
-            "GPU frame {}; detect_into() end to end {} ({}), detect() (new lists) {}, detect_view() (in place) {}, {:.2} round trips per call; GPU frame median per round {}",
-            stat(t.frame()),
-            stat(&d.wall),
-            phases(&d),
-            stat(&d.fresh),
-            stat(&d.view),
-            d.round_trips,
-            round_medians(t.frame())
-        );
-        if profile {
-            let p =
-                timing::time_gpu(&mut det, &device, &queue, PassMode::PerStage, sampling).await?;
+        if let Some(p) = per_stage {
             let passes: Vec<String> = p
                 .passes
                 .iter()
@@ -128,6 +121,20 @@ pub async fn run(
                 passes.join(", ")
             );
         }
+        let d = timing::time_detect(&mut det, &device, &queue, sampling).await?;
+        // The pairs of the last `detect`.
+        let c = selvedge_bench::measure::with_pairs(&mut det, &device, &queue, d.contacts.clone())
+            .await?;
+        println!(
+            "GPU frame {}; detect_into() end to end {} ({}), detect() (new lists) {}, detect_view() (in place) {}, {:.2} round trips per call; GPU frame median per round {}",
+            stat(t.frame()),
+            stat(&d.wall),
+            phases(&d),
+            stat(&d.fresh),
+            stat(&d.view),
+            d.round_trips,
+            round_medians(t.frame())
+        );
         (info.name, c)
     };
     println!("{} in {} total", counts(&found), ms(t0.elapsed()));
