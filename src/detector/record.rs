@@ -466,7 +466,7 @@ fn record_tree(
             kn.longest_axis.dispatch(p, parity, at(lp.node_groups))
         });
         pass_for("selvedge.bitonic_sort", encoder, &mut fused, &mut |p| {
-            record_sort(p, parity, &lp.sort, &kn.sort_local, &kn.merge_global)
+            record_sort(p, parity, &lp.sort, kn)
         });
         if stop == Some(lp.level) {
             return;
@@ -495,13 +495,12 @@ fn record_sort(
     pass: &mut wgpu::ComputePass<'_>,
     parity: usize,
     steps: &[SortStep],
-    local: &Bound,
-    global: &Bound,
+    kn: &Kernels<Bound>,
 ) {
     for step in steps {
         match *step {
-            SortStep::Local(d) => local.dispatch(pass, parity, d),
-            SortStep::Global(d) => global.dispatch(pass, parity, d),
+            SortStep::Local(d) => kn.sort_local.dispatch(pass, parity, d),
+            SortStep::Global(d) => kn.merge_global.dispatch(pass, parity, d),
         }
     }
 }
