@@ -8,6 +8,7 @@
 
 mod ccd;
 pub mod device;
+mod engine_frame;
 pub mod error;
 pub mod measure;
 pub mod newton;

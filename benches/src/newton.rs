@@ -202,6 +202,7 @@ pub(crate) fn run(ctx: &Ctx, report: &mut Report) -> Result<()> {
             "selvedge.narrow_phase",
             "selvedge.canonical_order",
         ];
+        let engine_frame = crate::engine_frame::measure(ctx, &mesh, h, &m)?;
         report.peer_scenes.push(PeerSceneRow {
             scene: s.name.into(),
             triangles: mesh.num_triangles(),
@@ -220,6 +221,7 @@ pub(crate) fn run(ctx: &Ctx, report: &mut Report) -> Result<()> {
             peer: s.peer.into(),
             peer_ms: s.peer_ms,
             frame: m.frame(),
+            engine_frame,
         });
         // The dense scenes' per-stage and per-level profile, beside the folded cloth's.
         report

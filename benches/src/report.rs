@@ -220,9 +220,45 @@ fn newton(s: &mut String, r: &Report) {
             x.peer_ms.map_or("–".to_string(), f)
         );
     }
+    engine_frames(s, r);
     let _ = writeln!(s, "\nPeers' own figures (quoted, not measured here; another card and date — compare with care):\n");
     for p in &r.published {
         let _ = writeln!(s, "- {}: {} — {}, {}", p.what, p.figures, p.card, p.date);
+    }
+}
+
+/// The peers' scenes' frames without the GPU ordering, beside the ordered ones.
+fn engine_frames(s: &mut String, r: &Report) {
+    let _ = writeln!(s, "\nThe same scenes without the GPU ordering (`Config::order_on_gpu` off): the engine path's frame, refit + traverse + narrow phase, contacts left in the narrow phase's order, as an engine that reads them on the GPU records it. That is the work the peers' figures time (Newton's detector writes vertex-face and edge-edge contacts into unordered per-element slots; Warp's queries report in traversal order); `detect`'s frame above adds the canonical order. Measured in the same process right after the ordered frame, same warm-up and sampling, capacities taken from the ordered detector; the counts are one frame's. GPU ms.\n");
+    let _ = writeln!(s, "| scene | triangles | engine frame GPU, median (min) | GPU rounds×runs | refit | traverse | narrow | frame wall | ordered frame GPU | vertex-face | edge-edge | exact | = ordered counts | peer | peer's ms (H100) | engine frame / peer's |\n|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---|---|---|---:|---:|");
+    let yes = |b: bool| if b { "yes" } else { "**no**" };
+    // A software adapter's frame against the peer's H100 figure says nothing.
+    let hardware = r.adapter.device_type != "Cpu";
+    for x in &r.peer_scenes {
+        let e = &x.engine_frame;
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {}×{} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            x.scene,
+            x.triangles,
+            mm(e.gpu_frame_ms, e.gpu_frame_min_ms),
+            e.gpu_rounds,
+            e.gpu_runs / e.gpu_rounds.max(1),
+            f(e.refit_ms),
+            f(e.traverse_ms),
+            f(e.narrow_ms),
+            f(e.gpu_frame_wall_ms),
+            f(x.frame.gpu_frame_ms),
+            e.vertex_face,
+            e.edge_edge,
+            yes(e.exact),
+            yes(e.same_counts),
+            x.peer,
+            x.peer_ms.map_or("–".to_string(), f),
+            x.peer_ms
+                .filter(|_| hardware)
+                .map_or("–".to_string(), |p| format!("{:.2}", e.gpu_frame_ms / p)),
+        );
     }
 }
 

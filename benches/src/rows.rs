@@ -289,6 +289,31 @@ pub struct PeerSceneRow {
     pub peer_ms: Option<f64>,
     #[serde(flatten)]
     pub frame: FrameFigures,
+    /// The same frame without the GPU ordering (see [`EngineFrame`]).
+    pub engine_frame: EngineFrame,
+}
+
+/// The engine path's frame without the GPU ordering (`Config::order_on_gpu` off: refit,
+/// traverse, narrow phase), the work a peer's unordered detector does. GPU times: medians of
+/// `gpu_rounds` × `gpu_runs` (timestamps; host wall where the adapter has none).
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct EngineFrame {
+    pub gpu_frame_ms: f64,
+    pub gpu_frame_min_ms: f64,
+    /// Host wall time of the frame: record + submit + wait, no readback of records.
+    pub gpu_frame_wall_ms: f64,
+    pub gpu_runs: usize,
+    pub gpu_rounds: usize,
+    pub refit_ms: f64,
+    pub traverse_ms: f64,
+    pub narrow_ms: f64,
+    /// One frame's counts.
+    pub vertex_face: usize,
+    pub edge_edge: usize,
+    /// Nothing overflowed or was cut short: the counts are exact.
+    pub exact: bool,
+    /// The counts equal the ordered frame's contacts.
+    pub same_counts: bool,
 }
 
 /// A figure quoted from another project (not measured here): which card, which date.
