@@ -41,7 +41,7 @@ pub enum Error {
         needed: u64,
         capacity: u64,
     },
-    #[error("the adapter ended a traversal loop early (lavapipe stops an invocation after 65,535 loop iterations; here a triangle's box overlaps about 32,000 others or more): this frame's pairs and contacts are incomplete (use a hardware adapter or the CPU path, or lower the thickness)")]
+    #[error("the adapter ended a traversal loop early (lavapipe stops an invocation after 65,535 loop iterations; here a triangle's box overlaps tens of thousands of others: about 65,000 in the self traversal, 32,000 in the cloth–object one): this frame's pairs and contacts are incomplete (use a hardware adapter or the CPU path, or lower the thickness)")]
     LoopCut,
     #[error("a record counter passed 2^32 - 1 in one frame: the scene is past what one detector counts (lower the thickness or split the mesh)")]
     CountOverflow,

@@ -762,12 +762,13 @@ fn one_box_over_many(n: usize) -> Mesh {
 }
 
 /// lavapipe ends an invocation's loops after 65,535 iterations in all; the traversal thread
-/// of a leaf whose box overlaps 40,000 others needs about 80,000. Cut short, it would return
-/// half the pairs as if complete; the cut is flagged and `detect` returns `Error::LoopCut`.
-/// An adapter without the limit must give the CPU path's pairs.
+/// of a leaf whose box overlaps 100,000 others needs about 100,000 (one per inner node it
+/// enters: it tests both children at once). Cut short, it would return part of the pairs as
+/// if complete; the cut is flagged and `detect` returns `Error::LoopCut`. An adapter without
+/// the limit must give the CPU path's pairs.
 #[test]
 fn a_traversal_the_adapter_cuts_short_is_an_error() {
-    let mesh = one_box_over_many(40_000);
+    let mesh = one_box_over_many(100_000);
     let h = 1e-6;
     let g = gpu();
     let mut det = detector(&mesh, Config::new(h));
@@ -775,7 +776,7 @@ fn a_traversal_the_adapter_cuts_short_is_an_error() {
     // The CPU path has no such limit: every tiny triangle pairs with the large one.
     let (_, c) = cpu_contacts(&mesh, h, true);
     assert!(
-        c.triangle_pairs.len() >= 40_000,
+        c.triangle_pairs.len() >= 100_000,
         "{}",
         c.triangle_pairs.len()
     );
@@ -785,7 +786,7 @@ fn a_traversal_the_adapter_cuts_short_is_an_error() {
             let counts = pollster::block_on(det.counts(&g.device)).unwrap();
             assert!(!counts.contacts_exact());
             println!(
-                "one box over 40,000: CPU path {} pairs; GPU: Error::LoopCut",
+                "one box over 100,000: CPU path {} pairs; GPU: Error::LoopCut",
                 c.triangle_pairs.len()
             );
         }

@@ -40,13 +40,13 @@
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read_write> counters: array<atomic<u32>>;
 @group(0) @binding(2) var<storage, read_write> pairs: array<vec2<u32>>;
-@group(0) @binding(3) var<storage, read_write> vf: array<VertexFace>;
-@group(0) @binding(4) var<storage, read_write> ee: array<EdgeEdge>;
+@group(0) @binding(3) var<storage, read_write> vf: array<vec2<u32>>;
+@group(0) @binding(4) var<storage, read_write> ee: array<vec4<u32>>;
 @group(0) @binding(5) var<storage, read_write> buckets: array<atomic<u32>>;
 @group(0) @binding(6) var<storage, read_write> block_sums: array<u32>;
 @group(0) @binding(7) var<storage, read_write> pairs_sorted: array<vec2<u32>>;
-@group(0) @binding(8) var<storage, read_write> vf_sorted: array<VertexFace>;
-@group(0) @binding(9) var<storage, read_write> ee_sorted: array<EdgeEdge>;
+@group(0) @binding(8) var<storage, read_write> vf_sorted: array<vec2<u32>>;
+@group(0) @binding(9) var<storage, read_write> ee_sorted: array<vec4<u32>>;
 @group(0) @binding(10) var<storage, read_write> args: array<u32>;
 
 const WG: u32 = 256u;
@@ -55,6 +55,13 @@ const MAX_X: u32 = 65535u;
 const SCAN_BLOCK: u32 = 1024u;
 // First word of this stage's indirect grid in `args` (narrow_phase uses 0..3).
 const ARGS: u32 = 4u;
+// The vertex-face and edge-edge lists are bound as 8- and 16-byte words: a VertexFace (24
+// bytes) is three vec2 with (v, f) first, an EdgeEdge (32 bytes) two vec4 with (a0, a1, b0, b1)
+// first and its edge id last; the CCD records have the same sizes and keys at the same places.
+// So `scatter` and `rank` move a record in three or two accesses where a struct copy takes six
+// or eight, each scattered (its own memory transaction): those copies were most of the ordering.
+const VF_WORDS: u32 = 3u;
+const EE_WORDS: u32 = 2u;
 
 // Records of each list this frame (clamped to capacity: past it nothing was written).
 fn contact_counts() -> vec3<u32> {
@@ -74,10 +81,10 @@ fn num_buckets() -> u32 {
     return params.num_tris + params.num_verts + max(params.num_edges, params.num_verts);
 }
 
-// Edge-edge record j's bucket past the vertex-face ones: its edge id (contacts) or its low
-// vertex (impacts, `by_edge` false).
-fn ee_bucket(e: EdgeEdge, by_edge: bool) -> u32 {
-    return params.num_tris + params.num_verts + select(e.a0, e.edge, by_edge);
+// An edge-edge record's bucket past the vertex-face ones: its edge id (contacts) or its low
+// vertex (impacts, `by_edge` false). `head`: the record's first vec4, `tail` its second.
+fn ee_bucket(head: vec4<u32>, tail: vec4<u32>, by_edge: bool) -> u32 {
+    return params.num_tris + params.num_verts + select(head.x, tail.w, by_edge);
 }
 
 fn num_blocks() -> u32 {
@@ -121,9 +128,10 @@ fn locate(i: u32, n: vec3<u32>, by_edge: bool) -> vec2<u32> {
         return vec2<u32>(pairs[j].x, j);
     }
     if (at.x == 1u) {
-        return vec2<u32>(params.num_tris + vf[j].v, j);
+        return vec2<u32>(params.num_tris + vf[VF_WORDS * j].x, j);
     }
-    return vec2<u32>(ee_bucket(ee[j], by_edge), j);
+    let w = EE_WORDS * j;
+    return vec2<u32>(ee_bucket(ee[w], ee[w + 1u], by_edge), j);
 }
 
 @compute @workgroup_size(256)
@@ -278,9 +286,16 @@ fn scatter_for(i: u32, n: vec3<u32>, by_edge: bool) {
     if (i < n.x) {
         pairs_sorted[slot] = pairs[at.y];
     } else if (i < n.x + n.y) {
-        vf_sorted[slot - n.x] = vf[at.y];
+        let d = VF_WORDS * (slot - n.x);
+        let s = VF_WORDS * at.y;
+        vf_sorted[d] = vf[s];
+        vf_sorted[d + 1u] = vf[s + 1u];
+        vf_sorted[d + 2u] = vf[s + 2u];
     } else {
-        ee_sorted[slot - n.x - n.y] = ee[at.y];
+        let d = EE_WORDS * (slot - n.x - n.y);
+        let s = EE_WORDS * at.y;
+        ee_sorted[d] = ee[s];
+        ee_sorted[d + 1u] = ee[s + 1u];
     }
 }
 
@@ -295,10 +310,9 @@ fn minor(list: u32, i: u32) -> vec3<u32> {
         return vec3<u32>(pairs_sorted[i].y & ~ADJACENT_BIT, 0u, 0u);
     }
     if (list == 1u) {
-        return vec3<u32>(vf_sorted[i].f, 0u, 0u);
+        return vec3<u32>(vf_sorted[VF_WORDS * i].y, 0u, 0u);
     }
-    let e = ee_sorted[i];
-    return vec3<u32>(e.a1, e.b0, e.b1);
+    return ee_sorted[EE_WORDS * i].yzw;
 }
 
 fn before(a: vec3<u32>, b: vec3<u32>) -> bool {
@@ -309,9 +323,16 @@ fn put(list: u32, src: u32, dst: u32) {
     if (list == 0u) {
         pairs[dst] = pairs_sorted[src];
     } else if (list == 1u) {
-        vf[dst] = vf_sorted[src];
+        let d = VF_WORDS * dst;
+        let s = VF_WORDS * src;
+        vf[d] = vf_sorted[s];
+        vf[d + 1u] = vf_sorted[s + 1u];
+        vf[d + 2u] = vf_sorted[s + 2u];
     } else {
-        ee[dst] = ee_sorted[src];
+        let d = EE_WORDS * dst;
+        let s = EE_WORDS * src;
+        ee[d] = ee_sorted[s];
+        ee[d + 1u] = ee_sorted[s + 1u];
     }
 }
 
@@ -357,9 +378,10 @@ fn rank_for(s: u32, by_edge: bool) {
     if (list == 0u) {
         b = pairs_sorted[j].x;
     } else if (list == 1u) {
-        b = k + vf_sorted[j].v;
+        b = k + vf_sorted[VF_WORDS * j].x;
     } else {
-        b = ee_bucket(ee_sorted[j], by_edge);
+        let w = EE_WORDS * j;
+        b = ee_bucket(ee_sorted[w], ee_sorted[w + 1u], by_edge);
     }
     let start = select(0u, segment_end(b - 1u), b > 0u) - base;
     let end = segment_end(b) - base;

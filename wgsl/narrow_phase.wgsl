@@ -17,8 +17,9 @@
 @group(0) @binding(3) var<storage, read> owned: array<u32>;
 @group(0) @binding(4) var<storage, read> pairs: array<vec2<u32>>;
 @group(0) @binding(5) var<storage, read_write> counters: array<atomic<u32>>;
-@group(0) @binding(6) var<storage, read_write> vf: array<VertexFace>;
-@group(0) @binding(7) var<storage, read_write> ee: array<EdgeEdge>;
+// The lists as words: VF_WORDS per VertexFace, EE_WORDS per EdgeEdge (see `flush`).
+@group(0) @binding(6) var<storage, read_write> vf: array<u32>;
+@group(0) @binding(7) var<storage, read_write> ee: array<u32>;
 @group(0) @binding(8) var<storage, read_write> args: array<u32>;
 @group(0) @binding(9) var<storage, read> tri_edges: array<u32>;
 
@@ -57,23 +58,39 @@ fn vertex(i: u32) -> vec3<f32> {
 // (H100): benches/results/nvidia-h200/ab_narrow_wg128.txt, nvidia-h100/ab_narrow_wg256.txt.
 const STAGE_VF: u32 = 192u;
 const STAGE_EE: u32 = 320u;
-var<workgroup> staged_vf: array<VertexFace, STAGE_VF>;
-var<workgroup> staged_ee: array<EdgeEdge, STAGE_EE>;
+// Staged as words, so that `flush` copies them out a word per thread: a warp then stores 128
+// contiguous bytes at a time, where a thread per record stored each field 24 or 32 bytes
+// apart (32 transactions per store, six or eight stores per record).
+const VF_WORDS: u32 = 6u;
+const EE_WORDS: u32 = 8u;
+var<workgroup> staged_vf: array<u32, STAGE_VF * VF_WORDS>;
+var<workgroup> staged_ee: array<u32, STAGE_EE * EE_WORDS>;
 var<workgroup> n_vf: atomic<u32>;
 var<workgroup> n_ee: atomic<u32>;
 var<workgroup> base_vf: u32;
 var<workgroup> base_ee: u32;
 
+// The words of a VertexFace (v, f, dist, b0, b1, b2) and of an EdgeEdge (a0, a1, b0, b1,
+// dist, s, t, edge): shared/types.wgsl's layouts.
+fn vf_words(v: u32, f: u32, r: vec4<f32>) -> array<u32, VF_WORDS> {
+    return array<u32, VF_WORDS>(v, f, bitcast<u32>(sqrt(r.x)), bitcast<u32>(r.y),
+        bitcast<u32>(r.z), bitcast<u32>(r.w));
+}
+
 fn emit_vf(v: u32, f: u32, r: vec4<f32>) {
-    let rec = VertexFace(v, f, sqrt(r.x), r.y, r.z, r.w);
+    let rec = vf_words(v, f, r);
     let k = atomicAdd(&n_vf, 1u);
     if (k < STAGE_VF) {
-        staged_vf[k] = rec;
+        for (var w = 0u; w < VF_WORDS; w++) {
+            staged_vf[VF_WORDS * k + w] = rec[w];
+        }
         return;
     }
     let slot = count_add(C_VF, 1u, FLAG_WRAPPED);
     if (slot < params.cap_vf) {
-        vf[slot] = rec;
+        for (var w = 0u; w < VF_WORDS; w++) {
+            vf[VF_WORDS * slot + w] = rec[w];
+        }
     }
 }
 
@@ -82,15 +99,20 @@ fn emit_ee(a0: u32, a1: u32, b0: u32, b1: u32, ids: vec2<u32>, r: vec3<f32>) {
     let c = canonical_edges(a0, a1, b0, b1, r.yz);
     // The edges share no vertex, so the pair was swapped iff a's low end moved.
     let edge = select(ids.x, ids.y, c.e.x != min(a0, a1));
-    let rec = EdgeEdge(c.e.x, c.e.y, c.e.z, c.e.w, sqrt(r.x), c.st.x, c.st.y, edge);
+    let rec = array<u32, EE_WORDS>(c.e.x, c.e.y, c.e.z, c.e.w, bitcast<u32>(sqrt(r.x)),
+        bitcast<u32>(c.st.x), bitcast<u32>(c.st.y), edge);
     let k = atomicAdd(&n_ee, 1u);
     if (k < STAGE_EE) {
-        staged_ee[k] = rec;
+        for (var w = 0u; w < EE_WORDS; w++) {
+            staged_ee[EE_WORDS * k + w] = rec[w];
+        }
         return;
     }
     let slot = count_add(C_EE, 1u, FLAG_WRAPPED);
     if (slot < params.cap_ee) {
-        ee[slot] = rec;
+        for (var w = 0u; w < EE_WORDS; w++) {
+            ee[EE_WORDS * slot + w] = rec[w];
+        }
     }
 }
 
@@ -108,15 +130,14 @@ fn flush(lid: u32) {
         }
     }
     workgroupBarrier();
-    for (var k = lid; k < tv; k += WG) {
-        if (base_vf + k < params.cap_vf) {
-            vf[base_vf + k] = staged_vf[k];
-        }
+    // The records that fit (counters keep counting past capacity), a word per thread.
+    let nv = select(0u, min(tv, params.cap_vf - base_vf), tv > 0u && base_vf < params.cap_vf);
+    let ne = select(0u, min(te, params.cap_ee - base_ee), te > 0u && base_ee < params.cap_ee);
+    for (var w = lid; w < VF_WORDS * nv; w += WG) {
+        vf[VF_WORDS * base_vf + w] = staged_vf[w];
     }
-    for (var k = lid; k < te; k += WG) {
-        if (base_ee + k < params.cap_ee) {
-            ee[base_ee + k] = staged_ee[k];
-        }
+    for (var w = lid; w < EE_WORDS * ne; w += WG) {
+        ee[EE_WORDS * base_ee + w] = staged_ee[w];
     }
 }
 

@@ -1,12 +1,14 @@
 // traverse: one thread per leaf, in heap order (spatially coherent), depth-first from the root
 // with a private stack (the complete tree's depth L <= 32 bounds it). A thread skips subtrees
 // whose largest leaf rank is <= its own, so each overlapping pair is emitted once, by the lower
-// rank. Writes pairs (min triangle, max triangle | ADJACENT_BIT if they share a vertex) and
+// rank. Both children of a node are tested together (siblings are adjacent in the heap, so
+// their two loads are independent and share cache lines), and only children that pass are
+// entered or stacked: half the loop iterations of a node per iteration, each a dependent load. Writes pairs (min triangle, max triangle | ADJACENT_BIT if they share a vertex) and
 // keeps counting past cap_pairs so the host learns the exact size needed (slots are reserved
 // BATCH pairs at a time). Adds the nodes it tested to counters[C_VISITS] (one atomic per
 // thread): the tree's cost, for the rebuild policy. A thread whose loop ends other than on an
 // empty stack flags FLAG_LOOP_CUT: some adapters end long loops early (lavapipe after 65,535
-// iterations per invocation, reached by a leaf whose box overlaps ~32k others), and a pair
+// iterations per invocation, reached by a leaf whose box overlaps ~65k others), and a pair
 // list cut short must be an error, not a smaller answer.
 
 @group(0) @binding(0) var<uniform> params: Params;
@@ -42,6 +44,18 @@ fn flush(batch: ptr<function, array<vec2<u32>, BATCH>>, nb: u32) {
     }
 }
 
+// A leaf's pair into the batch, flushed when full.
+fn emit(batch: ptr<function, array<vec2<u32>, BATCH>>, nb: ptr<function, u32>, me: u32,
+        my_tri: vec3<u32>, other: u32) {
+    let adjacent = select(0u, ADJACENT_BIT, shares_vertex(my_tri, tri(other)));
+    (*batch)[*nb] = vec2<u32>(min(me, other), max(me, other) | adjacent);
+    *nb += 1u;
+    if (*nb == BATCH) {
+        flush(batch, *nb);
+        *nb = 0u;
+    }
+}
+
 fn overlaps(a_lo: vec3<f32>, a_hi: vec3<f32>, b_lo: vec3<f32>, b_hi: vec3<f32>) -> bool {
     return all(a_lo <= b_hi) && all(b_lo <= a_hi);
 }
@@ -73,24 +87,43 @@ fn main(
     var visits = 0u;
     var batch: array<vec2<u32>, BATCH>;
     var nb = 0u;
-    var finished = false;
+    // The root first; after it every node in `n` passed its test, and the loop tests its two
+    // children. A single leaf is its own root and pairs with nothing.
+    let root = nodes[0];
+    visits += 1u;
+    var finished = k < 2u || !(root.rank > me.rank && overlaps(root.lo, root.hi, me.lo, me.hi));
     loop {
-        let nd = nodes[n];
-        visits += 1u;
-        if (nd.rank > me.rank && overlaps(nd.lo, nd.hi, me.lo, me.hi)) {
-            if (n + 1u < k) {
-                stack[sp] = 2u * n + 2u;
+        if (finished) {
+            break;
+        }
+        let l = 2u * n + 1u;
+        let a = nodes[l];
+        let b = nodes[l + 1u];
+        visits += 2u;
+        let hit_a = a.rank > me.rank && overlaps(a.lo, a.hi, me.lo, me.hi);
+        let hit_b = b.rank > me.rank && overlaps(b.lo, b.hi, me.lo, me.hi);
+        // Leaves are the nodes from k - 1 on.
+        let inner_a = l + 1u < k;
+        let inner_b = l + 2u < k;
+        if (hit_a && !inner_a) {
+            emit(&batch, &nb, me.tri, my_tri, a.tri);
+        }
+        if (hit_b && !inner_b) {
+            emit(&batch, &nb, me.tri, my_tri, b.tri);
+        }
+        let go_a = hit_a && inner_a;
+        let go_b = hit_b && inner_b;
+        if (go_a) {
+            if (go_b) {
+                stack[sp] = l + 1u;
                 sp += 1u;
-                n = 2u * n + 1u;
-                continue;
             }
-            let adjacent = select(0u, ADJACENT_BIT, shares_vertex(my_tri, tri(nd.tri)));
-            batch[nb] = vec2<u32>(min(me.tri, nd.tri), max(me.tri, nd.tri) | adjacent);
-            nb += 1u;
-            if (nb == BATCH) {
-                flush(&batch, nb);
-                nb = 0u;
-            }
+            n = l;
+            continue;
+        }
+        if (go_b) {
+            n = l + 1u;
+            continue;
         }
         if (sp == 0u) {
             finished = true;

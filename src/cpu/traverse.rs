@@ -1,4 +1,5 @@
-//! CPU mirror of `wgsl/traverse.wgsl`: one task per leaf, the same DFS and rank pruning.
+//! CPU mirror of `wgsl/traverse.wgsl`: one task per leaf, the same DFS (both children of a
+//! node tested together) and rank pruning.
 
 use rayon::prelude::*;
 
@@ -26,25 +27,46 @@ pub fn traverse(nodes: &[Node], triangles: &[[u32; 3]]) -> (Vec<[u32; 2]>, u64) 
             |(mut out, mut visits), i| {
                 let me = &nodes[k - 1 + i];
                 let my_tri = &triangles[me.tri as usize];
+                let hit = |nd: &Node| nd.rank > me.rank && overlaps(nd, me);
                 let mut stack = [0u32; crate::sizes::TRAVERSE_STACK as usize];
                 let mut sp = 0;
+                // The root first; then each node in `n` passed, and its two children are tested.
+                visits += 1;
+                if !hit(&nodes[0]) {
+                    return (out, visits);
+                }
                 let mut n = 0usize;
                 loop {
-                    let nd = &nodes[n];
-                    visits += 1;
-                    if nd.rank > me.rank && overlaps(nd, me) {
-                        if n + 1 < k {
-                            stack[sp] = 2 * n as u32 + 2;
-                            sp += 1;
-                            n = 2 * n + 1;
+                    let l = 2 * n + 1;
+                    visits += 2;
+                    let (hit_a, hit_b) = (hit(&nodes[l]), hit(&nodes[l + 1]));
+                    // Leaves are the nodes from k - 1 on.
+                    let (inner_a, inner_b) = (l + 1 < k, l + 2 < k);
+                    for (c, leaf) in [(l, hit_a && !inner_a), (l + 1, hit_b && !inner_b)] {
+                        if leaf {
+                            let t = nodes[c].tri;
+                            let adjacent = if shares_vertex(my_tri, &triangles[t as usize]) {
+                                ADJACENT_BIT
+                            } else {
+                                0
+                            };
+                            out.push([me.tri.min(t), me.tri.max(t) | adjacent]);
+                        }
+                    }
+                    match (hit_a && inner_a, hit_b && inner_b) {
+                        (true, go_b) => {
+                            if go_b {
+                                stack[sp] = l as u32 + 1;
+                                sp += 1;
+                            }
+                            n = l;
                             continue;
                         }
-                        let adjacent = if shares_vertex(my_tri, &triangles[nd.tri as usize]) {
-                            ADJACENT_BIT
-                        } else {
-                            0
-                        };
-                        out.push([me.tri.min(nd.tri), me.tri.max(nd.tri) | adjacent]);
+                        (false, true) => {
+                            n = l + 1;
+                            continue;
+                        }
+                        (false, false) => {}
                     }
                     if sp == 0 {
                         break;
