@@ -7,14 +7,15 @@
 use pollster::block_on;
 
 use crate::error::Result;
-use crate::measure::Measured;
+use crate::measure::GpuMeasured;
 use crate::rows::{ms, EngineFrame};
 use crate::Ctx;
 use selvedge::{Config, Mesh, PassMode};
 
 /// Times the unordered frame of `mesh` at `h` with `m`'s grown capacities (so no frame
-/// overflows), and checks one frame's counts against `m`'s ordered contacts.
-pub(crate) fn measure(ctx: &Ctx, mesh: &Mesh, h: f32, m: &Measured) -> Result<EngineFrame> {
+/// overflows), and checks one frame's counts against `m`'s ordered contacts. Right after `m`'s
+/// GPU timing, before any long host work (see [`Ctx::measure_gpu`]).
+pub(crate) fn measure(ctx: &Ctx, mesh: &Mesh, h: f32, m: &GpuMeasured) -> Result<EngineFrame> {
     let (device, queue) = (&ctx.device, &ctx.queue);
     let mut det = ctx.detector_with(
         mesh,

@@ -33,6 +33,14 @@ pub struct Measured {
     pub accuracy: Accuracy,
 }
 
+/// [`Ctx::measure_gpu`]'s part of a [`Measured`].
+pub struct GpuMeasured {
+    pub det: Detector,
+    pub found: Contacts,
+    pub gpu: GpuTimes,
+    pub detect: DetectTimes,
+}
+
 impl Measured {
     pub fn frame(&self) -> FrameFigures {
         FrameFigures::new(&self.gpu, &self.detect, &self.cpu)
@@ -127,6 +135,18 @@ impl Ctx {
     /// # Errors
     /// Detector errors (a mesh over the device's limits, say) and GPU errors.
     pub fn measure(&self, mesh: &Mesh, h: f32, reference: Reference) -> Result<Measured> {
+        let g = self.measure_gpu(mesh, h)?;
+        Ok(self.finish(mesh, h, g, reference))
+    }
+
+    /// `measure`'s GPU half: `detect` end to end, then the GPU frame. Before the CPU path and
+    /// the accuracy check: seconds of host work idle the GPU, its clock drops, and timings
+    /// right after them can settle at the low clock (`benches/results/nvidia-h200/report.md`'s
+    /// clock log): more GPU timings of the mesh go between the two halves.
+    ///
+    /// # Errors
+    /// As [`Ctx::measure`].
+    pub fn measure_gpu(&self, mesh: &Mesh, h: f32) -> Result<GpuMeasured> {
         let (device, queue) = (&self.device, &self.queue);
         let mut det = self.detector_with(mesh, Config::new(h))?;
         let s = self.sampling_for(mesh.num_triangles());
@@ -139,16 +159,26 @@ impl Ctx {
             std::mem::take(&mut detect.contacts),
         ))?;
         let gpu = self.time(&mut det, PassMode::Fused)?;
-        let cpu = self.time_cpu(mesh, h);
-        let accuracy = self.accuracy(mesh, h, &found, &cpu.contacts, reference);
-        Ok(Measured {
+        Ok(GpuMeasured {
             det,
             found,
             gpu,
             detect,
+        })
+    }
+
+    /// `measure`'s host half: the CPU path and the accuracy of `g`'s contacts.
+    pub fn finish(&self, mesh: &Mesh, h: f32, g: GpuMeasured, reference: Reference) -> Measured {
+        let cpu = self.time_cpu(mesh, h);
+        let accuracy = self.accuracy(mesh, h, &g.found, &cpu.contacts, reference);
+        Measured {
+            det: g.det,
+            found: g.found,
+            gpu: g.gpu,
+            detect: g.detect,
             cpu,
             accuracy,
-        })
+        }
     }
 
     /// `found` against the f64 brute force (small meshes, [`Reference::Auto`]) or against the

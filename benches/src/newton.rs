@@ -158,8 +158,8 @@ pub(crate) fn run(ctx: &Ctx, report: &mut Report) -> Result<()> {
             Some(_) => Reference::CpuPath,
             None => Reference::Auto,
         };
-        let mut m = match ctx.measure(&mesh, h, reference) {
-            Ok(m) => m,
+        let g = match ctx.measure_gpu(&mesh, h) {
+            Ok(g) => g,
             Err(e) => {
                 // The GPU can't hold it (lavapipe binds 128 MiB at most): the CPU path's
                 // counts still check the scene.
@@ -194,6 +194,9 @@ pub(crate) fn run(ctx: &Ctx, report: &mut Report) -> Result<()> {
                 continue;
             }
         };
+        // The unordered frame while the clock is up, then the host half.
+        let engine_frame = crate::engine_frame::measure(ctx, &mesh, h, &g)?;
+        let mut m = ctx.finish(&mesh, h, g, reference);
         let count = |c: &selvedge::Contacts| (c.vertex_face.len(), c.edge_edge.len());
         let (vf, ee) = count(&m.found);
         let frame_passes = [
@@ -202,7 +205,6 @@ pub(crate) fn run(ctx: &Ctx, report: &mut Report) -> Result<()> {
             "selvedge.narrow_phase",
             "selvedge.canonical_order",
         ];
-        let engine_frame = crate::engine_frame::measure(ctx, &mesh, h, &m)?;
         report.peer_scenes.push(PeerSceneRow {
             scene: s.name.into(),
             triangles: mesh.num_triangles(),

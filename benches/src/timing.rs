@@ -314,6 +314,20 @@ async fn time_gpu_in(
         det.record_build(e, build_mode, None)
     })
     .await?;
+    // Outputs grown to what a frame needs, as `detect` would: a frame that overflows stops
+    // writing and does less than a real one (after a pair overflow the contact counts are lower
+    // bounds, hence the loop).
+    loop {
+        let mut frame = None;
+        timed(device, queue, &mut None, |e, _| {
+            frame = Some(det.record_frame(e, None));
+        })
+        .await?;
+        let c = det.wait_counts(device, frame.expect("recorded")).await?;
+        if !c.overflowed() || !det.grow(device, queue, &c)? {
+            break;
+        }
+    }
     let warmup = warm_up(det, device, queue, sampling.warmup).await?;
     let mut per: BTreeMap<&'static str, Vec<Duration>> = BTreeMap::new();
     let mut sequence: Vec<(&'static str, Vec<Duration>)> = Vec::new();
