@@ -183,7 +183,9 @@ pub fn run(opts: Options) -> Result<Report> {
                 WarmUp::Frames(n) => format!("{n} frame(s), submitted and waited for"),
                 WarmUp::Settle { tolerance, max } => format!(
                     "batches of frames back to back (one submission each) until a batch's \
-                     per-frame GPU median is within {:.0}% of the previous one's (at most {} s)",
+                     per-frame GPU median is within {:.0}% of the previous one's (at most {} s); \
+                     each timed run and timed detect call right after ~4 ms of frames back to \
+                     back (keeps the clock from falling between single submissions)",
                     tolerance * 100.0,
                     max.as_secs_f64()
                 ),

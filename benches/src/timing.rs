@@ -4,7 +4,12 @@
 //! load) can run the same frame 4× slower in one process than in another. So on a hardware
 //! adapter the warm-up is sustained work: batches of frames recorded back to back into one
 //! submission, until the per-frame GPU time of a batch is within 5% of the previous batch's
-//! (at most ~2 s). The timed runs then come in rounds, and every figure is reported as the
+//! (at most ~2 s). Each timed run (and each timed `detect` call) is preceded by ~4 ms of
+//! frames back to back, waited for: one submit-and-wait at a time leaves the GPU idle most of
+//! the time, and its clock falls within a few hundred ms of that (a 36k frame's round medians
+//! 0.284, 0.379, 0.378 ms on an H200: `benches/results/nvidia-h200/clocks_summary.txt`), so
+//! without it the rounds of a small mesh are timed at a falling clock.
+//! The timed runs then come in rounds, and every figure is reported as the
 //! median and the minimum over all rounds, with the per-round medians beside them (a regime
 //! change shows there). On a software adapter (lavapipe) the warm-up stays one frame and
 //! there is one round. GPU times come from timestamp queries (per compute pass) where the
@@ -193,6 +198,32 @@ async fn timed(
 
 /// Frames per warm-up batch at most (4 timed passes each: 1,024 timestamp queries).
 const MAX_BATCH: usize = 128;
+/// GPU work run back to back right before each timed run (see the module docs).
+const KEEP_WARM: Duration = Duration::from_millis(4);
+
+/// About [`KEEP_WARM`] of `det`'s frames in one submission, waited for; `per_frame` is the
+/// warm-up's last per-frame time (zero after a fixed warm-up: nothing to do on a software
+/// adapter, which has no clock to keep up).
+async fn keep_warm(
+    det: &mut Detector,
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    per_frame: Duration,
+) -> Result<()> {
+    if per_frame.is_zero() {
+        return Ok(());
+    }
+    let n = (KEEP_WARM.as_secs_f64() / per_frame.as_secs_f64()).ceil() as usize;
+    let mut encoder = device.create_command_encoder(&Default::default());
+    let frames: Vec<_> = (0..n.clamp(1, MAX_BATCH))
+        .map(|_| det.record_frame(&mut encoder, None))
+        .collect();
+    queue.submit([encoder.finish()]);
+    for f in frames {
+        det.wait_counts(device, f).await?;
+    }
+    Ok(())
+}
 /// A batch grows until it keeps the device busy this long.
 const BATCH_TARGET: Duration = Duration::from_millis(25);
 
@@ -340,6 +371,7 @@ async fn time_gpu_in(
                 break;
             }
             done += 1;
+            keep_warm(det, device, queue, warmup.last_frame).await?;
             let (bwall, bpasses) = timed(device, queue, &mut profiler, |e, p| {
                 det.record_build(e, build_mode, p)
             })
@@ -442,6 +474,7 @@ pub async fn time_detect(
                 break;
             }
             done += 1;
+            keep_warm(det, device, queue, warmup.last_frame).await?;
             let t0 = Instant::now();
             det.detect_into(device, queue, &mut contacts).await?;
             this.push(t0.elapsed());
@@ -450,9 +483,11 @@ pub async fn time_detect(
                 all.push(d);
             }
             // The last call's lists are dropped inside the timing, as a caller's would be.
+            keep_warm(det, device, queue, warmup.last_frame).await?;
             let t0 = Instant::now();
             drop(det.detect(device, queue).await?);
             fresh.push(t0.elapsed());
+            keep_warm(det, device, queue, warmup.last_frame).await?;
             let t0 = Instant::now();
             drop(det.detect_view(device, queue).await?);
             view.push(t0.elapsed());
