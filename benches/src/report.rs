@@ -229,11 +229,11 @@ fn newton(s: &mut String, r: &Report) {
 
 /// The peers' scenes' frames without the GPU ordering, beside the ordered ones.
 fn engine_frames(s: &mut String, r: &Report) {
-    let _ = writeln!(s, "\nThe same scenes without the GPU ordering (`Config::order_on_gpu` off): the engine path's frame, refit + traverse + narrow phase, contacts left in the narrow phase's order, as an engine that reads them on the GPU records it. That is the work the peers' figures time (Newton's detector writes vertex-face and edge-edge contacts into unordered per-element slots; Warp's queries report in traversal order); `detect`'s frame above adds the canonical order. Measured in the same process right after the ordered frame's GPU timing (before the CPU path and the accuracy check, whose seconds of host work idle the GPU and drop its clock), same warm-up and sampling, capacities taken from the ordered detector; the counts are one frame's. GPU ms.\n");
+    let _ = writeln!(s, "\nThe same scenes without the GPU ordering (`Config::order_on_gpu` off): the engine path's frame, refit + traverse + narrow phase, contacts left in the narrow phase's order, as an engine that reads them on the GPU records it. That is the work the peers' figures time (Newton's detector writes vertex-face and edge-edge contacts into unordered per-element slots; Warp's queries report in traversal order); `detect`'s frame above adds the canonical order. Measured in the same process right after the ordered frame's GPU timing (before the CPU path and the accuracy check, whose seconds of host work idle the GPU and drop its clock), same warm-up and sampling, capacities taken from the ordered detector; the counts are one frame's. GPU ms; the ratio to the peer's time only on an H100, the peers' card.\n");
     let _ = writeln!(s, "| scene | triangles | engine frame GPU, median (min) | GPU rounds×runs | refit | traverse | narrow | frame wall | ordered frame GPU | vertex-face | edge-edge | exact | = ordered counts | peer | peer's ms (H100) | engine frame / peer's |\n|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---|---|---|---:|---:|");
     let yes = |b: bool| if b { "yes" } else { "**no**" };
-    // A software adapter's frame against the peer's H100 figure says nothing.
-    let hardware = r.adapter.device_type != "Cpu";
+    // The peers' figures are the H100's: a ratio only where this ran on one (like with like).
+    let same_card = r.adapter.name.contains("H100");
     for x in &r.peer_scenes {
         let e = &x.engine_frame;
         let _ = writeln!(
@@ -256,7 +256,7 @@ fn engine_frames(s: &mut String, r: &Report) {
             x.peer,
             x.peer_ms.map_or("–".to_string(), f),
             x.peer_ms
-                .filter(|_| hardware)
+                .filter(|_| same_card)
                 .map_or("–".to_string(), |p| format!("{:.2}", e.gpu_frame_ms / p)),
         );
     }
