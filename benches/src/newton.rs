@@ -194,8 +194,18 @@ pub(crate) fn run(ctx: &Ctx, report: &mut Report) -> Result<()> {
                 continue;
             }
         };
-        // The unordered frame while the clock is up, then the host half.
-        let engine_frame = crate::engine_frame::measure(ctx, &mesh, h, &g)?;
+        // The unordered frame while the clock is up, then the host half. A second detector of
+        // the scene's size may not fit where the first did: a note, not the end of the bench.
+        let engine_frame = match crate::engine_frame::measure(ctx, &mesh, h, &g) {
+            Ok(e) => Some(e),
+            Err(e) => {
+                report.notes.push(format!(
+                    "Peers' scenes: {} without the GPU ordering not measured: {e}",
+                    s.name
+                ));
+                None
+            }
+        };
         let mut m = ctx.finish(&mesh, h, g, reference);
         let count = |c: &selvedge::Contacts| (c.vertex_face.len(), c.edge_edge.len());
         let (vf, ee) = count(&m.found);

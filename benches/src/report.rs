@@ -235,7 +235,9 @@ fn engine_frames(s: &mut String, r: &Report) {
     // The peers' figures are the H100's: a ratio only where this ran on one (like with like).
     let same_card = r.adapter.name.contains("H100");
     for x in &r.peer_scenes {
-        let e = &x.engine_frame;
+        let Some(e) = &x.engine_frame else {
+            continue;
+        };
         let _ = writeln!(
             s,
             "| {} | {} | {} | {}×{} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",

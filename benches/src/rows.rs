@@ -289,8 +289,9 @@ pub struct PeerSceneRow {
     pub peer_ms: Option<f64>,
     #[serde(flatten)]
     pub frame: FrameFigures,
-    /// The same frame without the GPU ordering (see [`EngineFrame`]).
-    pub engine_frame: EngineFrame,
+    /// The same frame without the GPU ordering (see [`EngineFrame`]), unless it failed (a
+    /// note says why).
+    pub engine_frame: Option<EngineFrame>,
 }
 
 /// The engine path's frame without the GPU ordering (`Config::order_on_gpu` off: refit,

@@ -203,14 +203,15 @@ const KEEP_WARM: Duration = Duration::from_millis(4);
 
 /// About [`KEEP_WARM`] of `det`'s frames in one submission, waited for; `per_frame` is the
 /// warm-up's last per-frame time (zero after a fixed warm-up: nothing to do on a software
-/// adapter, which has no clock to keep up).
+/// adapter, which has no clock to keep up). Nothing either while the tree needs a build.
 async fn keep_warm(
     det: &mut Detector,
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     per_frame: Duration,
 ) -> Result<()> {
-    if per_frame.is_zero() {
+    // A stale tree (the rebuild policy asked for one) is `detect`'s to rebuild, not ours.
+    if per_frame.is_zero() || det.needs_build() {
         return Ok(());
     }
     let n = (KEEP_WARM.as_secs_f64() / per_frame.as_secs_f64()).ceil() as usize;
