@@ -215,16 +215,33 @@ async fn keep_warm(
         return Ok(());
     }
     let n = (KEEP_WARM.as_secs_f64() / per_frame.as_secs_f64()).ceil() as usize;
+    run_frames(det, device, queue, n.clamp(1, MAX_BATCH), None).await
+}
+
+/// `n` of `det`'s frames back to back in one submission (timed by `profiler`, resolved into
+/// the same encoder), waited for: the first wait covers the batch, each frees its counters'
+/// ring slot.
+async fn run_frames(
+    det: &mut Detector,
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    n: usize,
+    mut profiler: Option<&mut Profiler>,
+) -> Result<()> {
     let mut encoder = device.create_command_encoder(&Default::default());
-    let frames: Vec<_> = (0..n.clamp(1, MAX_BATCH))
-        .map(|_| det.record_frame(&mut encoder, None))
+    let frames: Vec<_> = (0..n)
+        .map(|_| det.record_frame(&mut encoder, profiler.as_deref_mut()))
         .collect();
+    if let Some(p) = profiler {
+        p.resolve(&mut encoder);
+    }
     queue.submit([encoder.finish()]);
     for f in frames {
         det.wait_counts(device, f).await?;
     }
     Ok(())
 }
+
 /// A batch grows until it keeps the device busy this long.
 const BATCH_TARGET: Duration = Duration::from_millis(25);
 
@@ -242,10 +259,7 @@ pub async fn warm_up(
     let (tolerance, max) = match warmup {
         WarmUp::Frames(n) => {
             for _ in 0..n {
-                let mut encoder = device.create_command_encoder(&Default::default());
-                let f = det.record_frame(&mut encoder, None);
-                queue.submit([encoder.finish()]);
-                det.wait_counts(device, f).await?;
+                run_frames(det, device, queue, 1, None).await?;
             }
             return Ok(WarmupLog {
                 frames: n,
@@ -261,18 +275,7 @@ pub async fn warm_up(
     let (mut batch, mut previous, mut batches) = (4usize, None::<Duration>, 0usize);
     while t0.elapsed() < max {
         let started = Instant::now();
-        let mut encoder = device.create_command_encoder(&Default::default());
-        let frames: Vec<_> = (0..batch)
-            .map(|_| det.record_frame(&mut encoder, profiler.as_mut()))
-            .collect();
-        if let Some(p) = profiler.as_ref() {
-            p.resolve(&mut encoder);
-        }
-        queue.submit([encoder.finish()]);
-        for f in frames {
-            // Frees the counters' ring slots (the first wait covers the whole batch).
-            det.wait_counts(device, f).await?;
-        }
+        run_frames(det, device, queue, batch, profiler.as_mut()).await?;
         let wall = started.elapsed();
         let per_frame = match profiler.as_mut() {
             Some(p) => {
