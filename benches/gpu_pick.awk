@@ -1,0 +1,14 @@
+# The fastest binary of a gpu_profile.sh run: per scene, each binary's mean GPU frame over
+# its rounds relative to REF's; the smallest sum wins (a scene a binary missed costs 100).
+/^## /{ b = $2; sc = $3 " " $4; next }
+/^ *GPU frame/ {
+    for (i = 1; i <= NF; i++) if ($i == "ms") { v = $(i - 1) + 0; break }
+    sum[b, sc] += v; n[b, sc]++; bins[b] = 1; scs[sc] = 1
+}
+END {
+    for (b in bins) {
+        r = 0
+        for (s in scs) r += (n[b, s] && n[REF, s]) ? (sum[b, s] / n[b, s]) / (sum[REF, s] / n[REF, s]) : 100
+        printf "%.4f %s\n", r, b
+    }
+}
