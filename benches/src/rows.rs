@@ -56,6 +56,10 @@ pub struct FrameFigures {
     /// `detect_view()` (records read in place), interleaved with `detect_wall`'s calls.
     pub detect_view_ms: f64,
     pub detect_view_min_ms: f64,
+    /// `detect_view()` reading a word of every record before the view drops, interleaved
+    /// the same way.
+    pub detect_view_read_ms: f64,
+    pub detect_view_read_min_ms: f64,
     /// Medians of `detect_into`'s phases: record + submit, wait (GPU, copy, mapping), convert.
     pub detect_phases_ms: [f64; 3],
     pub detect_runs: usize,
@@ -92,6 +96,8 @@ impl FrameFigures {
             detect_fresh_min_ms: ms(detect.fresh.min),
             detect_view_ms: ms(detect.view.median),
             detect_view_min_ms: ms(detect.view.min),
+            detect_view_read_ms: ms(detect.view_read.median),
+            detect_view_read_min_ms: ms(detect.view_read.min),
             detect_phases_ms: detect.phases.each_ref().map(|p| ms(p.median)),
             detect_runs: detect.wall.runs,
             round_trips: detect.round_trips,

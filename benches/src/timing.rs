@@ -434,6 +434,10 @@ pub struct DetectTimes {
     /// `detect_view`: the records in place in the mapped readback buffers (no conversion;
     /// reading them is the caller's), interleaved the same way, the view dropped in the time.
     pub view: Stat,
+    /// `detect_view` with a word of every record read before the view is dropped: what a
+    /// caller that walks the records once pays (first touches of the mapped pages included;
+    /// against `view` and `detect_into`'s convert it tells reading the mapping from converting).
+    pub view_read: Stat,
     /// `wall`'s calls by phase ([`selvedge::DetectPhases`]): record, wait, convert.
     pub phases: [Stat; 3],
     /// Submit-and-wait trips per call: 1 + the second trips the timed calls needed, per call.
@@ -444,6 +448,17 @@ pub struct DetectTimes {
     pub warmup: WarmupLog,
     /// The contacts of the last call.
     pub contacts: Contacts,
+}
+
+/// One word of every vertex–face and edge–edge record of `view`, summed: a pass over all of
+/// the mapped records that the optimiser cannot drop.
+fn read_every_record(view: &selvedge::ContactsView<'_>) -> u64 {
+    let vf: u64 = view.vertex_face().iter().map(|c| u64::from(c.v)).sum();
+    vf + view
+        .edge_edge()
+        .iter()
+        .map(|c| u64::from(c.edge))
+        .sum::<u64>()
 }
 
 /// Times `detect` on a built (or not yet built) detector: warm-up per `sampling` plus two
@@ -468,11 +483,12 @@ pub async fn time_detect(
     };
     let mut contacts = det.detect(device, queue).await?;
     let (trips0, sorts0) = (det.second_trips(), det.host_sorts());
-    let (mut rounds, mut fresh_rounds, mut view_rounds) = (vec![], vec![], vec![]);
+    let (mut rounds, mut fresh_rounds, mut view_rounds, mut read_rounds) =
+        (vec![], vec![], vec![], vec![]);
     let mut phases: [Vec<Duration>; 3] = Default::default();
     let (started, mut done) = (Instant::now(), 0);
     for _ in 0..sampling.rounds {
-        let (mut this, mut fresh, mut view) = (vec![], vec![], vec![]);
+        let (mut this, mut fresh, mut view, mut read) = (vec![], vec![], vec![], vec![]);
         for _ in 0..sampling.per_round() {
             if sampling.spent(started, done) {
                 break;
@@ -495,19 +511,25 @@ pub async fn time_detect(
             let t0 = Instant::now();
             drop(det.detect_view(device, queue).await?);
             view.push(t0.elapsed());
+            keep_warm(det, device, queue, warmup.last_frame).await?;
+            let t0 = Instant::now();
+            std::hint::black_box(read_every_record(&det.detect_view(device, queue).await?));
+            read.push(t0.elapsed());
         }
         rounds.push(this);
         fresh_rounds.push(fresh);
         view_rounds.push(view);
+        read_rounds.push(read);
     }
     let wall = Stat::of(&rounds);
-    let calls = (3 * wall.runs).max(1) as f64;
+    let calls = (4 * wall.runs).max(1) as f64;
     Ok(DetectTimes {
         round_trips: 1.0 + (det.second_trips() - trips0) as f64 / calls,
         host_sorts: (det.host_sorts() - sorts0) as f64 / calls,
         wall,
         fresh: Stat::of(&fresh_rounds),
         view: Stat::of(&view_rounds),
+        view_read: Stat::of(&read_rounds),
         phases: phases.map(|p| Stat::of(&[p])),
         warmup,
         contacts,

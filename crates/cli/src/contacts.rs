@@ -126,12 +126,13 @@ pub async fn run(
         let c = selvedge_bench::measure::with_pairs(&mut det, &device, &queue, d.contacts.clone())
             .await?;
         println!(
-            "GPU frame {}; detect_into() end to end {} ({}), detect() (new lists) {}, detect_view() (in place) {}, {:.2} round trips per call; GPU frame median per round {}",
+            "GPU frame {}; detect_into() end to end {} ({}), detect() (new lists) {}, detect_view() (in place) {}, detect_view() reading every record {}, {:.2} round trips per call; GPU frame median per round {}",
             stat(t.frame()),
             stat(&d.wall),
             phases(&d),
             stat(&d.fresh),
             stat(&d.view),
+            stat(&d.view_read),
             d.round_trips,
             round_medians(t.frame())
         );
