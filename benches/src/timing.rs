@@ -461,6 +461,23 @@ fn read_every_record(view: &selvedge::ContactsView<'_>) -> u64 {
         .sum::<u64>()
 }
 
+/// The calls `time_detect` interleaves, in their order within a run.
+#[derive(Clone, Copy, PartialEq)]
+enum Call {
+    /// `detect_into` refilling one `Contacts`.
+    Into,
+    /// `detect`, new lists each call.
+    Fresh,
+    /// `detect_view`, the records left unread.
+    View,
+    /// `detect_view`, a word of every record read.
+    ViewRead,
+}
+
+impl Call {
+    const ALL: [Call; 4] = [Call::Into, Call::Fresh, Call::View, Call::ViewRead];
+}
+
 /// Times `detect` on a built (or not yet built) detector: warm-up per `sampling` plus two
 /// untimed calls (the first also builds; both size the readback guess), then rounds of calls.
 ///
@@ -483,53 +500,53 @@ pub async fn time_detect(
     };
     let mut contacts = det.detect(device, queue).await?;
     let (trips0, sorts0) = (det.second_trips(), det.host_sorts());
-    let (mut rounds, mut fresh_rounds, mut view_rounds, mut read_rounds) =
-        (vec![], vec![], vec![], vec![]);
+    // Per call kind (see `Call`), its rounds of timed calls.
+    let mut rounds: [Vec<Vec<Duration>>; 4] = Default::default();
     let mut phases: [Vec<Duration>; 3] = Default::default();
     let (started, mut done) = (Instant::now(), 0);
     for _ in 0..sampling.rounds {
-        let (mut this, mut fresh, mut view, mut read) = (vec![], vec![], vec![], vec![]);
+        let mut this: [Vec<Duration>; 4] = Default::default();
         for _ in 0..sampling.per_round() {
             if sampling.spent(started, done) {
                 break;
             }
             done += 1;
-            keep_warm(det, device, queue, warmup.last_frame).await?;
-            let t0 = Instant::now();
-            det.detect_into(device, queue, &mut contacts).await?;
-            this.push(t0.elapsed());
-            let p = det.last_detect_phases();
-            for (all, d) in phases.iter_mut().zip([p.record, p.wait, p.convert]) {
-                all.push(d);
+            for (call, times) in Call::ALL.into_iter().zip(this.iter_mut()) {
+                keep_warm(det, device, queue, warmup.last_frame).await?;
+                let t0 = Instant::now();
+                match call {
+                    Call::Into => det.detect_into(device, queue, &mut contacts).await?,
+                    // The last call's lists are dropped inside the timing, as a caller's would be.
+                    Call::Fresh => drop(det.detect(device, queue).await?),
+                    Call::View => drop(det.detect_view(device, queue).await?),
+                    Call::ViewRead => {
+                        std::hint::black_box(read_every_record(
+                            &det.detect_view(device, queue).await?,
+                        ));
+                    }
+                }
+                times.push(t0.elapsed());
+                if call == Call::Into {
+                    let p = det.last_detect_phases();
+                    for (all, d) in phases.iter_mut().zip([p.record, p.wait, p.convert]) {
+                        all.push(d);
+                    }
+                }
             }
-            // The last call's lists are dropped inside the timing, as a caller's would be.
-            keep_warm(det, device, queue, warmup.last_frame).await?;
-            let t0 = Instant::now();
-            drop(det.detect(device, queue).await?);
-            fresh.push(t0.elapsed());
-            keep_warm(det, device, queue, warmup.last_frame).await?;
-            let t0 = Instant::now();
-            drop(det.detect_view(device, queue).await?);
-            view.push(t0.elapsed());
-            keep_warm(det, device, queue, warmup.last_frame).await?;
-            let t0 = Instant::now();
-            std::hint::black_box(read_every_record(&det.detect_view(device, queue).await?));
-            read.push(t0.elapsed());
         }
-        rounds.push(this);
-        fresh_rounds.push(fresh);
-        view_rounds.push(view);
-        read_rounds.push(read);
+        for (all, round) in rounds.iter_mut().zip(this) {
+            all.push(round);
+        }
     }
-    let wall = Stat::of(&rounds);
-    let calls = (4 * wall.runs).max(1) as f64;
+    let [wall, fresh, view, view_read] = rounds.map(|r| Stat::of(&r));
+    let calls = (Call::ALL.len() * wall.runs).max(1) as f64;
     Ok(DetectTimes {
         round_trips: 1.0 + (det.second_trips() - trips0) as f64 / calls,
         host_sorts: (det.host_sorts() - sorts0) as f64 / calls,
         wall,
-        fresh: Stat::of(&fresh_rounds),
-        view: Stat::of(&view_rounds),
-        view_read: Stat::of(&read_rounds),
+        fresh,
+        view,
+        view_read,
         phases: phases.map(|p| Stat::of(&[p])),
         warmup,
         contacts,
