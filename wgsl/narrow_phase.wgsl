@@ -154,6 +154,10 @@ fn main(
     flush(lid.x);
 }
 
+// The feature tests a pair needs, as bit masks built first and then walked bit by bit: a warp
+// runs as many iterations of each walk as its busiest lane has bits (owned features are ~1.5
+// of a triangle's six), where loops over all 3 + 3 vertices and 3 x 3 edge pairs ran each
+// distance test whenever any lane owned that feature.
 fn test_pair(i: u32) {
     let pr = pairs[i];
     let fa = pr.x;
@@ -165,39 +169,53 @@ fn test_pair(i: u32) {
     let ma = owned[fa];
     let mb = owned[fb];
     let h2 = params.h2;
+    // Bits 0..2: a's owned vertex s against face b; 3..5: b's vertex s against face a.
+    var vf_mask = 0u;
+    // Bit 3 s + u: a's owned edge s against b's owned edge u (no shared vertex).
+    var ee_mask = 0u;
     for (var s = 0u; s < 3u; s++) {
         if ((ma & (1u << s)) != 0u && !contains(ib, ia[s])) {
-            let r = point_triangle(pa[s], pb[0], pb[1], pb[2]);
-            if (r.x <= h2) {
-                emit_vf(ia[s], fb, r);
-            }
+            vf_mask |= 1u << s;
         }
         if ((mb & (1u << s)) != 0u && !contains(ia, ib[s])) {
-            let r = point_triangle(pb[s], pa[0], pa[1], pa[2]);
-            if (r.x <= h2) {
-                emit_vf(ib[s], fa, r);
-            }
+            vf_mask |= 8u << s;
         }
-    }
-    for (var s = 0u; s < 3u; s++) {
         if ((ma & (8u << s)) == 0u) {
             continue;
         }
         let a0 = ia[s];
         let a1 = ia[(s + 1u) % 3u];
         for (var u = 0u; u < 3u; u++) {
-            if ((mb & (8u << u)) == 0u) {
-                continue;
-            }
             let b0 = ib[u];
             let b1 = ib[(u + 1u) % 3u];
-            if (a0 == b0 || a0 == b1 || a1 == b0 || a1 == b1) {
-                continue;
+            if ((mb & (8u << u)) != 0u && a0 != b0 && a0 != b1 && a1 != b0 && a1 != b1) {
+                ee_mask |= 1u << (3u * s + u);
             }
-            let r = segment_segment(pa[s], pa[(s + 1u) % 3u], pb[u], pb[(u + 1u) % 3u]);
+        }
+    }
+    for (var m = vf_mask; m != 0u; m &= m - 1u) {
+        let bit = countTrailingZeros(m);
+        let s = bit % 3u;
+        if (bit < 3u) {
+            let r = point_triangle(pa[s], pb[0], pb[1], pb[2]);
             if (r.x <= h2) {
-                emit_ee(a0, a1, b0, b1, vec2<u32>(tri_edges[3u * fa + s], tri_edges[3u * fb + u]), r);
+                emit_vf(ia[s], fb, r);
             }
+        } else {
+            let r = point_triangle(pb[s], pa[0], pa[1], pa[2]);
+            if (r.x <= h2) {
+                emit_vf(ib[s], fa, r);
+            }
+        }
+    }
+    for (var m = ee_mask; m != 0u; m &= m - 1u) {
+        let bit = countTrailingZeros(m);
+        let s = bit / 3u;
+        let u = bit % 3u;
+        let r = segment_segment(pa[s], pa[(s + 1u) % 3u], pb[u], pb[(u + 1u) % 3u]);
+        if (r.x <= h2) {
+            emit_ee(ia[s], ia[(s + 1u) % 3u], ib[u], ib[(u + 1u) % 3u],
+                vec2<u32>(tri_edges[3u * fa + s], tri_edges[3u * fb + u]), r);
         }
     }
 }

@@ -165,6 +165,7 @@ pub fn narrow_phase(
         let (ia, ib) = (triangles[fa as usize], triangles[fb as usize]);
         let (pa, pb) = (ia.map(vertex), ib.map(vertex));
         let (ma, mb) = (owned[fa as usize], owned[fb as usize]);
+        // The GPU walks a's owned vertices, then b's, then the edge pairs (a bit mask each).
         for s in 0..3 {
             if ma & (1 << s) != 0 && !ib.contains(&ia[s]) {
                 let (d2, w) = point_triangle(pa[s], pb[0], pb[1], pb[2]);
@@ -177,6 +178,8 @@ pub fn narrow_phase(
                     });
                 }
             }
+        }
+        for s in 0..3 {
             if mb & (1 << s) != 0 && !ia.contains(&ib[s]) {
                 let (d2, w) = point_triangle(pb[s], pa[0], pa[1], pa[2]);
                 if d2 <= h2 {
