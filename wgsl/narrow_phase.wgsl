@@ -157,7 +157,17 @@ fn main(
 // The feature tests a pair needs, as bit masks built first and then walked bit by bit: a warp
 // runs as many iterations of each walk as its busiest lane has bits (owned features are ~1.5
 // of a triangle's six), where loops over all 3 + 3 vertices and 3 x 3 edge pairs ran each
-// distance test whenever any lane owned that feature.
+// distance test whenever any lane owned that feature. A walked bit picks its vertex by `select`
+// (`corner`), not by indexing the arrays with it: an index known only at run time can move a
+// function's arrays out of registers into local memory, where unrolled loops index constants.
+fn corner(p: array<vec3<f32>, 3>, s: u32) -> vec3<f32> {
+    return select(select(p[0], p[1], s == 1u), p[2], s == 2u);
+}
+
+fn corner_id(t: array<u32, 3>, s: u32) -> u32 {
+    return select(select(t[0], t[1], s == 1u), t[2], s == 2u);
+}
+
 fn test_pair(i: u32) {
     let pr = pairs[i];
     let fa = pr.x;
@@ -197,14 +207,14 @@ fn test_pair(i: u32) {
         let bit = countTrailingZeros(m);
         let s = bit % 3u;
         if (bit < 3u) {
-            let r = point_triangle(pa[s], pb[0], pb[1], pb[2]);
+            let r = point_triangle(corner(pa, s), pb[0], pb[1], pb[2]);
             if (r.x <= h2) {
-                emit_vf(ia[s], fb, r);
+                emit_vf(corner_id(ia, s), fb, r);
             }
         } else {
-            let r = point_triangle(pb[s], pa[0], pa[1], pa[2]);
+            let r = point_triangle(corner(pb, s), pa[0], pa[1], pa[2]);
             if (r.x <= h2) {
-                emit_vf(ib[s], fa, r);
+                emit_vf(corner_id(ib, s), fa, r);
             }
         }
     }
@@ -212,9 +222,11 @@ fn test_pair(i: u32) {
         let bit = countTrailingZeros(m);
         let s = bit / 3u;
         let u = bit % 3u;
-        let r = segment_segment(pa[s], pa[(s + 1u) % 3u], pb[u], pb[(u + 1u) % 3u]);
+        let s1 = (s + 1u) % 3u;
+        let u1 = (u + 1u) % 3u;
+        let r = segment_segment(corner(pa, s), corner(pa, s1), corner(pb, u), corner(pb, u1));
         if (r.x <= h2) {
-            emit_ee(ia[s], ia[(s + 1u) % 3u], ib[u], ib[(u + 1u) % 3u],
+            emit_ee(corner_id(ia, s), corner_id(ia, s1), corner_id(ib, u), corner_id(ib, u1),
                 vec2<u32>(tri_edges[3u * fa + s], tri_edges[3u * fb + u]), r);
         }
     }
