@@ -1,13 +1,14 @@
 #!/bin/bash
 # One GPU-machine call for a scarce device: an A/B of binaries (benches/gpu_profile.sh over
-# BINS, default "selvedge selvedge_mask"), the fastest by benches/gpu_pick.awk becomes
+# BINS, the binaries under .gpu/ by name, `selvedge` among them; unset, gpu_profile.sh's
+# default), the fastest by benches/gpu_pick.awk becomes
 # .gpu/selvedge, then the bench's SECTIONS (default paper,peers,scaling) at SIZES (default 36k
 # and 1M) with it, all within DEADLINE seconds (default 480). Set up as benches/gpu_run.sh says.
 # Into $OUT: ab/profile.txt (with the pick and each binary's md5), ab/clocks.csv, frames/,
 # bench/. Commit the winner's source: the report is of the binary the pick names.
 set -u
 T0=$SECONDS
-BINS="${BINS:-selvedge selvedge_mask}" TOTAL=${AB_S:-70} bash benches/gpu_profile.sh > /dev/null 2>&1
+BINS="${BINS:-}" TOTAL=${AB_S:-70} bash benches/gpu_profile.sh > /dev/null 2>&1
 mkdir -p $OUT/ab && mv $OUT/profile.txt $OUT/clocks.csv $OUT/ab/
 awk -v REF=selvedge -f benches/gpu_pick.awk $OUT/ab/profile.txt | sort -n > /tmp/pick.txt
 BEST=$(head -1 /tmp/pick.txt | awk '{print $2}')
