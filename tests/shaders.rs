@@ -272,10 +272,12 @@ fn shader_constants_match_rust() {
         "const SPLIT_BLOCK: u32 = {}u;",
         selvedge::low_level::sizes::SPLIT_BLOCK
     )));
-    assert!(body("axis_split").contains(&format!(
-        "const ST: u32 = {}u;",
-        selvedge::low_level::sizes::SUBTREE_SLOTS
-    )));
+    // A scatter block lies in at most two segments: nodes above subtree own more slots.
+    const {
+        assert!(
+            selvedge::low_level::sizes::SPLIT_BLOCK <= selvedge::low_level::sizes::SUBTREE_SLOTS
+        )
+    };
     assert!(body("subtree").contains(&format!(
         "const ST: u32 = {}u;",
         selvedge::low_level::sizes::SUBTREE_SLOTS

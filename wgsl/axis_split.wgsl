@@ -14,9 +14,8 @@
 //   split_sums[block] = the block's count.
 // `scatter` (4 slots per thread, SPLIT_BLOCK per workgroup): a left slot moves to x + (left slots of its segment before
 //   it), a right one to x + lc + (right slots before it); each workgroup adds up the block
-//   counts between its segments' starts and itself (no scan dispatch in between). Below the
-//   last level it builds, the triangles go to `subtree`'s input instead: the padded layout of
-//   the next level.
+//   counts between its segments' starts and itself (no scan dispatch in between). The last
+//   level's arrays are subtree.from_axes' input.
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<uniform> pass_params: PassParams;
@@ -29,13 +28,10 @@
 @group(0) @binding(8) var<storage, read_write> node_range: array<vec2<u32>>;
 @group(0) @binding(9) var<storage, read_write> leaf_tri: array<u32>;
 @group(0) @binding(10) var<storage, read_write> next_axis_keys: array<vec2<u32>>;
-@group(0) @binding(11) var<storage, read_write> next_keys: array<vec2<u32>>;
 
 const WG: u32 = 256u;
 // Slots one `flags` workgroup scans: 4 per thread.
 const SPLIT_BLOCK: u32 = 1024u;
-// `subtree` builds every level whose nodes own at most this many slots (subtree.wgsl ST).
-const ST: u32 = 1024u;
 const COUNT_MASK: u32 = 0x7fffffffu;
 
 // The node of level `pass_params.level` holding sorted position i: (x, count, heap index). The
@@ -200,7 +196,7 @@ fn scatter(
     @builtin(num_workgroups) nwg: vec3<u32>,
 ) {
     // One workgroup per scan block (flags' layout): its slots lie in one array and in at most
-    // two segments (upper-level nodes hold more than ST triangles); uniform in the workgroup.
+    // two segments (nodes above `subtree` hold more than SPLIT_BLOCK triangles); uniform in the workgroup.
     let block = linear_workgroup(wid, nwg);
     let n = params.virtual_len;
     let k = params.num_tris;
@@ -236,14 +232,5 @@ fn move_slot(e: u32, a: u32, first_head: u32, sums: vec2<u32>) {
     let before = (s & COUNT_MASK) - (split_scan[head] & COUNT_MASK)
         + select(sums.y, sums.x, head == first_head);
     let q = select(i - x - before, before, left);
-    let key = axis_keys[e];
-    let half = pass_params.seg >> 1u;
-    if (half > ST) {
-        next_axis_keys[a * n + x + select(lc + q, q, left)] = key;
-    } else if (a == 0u) {
-        // The children's level is subtree's first: child block + q (subtree pads past count).
-        let child = 2u * r.z + select(2u, 1u, left);
-        let first_child = (2u << pass_params.level) - 1u;
-        next_keys[(child - first_child) * half + q] = vec2<u32>(0u, key.y);
-    }
+    next_axis_keys[a * n + x + select(lc + q, q, left)] = axis_keys[e];
 }

@@ -1,7 +1,8 @@
-//! CPU mirror of `wgsl/axis_split.wgsl` (after radix_sort's one sort per axis): the levels above
-//! `subtree` from one sort per axis and a stable partition of every node's segment per level.
+//! CPU mirror of `wgsl/axis_split.wgsl` (after radix_sort's one sort per axis) and of
+//! `subtree.from_axes` below it: every level from one sort per axis and a stable partition of
+//! every node's segment per level.
 
-use crate::types::{ordered_bits, PassParams, NONE};
+use crate::types::{ordered_bits, PassParams};
 
 use super::longest_axis::axis_of;
 use super::subdivide::left_count;
@@ -30,6 +31,10 @@ pub fn split_level(
     for node in pass.first_node..pass.first_node + pass.node_count {
         let [x, count] = out.node_range[node as usize];
         let (x, count) = (x as usize, count as usize);
+        // Leaves (below axis_split's levels, in subtree.from_axes') split no further.
+        if count < 2 {
+            continue;
+        }
         let last = x + count - 1;
         let enc: [u32; 6] = std::array::from_fn(|c| match c < 3 {
             true => !axis_keys[c * n + x][0],
@@ -60,26 +65,4 @@ pub fn split_level(
             next[a * n + x + lc..a * n + x + count].copy_from_slice(&right);
         }
     }
-}
-
-/// `scatter` below the last level it builds: `subtree`'s input, each node of level `level`
-/// (blocks of `seg` slots) holding its segment of array 0, NONE past its count.
-pub fn subtree_layout(
-    level: u32,
-    seg: u32,
-    axis_keys: &[[u32; 2]],
-    node_range: &[[u32; 2]],
-) -> Vec<[u32; 2]> {
-    let n = axis_keys.len() / 3;
-    let first = (1usize << level) - 1;
-    (0..n)
-        .map(|v| {
-            let [x, count] = node_range[first + v / seg as usize];
-            let q = (v % seg as usize) as u32;
-            match q < count {
-                true => [0, axis_keys[(x + q) as usize][1]],
-                false => [NONE, NONE],
-            }
-        })
-        .collect()
 }

@@ -68,8 +68,8 @@ pub fn build(positions: &[[f32; 3]], triangles: &[[u32; 3]], plan: &Plan) -> Tre
     build_from(positions, triangles, plan, false)
 }
 
-/// The same tree the way `plan.axis_split` builds it: the levels above `subtree` from one
-/// sort per axis (`sorted_levels` holds only the levels below).
+/// The same tree the way `plan.axis_split` builds it: every level from one sort per axis and a
+/// stable partition per level (`axis_split`, then `subtree.from_axes`; no `sorted_levels`).
 pub fn build_axis_split(positions: &[[f32; 3]], triangles: &[[u32; 3]], plan: &Plan) -> Tree {
     build_from(positions, triangles, plan, true)
 }
@@ -96,10 +96,11 @@ fn build_from(positions: &[[f32; 3]], triangles: &[[u32; 3]], plan: &Plan, split
     // The GPU builds the bottom levels in one `subtree` dispatch; per level it runs these same
     // steps on blocks that share no node, so one loop over every level mirrors both.
     let mut from = 0;
-    if let (true, Some(_), Some((first, _))) = (split, &plan.axis_split, plan.subtree) {
+    if let (true, Some(_), Some(_)) = (split, &plan.axis_split, plan.subtree) {
+        // axis_split's levels, then subtree.from_axes' (the same split, inside a workgroup).
         let mut axis_keys = radix_sort::sort_axes(k, shape.virtual_len, &centroids);
         let mut next = axis_keys.clone();
-        for level in &plan.levels[..first as usize] {
+        for level in &plan.levels {
             let mut out = axis_split::NodeArrays {
                 node_bounds: &mut tree.node_bounds,
                 node_axis: &mut tree.node_axis,
@@ -118,9 +119,7 @@ fn build_from(positions: &[[f32; 3]], triangles: &[[u32; 3]], plan: &Plan, split
             );
             std::mem::swap(&mut axis_keys, &mut next);
         }
-        let seg = plan.levels[first as usize].params.seg;
-        keys = axis_split::subtree_layout(first, seg, &axis_keys, &tree.node_range);
-        from = first as usize;
+        from = plan.levels.len();
     }
     let mut next = vec![[NONE, NONE]; keys.len()];
     for level in &plan.levels[from..] {

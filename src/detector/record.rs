@@ -476,8 +476,13 @@ fn record_tree(
         });
     }
     if let Some((first, d)) = subtree {
+        // After axis_split its last level's arrays (parity first % 2's AxisKeys) are the input.
+        let entry = match plan.axis_split.is_some() {
+            true => &kn.subtree_axes,
+            false => &kn.subtree,
+        };
         pass_for("selvedge.subtree", encoder, &mut fused, &mut |p| {
-            kn.subtree.dispatch(p, (first % 2) as usize, d)
+            entry.dispatch(p, (first % 2) as usize, d)
         });
     }
 }

@@ -37,6 +37,5 @@ pub const SCATTER: Entry = Entry {
         b(4, SplitScan, ReadWrite),
         b(5, SplitSums, ReadWrite),
         b(10, NextAxisKeys, ReadWrite),
-        b(11, NextKeys, ReadWrite),
     ],
 };

@@ -183,6 +183,8 @@ entry_table! {
         split_scatter,
         subdivide,
         subtree,
+        /// `subtree` after `axis_split`.
+        subtree_axes,
         refit,
         traverse,
         narrow_prepare,
@@ -286,6 +288,7 @@ pub const KERNELS: Kernels<&'static Entry> = Kernels {
     split_scatter: &axis_split::SCATTER,
     subdivide: &subdivide::MAIN,
     subtree: &subtree::MAIN,
+    subtree_axes: &subtree::FROM_AXES,
     refit: &refit::CHUNK,
     traverse: &traverse::MAIN,
     narrow_prepare: &narrow_phase::PREPARE,
