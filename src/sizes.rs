@@ -27,8 +27,10 @@ pub const SCAN_BLOCK: u32 = 1024;
 pub const SPLIT_BLOCK: u32 = 1024;
 /// Slots one `radix_sort` workgroup counts and scatters (keep in sync with WGSL TILE).
 pub const RADIX_TILE: u32 = 2048;
-/// `radix_sort`'s passes: 4-bit digits of a 32-bit key (keep in sync with WGSL DIGITS).
+/// `radix_sort`'s passes: 4-bit digits of a 32-bit key.
 pub const RADIX_PASSES: u32 = 8;
+/// Values of one radix digit (keep in sync with WGSL DIGITS).
+pub const RADIX_DIGITS: u32 = 16;
 /// Default [`Schedule::axis_split_min_levels`].
 pub const AXIS_SPLIT_MIN_LEVELS: u32 = 6;
 /// Deepest tree `axis_split` builds: 3 * 2^22 keys of 8 bytes fit a 128 MiB binding.
@@ -115,13 +117,17 @@ fn sort_steps(table: &mut Vec<PassParams>, slot: u32, slots: u32) -> Vec<SortSte
     sort
 }
 
-/// `axis_split`'s dispatches: `radix_sort`'s passes over the three arrays (`count` then
-/// `scatter`, one workgroup per [`RADIX_TILE`] triangles of each array, at each pass's slot),
-/// then per level above `subtree` `flags` and `scatter` (both one workgroup per
-/// [`SPLIT_BLOCK`] of the 3 * 2^L slots), at the level's pass-table slot.
+/// `axis_split`'s dispatches: `radix_sort`'s passes over the three arrays (`count` before the
+/// first, then a `scatter` per pass that also counts the next pass's histograms; one workgroup
+/// per [`RADIX_TILE`] triangles of each array, at each pass's slot), then per level above
+/// `subtree` `flags` and `scatter` (both one workgroup per [`SPLIT_BLOCK`] of the 3 * 2^L
+/// slots), at the level's pass-table slot.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct AxisSplitPlan {
     pub radix: Vec<Dispatch>,
+    /// Bytes of one pass's tile histograms at the start of `split_scan` (pass p's at
+    /// p * this); passes 1.. add into theirs, cleared before the sort.
+    pub histogram_bytes: u64,
     pub flags: [u32; 2],
     pub scatter: [u32; 2],
 }
@@ -284,8 +290,10 @@ impl Plan {
                         Dispatch { slot, groups }
                     })
                     .collect();
+                let tiles = shape.triangles.div_ceil(RADIX_TILE) as u64;
                 AxisSplitPlan {
                     radix,
+                    histogram_bytes: 4 * 3 * RADIX_DIGITS as u64 * tiles,
                     flags: fold_groups(3 * n, SPLIT_BLOCK),
                     scatter: fold_groups(3 * n, SPLIT_BLOCK),
                 }
@@ -350,8 +358,8 @@ impl Plan {
     /// stages per level (the sort one or more), and the subtree.
     pub fn build_dispatches(&self) -> usize {
         let levels: usize = match &self.axis_split {
-            // The radix passes (count + scatter each), then flags and scatter per level.
-            Some(a) => 2 * a.radix.len() + 2 * self.per_level().len(),
+            // One count, a scatter per radix pass, then flags and scatter per level.
+            Some(a) => 1 + a.radix.len() + 2 * self.per_level().len(),
             None => self.per_level().iter().map(|l| 3 + l.sort.len()).sum(),
         };
         1 + 2 + levels + self.subtree.is_some() as usize
@@ -773,12 +781,12 @@ mod tests {
             ..Schedule::default()
         };
         let count = |k, s| Plan::new(TreeShape::new(k), s).build_dispatches();
-        // 36k (L = 16): centroids + ownership (3), the radix sort's 8 passes (16), six levels
-        // of flags + scatter (12), subtree (1); a sort per level needs 61.
-        assert_eq!(count(36_000, Schedule::default()), 32);
+        // 36k (L = 16): centroids + ownership (3), the radix sort's count and 8 scatters (9),
+        // six levels of flags + scatter (12), subtree (1); a sort per level needs 61.
+        assert_eq!(count(36_000, Schedule::default()), 25);
         assert_eq!(count(36_000, old), 61);
-        // 1M (L = 20): 3 + 16 + 20 + 1.
-        assert_eq!(count(1_000_000, Schedule::default()), 40);
+        // 1M (L = 20): 3 + 9 + 20 + 1.
+        assert_eq!(count(1_000_000, Schedule::default()), 33);
         assert_eq!(count(1_000_000, old), 161);
         // A frame: refit chunks (2 at 36k, 3 at 1M) + traverse + narrow phase (2) + ordering (7).
         let frame = |k| Plan::new(TreeShape::new(k), Schedule::default()).frame_dispatches();
@@ -790,8 +798,11 @@ mod tests {
         let n = shape.virtual_len as u64;
         assert_eq!(2 * b.axis_keys + b.split_scan, 60 * n);
         assert_eq!(b.split_sums, 4 * 3 * n / SPLIT_BLOCK as u64);
-        // split_scan holds radix_sort's histograms first: 16 digits per tile of each array.
+        // split_scan holds radix_sort's histograms first: per pass 16 digits per tile of each
+        // array.
         let tiles = 36_000u64.div_ceil(RADIX_TILE as u64);
-        assert!(b.split_scan >= 4 * 3 * 16 * tiles);
+        let histograms = plan.axis_split.as_ref().unwrap().histogram_bytes;
+        assert_eq!(histograms, 4 * 3 * 16 * tiles);
+        assert!(b.split_scan >= RADIX_PASSES as u64 * histograms);
     }
 }

@@ -3,15 +3,19 @@
 // ties in triangle order: an LSD radix sort of 4-bit digits, 8 passes, each stable (so ties keep
 // the triangle order they start in). Slots k..2^L of each array are not written: axis_split
 // reads none of them. A bitonic network over the padded 3 * 2^L slots took 28 dispatches of
-// log^2 work at 1M triangles; this is 16 of linear work.
-// `count` (one workgroup per TILE slots of one array): the tile's digit histogram ->
-//   counts[(a * 16 + d) * tiles + tile] (bound over split_scan, which axis_split fills only
-//   after the sort).
+// log^2 work at 1M triangles; this is 9 of linear work.
+// Tile histograms: pass p's at counts[region(p) + (a * 16 + d) * tiles + tile] (bound over
+//   split_scan, which axis_split fills only after the sort; regions 1..7 cleared before it).
+// `count` (pass 0 only; one workgroup per TILE slots of one array): the tile's histogram of
+//   digit 0.
 // `scatter` (the same tiles): each thread holds ITEMS consecutive slots, so serial order within
 //   a thread plus a scan across threads is the slot order. A slot goes to: array a's start +
 //   the slots of smaller digits in that array + those of its digit in earlier tiles (both from
-//   `counts`, summed by the workgroup) + those in earlier threads of its tile (a scan of the
-//   per-thread digit counts in workgroup memory) + those earlier in its own thread.
+//   the pass's histograms, summed by the workgroup) + those in earlier threads of its tile (a
+//   scan of the per-thread digit counts in workgroup memory) + those earlier in its own thread.
+//   It also counts the next pass's histograms (no count dispatch per pass): the slots of one
+//   digit land as one run of at most TILE, so in at most two of the next pass's tiles; per
+//   (digit, which of the two, next digit) a workgroup count, added to the next region once.
 // Pass 0 (mode bit 0) makes the keys from the centroids; pass p reads digit p (pass_params.j: the
 // shift), from axis_keys into next_axis_keys (the bind groups' parity alternates per pass, so
 // pass 7 writes the array axis_split's level 0 reads). Mirrored in src/cpu/radix_sort.rs.
@@ -20,7 +24,7 @@
 @group(0) @binding(1) var<uniform> pass_params: PassParams;
 @group(0) @binding(2) var<storage, read> centroids: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> axis_keys: array<vec2<u32>>;
-@group(0) @binding(4) var<storage, read_write> counts: array<u32>;
+@group(0) @binding(4) var<storage, read_write> counts: array<atomic<u32>>;
 @group(0) @binding(5) var<storage, read_write> next_axis_keys: array<vec2<u32>>;
 
 const WG: u32 = 256u;
@@ -52,6 +56,14 @@ fn digit(key: u32) -> u32 {
     return (key >> pass_params.j) & (DIGITS - 1u);
 }
 
+// The last pass's shift: it counts no next pass.
+const LAST_SHIFT: u32 = 28u;
+
+// First word of pass `shift / 4`'s histograms.
+fn region(shift: u32) -> u32 {
+    return (shift / 4u) * 3u * DIGITS * tiles();
+}
+
 var<workgroup> wg_hist: array<atomic<u32>, DIGITS>;
 
 @compute @workgroup_size(256)
@@ -79,7 +91,7 @@ fn count(
     }
     workgroupBarrier();
     if (lid.x < DIGITS) {
-        counts[(a * DIGITS + lid.x) * t + tile] = atomicLoad(&wg_hist[lid.x]);
+        atomicStore(&counts[(a * DIGITS + lid.x) * t + tile], atomicLoad(&wg_hist[lid.x]));
     }
 }
 
@@ -91,6 +103,9 @@ var<workgroup> wg_cnt: array<u32, 2048>;
 var<workgroup> wg_sums: array<u32, WG>;
 var<workgroup> wg_part: array<vec2<u32>, WG>;
 var<workgroup> wg_base: array<u32, DIGITS>;
+// The next pass's counts of this tile's slots: (digit * 2 + which of its run's two tiles) * 16
+// + next digit.
+var<workgroup> wg_next: array<atomic<u32>, 512>;
 
 fn half_shift(d: u32) -> u32 {
     return (d >> 3u) * 16u;
@@ -111,6 +126,8 @@ fn scatter(
     let t = tiles();
     let k = params.num_tris;
     let first = tile * TILE + lid.x * ITEMS;
+    atomicStore(&wg_next[lid.x], 0u);
+    atomicStore(&wg_next[lid.x + WG], 0u);
     var keys: array<vec2<u32>, ITEMS>;
     var mine: array<u32, 8>;
     for (var c = 0u; c < ITEMS; c++) {
@@ -150,7 +167,7 @@ fn scatter(
     let d_sum = lid.x / 16u;
     var acc = vec2<u32>(0u);
     for (var s = lid.x % 16u; s < t; s += 16u) {
-        let v = counts[(a * DIGITS + d_sum) * t + s];
+        let v = atomicLoad(&counts[region(pass_params.j) + (a * DIGITS + d_sum) * t + s]);
         acc += vec2<u32>(select(0u, v, s < tile), v);
     }
     wg_part[lid.x] = acc;
@@ -180,7 +197,28 @@ fn scatter(
             let earlier = ((wg_cnt[e + lid.x] - wg_cnt[e]) >> sh) & 0xffffu;
             let own = (seen[d & 7u] >> sh) & 0xffffu;
             seen[d & 7u] += 1u << sh;
-            next_axis_keys[wg_base[d] + earlier + own] = keys[c];
+            let dest = wg_base[d] + earlier + own;
+            next_axis_keys[dest] = keys[c];
+            if (pass_params.j < LAST_SHIFT) {
+                let run = (wg_base[d] - a * params.virtual_len) / TILE;
+                let which = (dest - a * params.virtual_len) / TILE - run;
+                let next = (keys[c].x >> (pass_params.j + 4u)) & (DIGITS - 1u);
+                atomicAdd(&wg_next[(d * 2u + which) * DIGITS + next], 1u);
+            }
+        }
+    }
+    if (pass_params.j >= LAST_SHIFT) {
+        return;
+    }
+    workgroupBarrier();
+    let next_region = region(pass_params.j + 4u);
+    for (var b = lid.x; b < 512u; b += WG) {
+        let v = atomicLoad(&wg_next[b]);
+        if (v != 0u) {
+            let d = b / (2u * DIGITS);
+            let run = (wg_base[d] - a * params.virtual_len) / TILE;
+            let next_tile = run + (b / DIGITS) % 2u;
+            atomicAdd(&counts[next_region + (a * DIGITS + b % DIGITS) * t + next_tile], v);
         }
     }
 }

@@ -1,5 +1,6 @@
 //! `wgsl/radix_sort.wgsl`: `axis_split`'s one sort, the three per-axis arrays by an LSD radix
-//! sort of 4-bit digits (per pass a tile histogram, then a stable scatter).
+//! sort of 4-bit digits (the first pass's tile histograms, then per pass a stable scatter that
+//! counts the next pass's).
 
 use super::{b, Access::*, Binding, Entry, Res::*};
 use crate::shaders::{stage_shader, Shader};
