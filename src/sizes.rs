@@ -376,6 +376,8 @@ pub struct BufferSizes {
     pub edge_owner: u64,
     pub owned: u64,
     pub centroids: u64,
+    /// The per-level sort's two layouts (16 bytes, unused, with `axis_split`: its arrays reach
+    /// `subtree` directly).
     pub keys: u64,
     /// `axis_split`'s (16 bytes, unused, without it): two sets of three sorted arrays, the
     /// per-slot left counts and their block sums.
@@ -607,7 +609,7 @@ impl BufferSizes {
             edge_owner: nz(4 * num_edges as u64),
             owned: nz(4 * k),
             centroids: nz(16 * k),
-            keys: nz(8 * shape.virtual_len as u64),
+            keys: nz(if split { 0 } else { 8 * n }),
             axis_keys: nz(if split { 24 * n } else { 0 }),
             split_scan: nz(if split { 12 * n } else { 0 }),
             split_sums: nz(if split {
@@ -797,6 +799,17 @@ mod tests {
         let b = BufferSizes::new(18_000, 54_000, &shape, &Capacities::default(), &plan, false);
         let n = shape.virtual_len as u64;
         assert_eq!(2 * b.axis_keys + b.split_scan, 60 * n);
+        // ... and drops the per-level sort's two layouts (8 bytes per slot each): 44 net.
+        let per_level = Plan::new(shape, old);
+        let c = BufferSizes::new(
+            18_000,
+            54_000,
+            &shape,
+            &Capacities::default(),
+            &per_level,
+            false,
+        );
+        assert_eq!((b.keys, c.keys), (16, 8 * n));
         assert_eq!(b.split_sums, 4 * 3 * n / SPLIT_BLOCK as u64);
         // split_scan holds radix_sort's histograms first: per pass 16 digits per tile of each
         // array.

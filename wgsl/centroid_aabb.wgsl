@@ -2,8 +2,9 @@
 //
 // `centroids` (one thread per slot of the padded layout, grid-stride):
 //   reads positions, triangles; writes centroids[t] = p0 + p1 + p2 (3x the centroid: same
-//   order, one rounding fewer), keys[v] = (0, v) for v < k and sentinels up to 2^L, the root's
-//   range, and the single leaf when k = 1.
+//   order, one rounding fewer), keys[v] = (0, v) for v < k and sentinels up to 2^L (for the
+//   per-level sort: with axis_split, whose arrays reach subtree directly, keys is a stub and
+//   stays unwritten), the root's range, and the single leaf when k = 1.
 // `bounds` (one thread per slot of level `pass.level`): reads the level's layout and atomically
 //   widens node_bounds[node] (ordered-bit encoding; min stored complemented so zero-clear works).
 
@@ -28,15 +29,16 @@ fn centroids_main(
 ) {
     let k = params.num_tris;
     let stride = nwg.x * 256u;
+    let per_level = arrayLength(&keys) >= params.virtual_len;
     for (var v = gid.x; v < params.virtual_len; v += stride) {
         if (v < k) {
             let a = vertex(triangles[3u * v]);
             let b = vertex(triangles[3u * v + 1u]);
             let c = vertex(triangles[3u * v + 2u]);
             centroids[v] = vec4<f32>((a + b) + c, 0.0);
-            keys[v] = vec2<u32>(0u, v);
-        } else {
-            keys[v] = vec2<u32>(NONE, NONE);
+        }
+        if (per_level) {
+            keys[v] = select(vec2<u32>(NONE, NONE), vec2<u32>(0u, v), v < k);
         }
     }
     if (gid.x == 0u) {

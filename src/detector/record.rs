@@ -132,6 +132,7 @@ impl Detector {
     }
 
     /// The build, stopped right after the sort of level `stop` (stage tests read the keys).
+    /// Stopping needs a plan without `axis_split`, whose detector has no per-level layouts.
     pub fn record_build_until(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -139,6 +140,10 @@ impl Detector {
         mut profiler: Option<&mut Profiler>,
         stop: Option<u32>,
     ) {
+        assert!(
+            stop.is_none() || self.plan.axis_split.is_none(),
+            "record_build_until: a stopped build sorts per level; this plan splits by axis"
+        );
         record_tree(
             encoder,
             mode,
