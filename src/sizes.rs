@@ -33,6 +33,10 @@ pub const RADIX_PASSES: u32 = 8;
 pub const RADIX_DIGITS: u32 = 16;
 /// Default [`Schedule::axis_split_min_levels`].
 pub const AXIS_SPLIT_MIN_LEVELS: u32 = 6;
+/// Default [`Schedule::radix_fused_max_triangles`]: the H200 measured the scatters' own
+/// histograms faster at 36k-260k triangles and slower at 1M
+/// (`benches/results/nvidia-h200/ab_build_from_axes.txt`); this lies between.
+pub const RADIX_FUSED_MAX_TRIANGLES: u32 = 1 << 19;
 /// Deepest tree `axis_split` builds: 3 * 2^22 keys of 8 bytes fit a 128 MiB binding.
 pub const AXIS_SPLIT_MAX_LEVELS: u32 = 22;
 /// Depth bound of the traversal stack (keep in sync with traverse.wgsl STACK).
@@ -125,8 +129,11 @@ fn sort_steps(table: &mut Vec<PassParams>, slot: u32, slots: u32) -> Vec<SortSte
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct AxisSplitPlan {
     pub radix: Vec<Dispatch>,
+    /// Each scatter counts the next pass's histograms ([`Schedule::radix_fused_max_triangles`]),
+    /// else a `count` dispatch per pass.
+    pub fused_histograms: bool,
     /// Bytes of one pass's tile histograms at the start of `split_scan` (pass p's at
-    /// p * this); passes 1.. add into theirs, cleared before the sort.
+    /// p * this); fused, passes 1.. add into theirs, cleared before the sort.
     pub histogram_bytes: u64,
     pub flags: [u32; 2],
     pub scatter: [u32; 2],
@@ -149,6 +156,10 @@ pub struct Schedule {
     /// on lavapipe (2-3x the build at 2k-8k triangles, 1.57x at 27k with 5 levels;
     /// benches/results/lavapipe/compare_e4fe050.md).
     pub axis_split_min_levels: u32,
+    /// Most triangles for `radix_sort`'s scatters to count the next pass's histograms (one
+    /// `count` dispatch in all); above it a `count` dispatch per pass, whose plain stores beat
+    /// the scatters' atomic flushes on large meshes.
+    pub radix_fused_max_triangles: u32,
 }
 
 impl Schedule {
@@ -158,6 +169,7 @@ impl Schedule {
         subtree: false,
         axis_split: false,
         axis_split_min_levels: AXIS_SPLIT_MIN_LEVELS,
+        radix_fused_max_triangles: RADIX_FUSED_MAX_TRIANGLES,
     };
 }
 
@@ -169,6 +181,7 @@ impl Default for Schedule {
             subtree: true,
             axis_split: true,
             axis_split_min_levels: AXIS_SPLIT_MIN_LEVELS,
+            radix_fused_max_triangles: RADIX_FUSED_MAX_TRIANGLES,
         }
     }
 }
@@ -278,12 +291,15 @@ impl Plan {
             .filter(|_| shape.levels <= AXIS_SPLIT_MAX_LEVELS)
             .map(|_| {
                 let groups = fold_groups(3 * shape.triangles.div_ceil(RADIX_TILE), 1);
+                let fused = shape.triangles <= schedule.radix_fused_max_triangles;
                 let radix = (0..RADIX_PASSES)
                     .map(|pass| {
                         let slot = table.len() as u32;
+                        let counts_next = fused && pass + 1 < RADIX_PASSES;
                         table.push(PassParams {
-                            // Pass 0 makes its keys from the centroids; pass p sorts digit p.
-                            mode: (pass == 0) as u32,
+                            // Pass 0 makes its keys from the centroids (bit 0); pass p sorts
+                            // digit p; bit 1: its scatter counts the next pass's histograms.
+                            mode: (pass == 0) as u32 | (counts_next as u32) << 1,
                             j: 4 * pass,
                             ..Default::default()
                         });
@@ -293,6 +309,7 @@ impl Plan {
                 let tiles = shape.triangles.div_ceil(RADIX_TILE) as u64;
                 AxisSplitPlan {
                     radix,
+                    fused_histograms: fused,
                     histogram_bytes: 4 * 3 * RADIX_DIGITS as u64 * tiles,
                     flags: fold_groups(3 * n, SPLIT_BLOCK),
                     scatter: fold_groups(3 * n, SPLIT_BLOCK),
@@ -358,8 +375,12 @@ impl Plan {
     /// stages per level (the sort one or more), and the subtree.
     pub fn build_dispatches(&self) -> usize {
         let levels: usize = match &self.axis_split {
-            // One count, a scatter per radix pass, then flags and scatter per level.
-            Some(a) => 1 + a.radix.len() + 2 * self.per_level().len(),
+            // The radix passes' counts (one when fused, else one each) and scatters, then
+            // flags and scatter per level.
+            Some(a) => {
+                let counts = if a.fused_histograms { 1 } else { a.radix.len() };
+                counts + a.radix.len() + 2 * self.per_level().len()
+            }
             None => self.per_level().iter().map(|l| 3 + l.sort.len()).sum(),
         };
         1 + 2 + levels + self.subtree.is_some() as usize
@@ -787,8 +808,13 @@ mod tests {
         // six levels of flags + scatter (12), subtree (1); a sort per level needs 61.
         assert_eq!(count(36_000, Schedule::default()), 25);
         assert_eq!(count(36_000, old), 61);
-        // 1M (L = 20): 3 + 9 + 20 + 1.
-        assert_eq!(count(1_000_000, Schedule::default()), 33);
+        // 1M (L = 20), past RADIX_FUSED_MAX_TRIANGLES: 3 + 16 + 20 + 1; fused 3 + 9 + 20 + 1.
+        assert_eq!(count(1_000_000, Schedule::default()), 40);
+        let fused = Schedule {
+            radix_fused_max_triangles: u32::MAX,
+            ..Schedule::default()
+        };
+        assert_eq!(count(1_000_000, fused), 33);
         assert_eq!(count(1_000_000, old), 161);
         // A frame: refit chunks (2 at 36k, 3 at 1M) + traverse + narrow phase (2) + ordering (7).
         let frame = |k| Plan::new(TreeShape::new(k), Schedule::default()).frame_dispatches();

@@ -130,6 +130,16 @@ fn check(name: &str, mesh: &Mesh) {
     // One timestamped pass per stage and level: the same tree.
     let (per_stage, _) = built(mesh, split_always(), PassMode::PerStage);
     assert!(per_stage == split, "{name}: PerStage passes");
+    // A radix count dispatch per pass (large meshes' default) instead of the scatters' own.
+    let count_each_pass = Schedule {
+        radix_fused_max_triangles: 0,
+        ..split_always()
+    };
+    let (counted, det2) = built(mesh, count_each_pass, PassMode::Fused);
+    if let Some(a) = det2.plan().axis_split.as_ref() {
+        assert!(!a.fused_histograms && det.plan().axis_split.as_ref().unwrap().fused_histograms);
+    }
+    assert!(counted == split, "{name}: a count dispatch per radix pass");
 }
 
 #[test]

@@ -265,16 +265,13 @@ fn shader_constants_match_rust() {
         "const TILE: u32 = {}u;",
         selvedge::low_level::sizes::RADIX_TILE
     )));
-    // 4-bit digits: RADIX_DIGITS of them, RADIX_PASSES passes over a 32-bit key, the last
-    // counting no next pass.
+    // 4-bit digits: RADIX_DIGITS of them, RADIX_PASSES passes over a 32-bit key.
     let (digits, passes) = (
         selvedge::low_level::sizes::RADIX_DIGITS,
         selvedge::low_level::sizes::RADIX_PASSES,
     );
     assert!(body("radix_sort").contains(&format!("const DIGITS: u32 = {digits}u;")));
     assert_eq!(digits.trailing_zeros() * passes, 32);
-    let last = digits.trailing_zeros() * (passes - 1);
-    assert!(body("radix_sort").contains(&format!("const LAST_SHIFT: u32 = {last}u;")));
     assert!(body("axis_split").contains(&format!(
         "const SPLIT_BLOCK: u32 = {}u;",
         selvedge::low_level::sizes::SPLIT_BLOCK

@@ -5,17 +5,20 @@
 // reads none of them. A bitonic network over the padded 3 * 2^L slots took 28 dispatches of
 // log^2 work at 1M triangles; this is 9 of linear work.
 // Tile histograms: pass p's at counts[region(p) + (a * 16 + d) * tiles + tile] (bound over
-//   split_scan, which axis_split fills only after the sort; regions 1..7 cleared before it).
-// `count` (pass 0 only; one workgroup per TILE slots of one array): the tile's histogram of
-//   digit 0.
+//   split_scan, which axis_split fills only after the sort).
+// `count` (one workgroup per TILE slots of one array): the tile's histogram of the pass's digit,
+//   before pass 0 only when the scatters count the next pass's (pass_params.mode bit 1), else
+//   before every pass.
 // `scatter` (the same tiles): each thread holds ITEMS consecutive slots, so serial order within
 //   a thread plus a scan across threads is the slot order. A slot goes to: array a's start +
 //   the slots of smaller digits in that array + those of its digit in earlier tiles (both from
 //   the pass's histograms, summed by the workgroup) + those in earlier threads of its tile (a
 //   scan of the per-thread digit counts in workgroup memory) + those earlier in its own thread.
-//   It also counts the next pass's histograms (no count dispatch per pass): the slots of one
-//   digit land as one run of at most TILE, so in at most two of the next pass's tiles; per
-//   (digit, which of the two, next digit) a workgroup count, added to the next region once.
+//   With mode bit 1 it also counts the next pass's histograms (no count dispatch for that
+//   pass): the slots of one digit land as one run of at most TILE, so in at most two of the
+//   next pass's tiles; per (digit, which of the two, next digit) a workgroup count, added to the
+//   next region once (regions 1..7 cleared before the sort). Faster where a pass's count is
+//   mostly dispatch cost; on 1M triangles the atomic flushes cost more than the count.
 // Pass 0 (mode bit 0) makes the keys from the centroids; pass p reads digit p (pass_params.j: the
 // shift), from axis_keys into next_axis_keys (the bind groups' parity alternates per pass, so
 // pass 7 writes the array axis_split's level 0 reads). Mirrored in src/cpu/radix_sort.rs.
@@ -56,8 +59,10 @@ fn digit(key: u32) -> u32 {
     return (key >> pass_params.j) & (DIGITS - 1u);
 }
 
-// The last pass's shift: it counts no next pass.
-const LAST_SHIFT: u32 = 28u;
+// The scatter counts the next pass's histograms.
+fn counts_next() -> bool {
+    return (pass_params.mode & 2u) != 0u;
+}
 
 // First word of pass `shift / 4`'s histograms.
 fn region(shift: u32) -> u32 {
@@ -91,7 +96,8 @@ fn count(
     }
     workgroupBarrier();
     if (lid.x < DIGITS) {
-        atomicStore(&counts[(a * DIGITS + lid.x) * t + tile], atomicLoad(&wg_hist[lid.x]));
+        atomicStore(&counts[region(pass_params.j) + (a * DIGITS + lid.x) * t + tile],
+            atomicLoad(&wg_hist[lid.x]));
     }
 }
 
@@ -199,7 +205,7 @@ fn scatter(
             seen[d & 7u] += 1u << sh;
             let dest = wg_base[d] + earlier + own;
             next_axis_keys[dest] = keys[c];
-            if (pass_params.j < LAST_SHIFT) {
+            if (counts_next()) {
                 let run = (wg_base[d] - a * params.virtual_len) / TILE;
                 let which = (dest - a * params.virtual_len) / TILE - run;
                 let next = (keys[c].x >> (pass_params.j + 4u)) & (DIGITS - 1u);
@@ -207,7 +213,7 @@ fn scatter(
             }
         }
     }
-    if (pass_params.j >= LAST_SHIFT) {
+    if (!counts_next()) {
         return;
     }
     workgroupBarrier();

@@ -412,8 +412,12 @@ fn record_tree(
         kn.r_triangle_claim.dispatch(&mut pass, 0, wide(k));
         kn.r_triangle_mark.dispatch(&mut pass, 0, wide(k));
     }
-    // Passes 1.. of radix_sort add into their histograms (split_scan's first words).
-    if let Some(split) = plan.axis_split.as_ref().filter(|_| plan.subtree.is_some()) {
+    // Fused, passes 1.. of radix_sort add into their histograms (split_scan's first words).
+    if let Some(split) = plan
+        .axis_split
+        .as_ref()
+        .filter(|s| s.fused_histograms && plan.subtree.is_some())
+    {
         let h = split.histogram_bytes;
         encoder.clear_buffer(&b.split_scan, h, Some((split.radix.len() as u64 - 1) * h));
     }
@@ -440,9 +444,11 @@ fn record_tree(
     if let Some(split) = plan.axis_split.as_ref().filter(|_| subtree.is_some()) {
         pass_for("selvedge.radix_sort", encoder, &mut fused, &mut |p| {
             // Pass p reads the array pass p - 1 wrote: the bind groups swap them by parity.
-            // Pass 0's histograms are counted; each scatter counts the next pass's.
-            kn.radix_count.dispatch(p, 0, split.radix[0]);
+            // Fused, pass 0's histograms are counted and each scatter counts the next pass's.
             for (pass, &d) in split.radix.iter().enumerate() {
+                if pass == 0 || !split.fused_histograms {
+                    kn.radix_count.dispatch(p, pass % 2, d);
+                }
                 kn.radix_scatter.dispatch(p, pass % 2, d);
             }
         });
