@@ -121,9 +121,10 @@ fn sort_steps(table: &mut Vec<PassParams>, slot: u32, slots: u32) -> Vec<SortSte
     sort
 }
 
-/// `axis_split`'s dispatches: `radix_sort`'s passes over the three arrays (`count` before the
-/// first, then a `scatter` per pass that also counts the next pass's histograms; one workgroup
-/// per [`RADIX_TILE`] triangles of each array, at each pass's slot), then per level above
+/// `axis_split`'s dispatches: `radix_sort`'s passes over the three arrays (a `count` and a
+/// `scatter` per pass, or with `fused_histograms` one `count` and scatters that count the next
+/// pass's histograms; one workgroup per [`RADIX_TILE`] triangles of each array, at each pass's
+/// slot), then per level above
 /// `subtree` `flags` and `scatter` (both one workgroup per [`SPLIT_BLOCK`] of the 3 * 2^L
 /// slots), at the level's pass-table slot.
 #[derive(Clone, Debug, PartialEq, Eq)]

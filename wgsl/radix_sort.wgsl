@@ -3,7 +3,8 @@
 // ties in triangle order: an LSD radix sort of 4-bit digits, 8 passes, each stable (so ties keep
 // the triangle order they start in). Slots k..2^L of each array are not written: axis_split
 // reads none of them. A bitonic network over the padded 3 * 2^L slots took 28 dispatches of
-// log^2 work at 1M triangles; this is 9 of linear work.
+// log^2 work at 1M triangles; this is 9 of linear work (16 past
+// Schedule::radix_fused_max_triangles, a count per pass).
 // Tile histograms: pass p's at counts[region(p) + (a * 16 + d) * tiles + tile] (bound over
 //   split_scan, which axis_split fills only after the sort).
 // `count` (one workgroup per TILE slots of one array): the tile's histogram of the pass's digit,

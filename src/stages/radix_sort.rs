@@ -1,6 +1,6 @@
 //! `wgsl/radix_sort.wgsl`: `axis_split`'s one sort, the three per-axis arrays by an LSD radix
-//! sort of 4-bit digits (the first pass's tile histograms, then per pass a stable scatter that
-//! counts the next pass's).
+//! sort of 4-bit digits (per pass a stable scatter after its tile histograms: from a `count`
+//! dispatch, or, up to `Schedule::radix_fused_max_triangles`, counted by the previous scatter).
 
 use super::{b, Access::*, Binding, Entry, Res::*};
 use crate::shaders::{stage_shader, Shader};
