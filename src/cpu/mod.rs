@@ -93,11 +93,8 @@ fn build_from(positions: &[[f32; 3]], triangles: &[[u32; 3]], plan: &Plan, split
     if k == 1 {
         tree.leaf_tri[0] = 0;
     }
-    // The GPU builds the bottom levels in one `subtree` dispatch; per level it runs these same
-    // steps on blocks that share no node, so one loop over every level mirrors both.
-    let mut from = 0;
-    if let (true, Some(_), Some(_)) = (split, &plan.axis_split, plan.subtree) {
-        // axis_split's levels, then subtree.from_axes' (the same split, inside a workgroup).
+    if let (true, Some(_)) = (split, &plan.axis_split) {
+        // Every level split as axis_split and then subtree.from_axes do, from one sort per axis.
         let mut axis_keys = radix_sort::sort_axes(k, shape.virtual_len, &centroids);
         let mut next = axis_keys.clone();
         for level in &plan.levels {
@@ -119,10 +116,13 @@ fn build_from(positions: &[[f32; 3]], triangles: &[[u32; 3]], plan: &Plan, split
             );
             std::mem::swap(&mut axis_keys, &mut next);
         }
-        from = plan.levels.len();
+        tree.centroids = centroids;
+        return tree;
     }
+    // The GPU builds the bottom levels in one `subtree` dispatch; per level it runs these same
+    // steps on blocks that share no node, so one loop over every level mirrors both.
     let mut next = vec![[NONE, NONE]; keys.len()];
-    for level in &plan.levels[from..] {
+    for level in &plan.levels {
         let pass = &level.params;
         centroid_aabb::bounds(pass, &centroids, &keys, &mut tree.node_bounds);
         longest_axis::longest_axis(k, pass, &tree.node_bounds, &mut tree.node_axis);

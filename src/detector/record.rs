@@ -413,11 +413,7 @@ fn record_tree(
         kn.r_triangle_mark.dispatch(&mut pass, 0, wide(k));
     }
     // Fused, passes 1.. of radix_sort add into their histograms (split_scan's first words).
-    if let Some(split) = plan
-        .axis_split
-        .as_ref()
-        .filter(|s| s.fused_histograms && plan.subtree.is_some())
-    {
+    if let Some(split) = plan.axis_split.as_ref().filter(|s| s.fused_histograms) {
         let h = split.histogram_bytes;
         encoder.clear_buffer(&b.split_scan, h, Some((split.radix.len() as u64 - 1) * h));
     }
