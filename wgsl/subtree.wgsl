@@ -11,7 +11,7 @@
 //   axis_split does, with no sort: a node's bounds are the first and last key of each list, its
 //   left child the first left_count entries of its axis list, and one stable partition of all
 //   three lists per level keeps every child's lists sorted. 4 workgroup barriers per level
-//   against the bitonic network's 2-55.
+//   against the bitonic network's 1-55.
 // Both write node_bounds, node_axis, node_range and leaf_tri for every level they build.
 
 @group(0) @binding(0) var<uniform> params: Params;
