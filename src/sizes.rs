@@ -37,10 +37,18 @@ pub const AXIS_SPLIT_MIN_LEVELS: u32 = 6;
 /// histograms faster at 36k-260k triangles and slower at 1M
 /// (`benches/results/nvidia-h200/ab_build_from_axes.txt`); this lies between.
 pub const RADIX_FUSED_MAX_TRIANGLES: u32 = 1 << 19;
+/// Default [`Schedule::traverse_wide_max_triangles`] on a GPU. The H200 measured the four-node
+/// walk's frame 10 % faster at 36k and 5 % on Newton's 260k sheets, 1.7 % slower on the 250k
+/// pleat and 2.6 % at 1M (`benches/results/nvidia-h200/ab_traverse_wide.txt`); this lies
+/// between 260k and 1M.
+pub const TRAVERSE_WIDE_MAX_TRIANGLES: u32 = 1 << 18;
 /// Deepest tree `axis_split` builds: 3 * 2^22 keys of 8 bytes fit a 128 MiB binding.
 pub const AXIS_SPLIT_MAX_LEVELS: u32 = 22;
-/// Depth bound of the traversal stack (keep in sync with traverse.wgsl STACK).
+/// Depth bound of the traversals' stacks (keep in sync with cloth_object.wgsl STACK).
 pub const TRAVERSE_STACK: u32 = 32;
+/// `traverse`'s stack: at most 3 nodes per two levels of a tree TRAVERSE_STACK deep (keep in
+/// sync with traverse.wgsl STACK).
+pub const TRAVERSE_STACK_ENTRIES: usize = 3 * TRAVERSE_STACK as usize / 2;
 
 /// A dispatch: its slot in the pass-parameter table and its (possibly 2-D folded) grid.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -161,9 +169,29 @@ pub struct Schedule {
     /// `count` dispatch in all); above it a `count` dispatch per pass, whose plain stores beat
     /// the scatters' atomic flushes on large meshes.
     pub radix_fused_max_triangles: u32,
+    /// Most triangles for `traverse` to test a node's four grandchildren per iteration (else its
+    /// two children): half the dependent loads of a walk, which is what a small mesh's frame
+    /// waits on; on 1M triangles and the 250k pleat, whose walks are bound by the tree's memory
+    /// traffic, slightly slower. None: by adapter ([`Schedule::for_adapter`]).
+    pub traverse_wide_max_triangles: Option<u32>,
 }
 
 impl Schedule {
+    /// `traverse_wide_max_triangles` for this adapter where it is None: never on a CPU adapter
+    /// (lavapipe: its SIMD lanes pay each iteration's four gathers; the traversal 12-35 %
+    /// slower), else [`TRAVERSE_WIDE_MAX_TRIANGLES`].
+    pub fn for_adapter(self, info: &wgpu::AdapterInfo) -> Self {
+        let cpu = info.device_type == wgpu::DeviceType::Cpu;
+        Self {
+            traverse_wide_max_triangles: Some(self.traverse_wide_max_triangles.unwrap_or(if cpu {
+                0
+            } else {
+                TRAVERSE_WIDE_MAX_TRIANGLES
+            })),
+            ..self
+        }
+    }
+
     /// One dispatch per level and stage: fewer workgroup barriers, many more dispatches.
     pub const PER_LEVEL: Self = Self {
         refit_levels: 1,
@@ -171,6 +199,7 @@ impl Schedule {
         axis_split: false,
         axis_split_min_levels: AXIS_SPLIT_MIN_LEVELS,
         radix_fused_max_triangles: RADIX_FUSED_MAX_TRIANGLES,
+        traverse_wide_max_triangles: None,
     };
 }
 
@@ -183,6 +212,7 @@ impl Default for Schedule {
             axis_split: true,
             axis_split_min_levels: AXIS_SPLIT_MIN_LEVELS,
             radix_fused_max_triangles: RADIX_FUSED_MAX_TRIANGLES,
+            traverse_wide_max_triangles: None,
         }
     }
 }
@@ -251,6 +281,8 @@ pub struct Plan {
     pub axis_split: Option<AxisSplitPlan>,
     /// The pass-parameter table, one entry per slot.
     pub table: Vec<PassParams>,
+    /// `traverse.wide` (four nodes per iteration), else `traverse.main`.
+    pub traverse_wide: bool,
 }
 
 impl Plan {
@@ -343,6 +375,10 @@ impl Plan {
             subtree,
             axis_split,
             table,
+            traverse_wide: shape.triangles
+                <= schedule
+                    .traverse_wide_max_triangles
+                    .unwrap_or(TRAVERSE_WIDE_MAX_TRIANGLES),
         }
     }
 
@@ -728,6 +764,20 @@ impl BufferSizes {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn traversal_width_by_size() {
+        let wide = |k, max| {
+            let s = Schedule {
+                traverse_wide_max_triangles: max,
+                ..Schedule::default()
+            };
+            Plan::new(TreeShape::new(k), s).traverse_wide
+        };
+        assert!(wide(36_000, None) && wide(TRAVERSE_WIDE_MAX_TRIANGLES, None));
+        assert!(!wide(TRAVERSE_WIDE_MAX_TRIANGLES + 1, None) && !wide(1_000_000, None));
+        assert!(!wide(36_000, Some(0)) && wide(1_000_000, Some(u32::MAX)));
+    }
 
     #[test]
     fn shapes() {

@@ -257,7 +257,7 @@ fn feature_overlaps(dir: &str, t0: &str, t1: &str) -> (u64, u64) {
         &pipe.plan,
         0.0,
     );
-    let (pairs, _) = cpu::traverse::traverse(&nodes, tris);
+    let (pairs, _) = cpu::traverse::traverse(&nodes, tris, true);
     type Box3 = ([f32; 3], [f32; 3]);
     let vbox: Vec<Box3> = (0..start.num_vertices())
         .map(|v| {

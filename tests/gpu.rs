@@ -176,6 +176,52 @@ fn traversal_and_narrow_phase_match_cpu() {
     }
 }
 
+/// Both traversals (two children, or four grandchildren, per iteration) give the CPU mirror's
+/// pairs and its node-test count, and the four-node walk tests fewer nodes on cloth.
+#[test]
+fn both_traversals_match_the_cpu_mirror() {
+    let g = gpu();
+    for (name, mesh) in meshes() {
+        let h = scene::median_edge_length(&mesh) * 0.5;
+        let topo = Topology::new(mesh.num_vertices(), &mesh.triangles).unwrap();
+        let mut visits = vec![];
+        for wide in [false, true] {
+            let schedule = Schedule {
+                traverse_wide_max_triangles: Some(if wide { u32::MAX } else { 0 }),
+                ..Schedule::default()
+            };
+            let mut det = detector(
+                &mesh,
+                Config {
+                    schedule,
+                    ..Config::new(h)
+                },
+            );
+            assert_eq!(det.plan().traverse_wide, wide);
+            let found = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+            let counts = pollster::block_on(det.counts(&g.device)).unwrap();
+            let mut cpu = cpu::CpuPipeline::new(&topo, &mesh.positions, true);
+            cpu.plan.traverse_wide = wide;
+            let (raw, _) = cpu.frame(&topo, &mesh.positions, h);
+            let want = raw.into_contacts();
+            assert_eq!(
+                found.triangle_pairs, want.triangle_pairs,
+                "{name} wide {wide}"
+            );
+            assert_eq!(found.vf_keys(), want.vf_keys(), "{name} wide {wide}");
+            assert_eq!(counts.visits as u64, cpu.visits, "{name} wide {wide}");
+            visits.push(cpu.visits);
+        }
+        if name.starts_with("folded") || name.starts_with("crumpled") {
+            assert!(visits[1] < visits[0], "{name}: {visits:?}");
+        }
+        // By adapter: lavapipe (a CPU adapter) walks two nodes per iteration.
+        let det = detector(&mesh, Config::new(h));
+        let cpu_adapter = g.info.device_type == wgpu::DeviceType::Cpu;
+        assert_eq!(det.plan().traverse_wide, !cpu_adapter, "{name}");
+    }
+}
+
 /// The densest output a pair list can give: a soup whose every pair is in contact in all 15
 /// tests (h past the unit cube's diagonal; isolated triangles own all their features), 6 VF and
 /// 9 EE per pair, 384 VF and 576 EE per 64-pair workgroup (what a narrow phase that stages or

@@ -288,6 +288,10 @@ fn shader_constants_match_rust() {
     )));
     assert!(body("traverse").contains(&format!(
         "const STACK: u32 = {}u;",
+        selvedge::low_level::sizes::TRAVERSE_STACK_ENTRIES
+    )));
+    assert!(body("cloth_object").contains(&format!(
+        "const STACK: u32 = {}u;",
         selvedge::low_level::sizes::TRAVERSE_STACK
     )));
     let impact = std::fs::read_to_string(concat!(

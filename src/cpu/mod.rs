@@ -220,7 +220,7 @@ impl CpuPipeline {
         h: f32,
     ) -> (RawContacts, bool) {
         let (nodes, finite) = refit(positions, &topo.triangles, &self.tree, &self.plan, h);
-        let (pairs, visits) = traverse::traverse(&nodes, &topo.triangles);
+        let (pairs, visits) = traverse::traverse(&nodes, &topo.triangles, self.plan.traverse_wide);
         self.visits = visits;
         let (vertex_face, edge_edge) = narrow_phase::narrow_phase(
             positions,
@@ -252,7 +252,7 @@ impl CpuPipeline {
     ) -> (RawContacts, bool) {
         let (nodes, finite) =
             refit_swept(start, Some(end), &topo.triangles, &self.tree, &self.plan, h);
-        let (pairs, visits) = traverse::traverse(&nodes, &topo.triangles);
+        let (pairs, visits) = traverse::traverse(&nodes, &topo.triangles, self.plan.traverse_wide);
         self.visits = visits;
         let (vertex_face, edge_edge) = narrow_phase::narrow_phase(
             start,

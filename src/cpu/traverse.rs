@@ -1,8 +1,9 @@
-//! CPU mirror of `wgsl/traverse.wgsl`: one task per leaf, the same DFS (both children of a
-//! node tested together) and rank pruning.
+//! CPU mirror of `wgsl/traverse.wgsl`: one task per leaf, the same DFS (a node's two children
+//! or, `wide`, four grandchildren tested together) and rank pruning.
 
 use rayon::prelude::*;
 
+use crate::sizes::TRAVERSE_STACK_ENTRIES;
 use crate::types::{Node, ADJACENT_BIT};
 
 fn overlaps(a: &Node, b: &Node) -> bool {
@@ -14,8 +15,8 @@ fn shares_vertex(a: &[u32; 3], b: &[u32; 3]) -> bool {
 }
 
 /// Pairs (low triangle, high triangle | ADJACENT_BIT), in leaf order, and the number of node
-/// tests (the shader's visit counter).
-pub fn traverse(nodes: &[Node], triangles: &[[u32; 3]]) -> (Vec<[u32; 2]>, u64) {
+/// tests (the shader's visit counter: `main`'s, or with `wide` the `wide` entry's).
+pub fn traverse(nodes: &[Node], triangles: &[[u32; 3]], wide: bool) -> (Vec<[u32; 2]>, u64) {
     let k = triangles.len();
     if k < 2 {
         return (Vec::new(), k as u64);
@@ -28,22 +29,28 @@ pub fn traverse(nodes: &[Node], triangles: &[[u32; 3]]) -> (Vec<[u32; 2]>, u64) 
                 let me = &nodes[k - 1 + i];
                 let my_tri = &triangles[me.tri as usize];
                 let hit = |nd: &Node| nd.rank > me.rank && overlaps(nd, me);
-                let mut stack = [0u32; crate::sizes::TRAVERSE_STACK as usize];
+                let mut stack = [0u32; TRAVERSE_STACK_ENTRIES];
                 let mut sp = 0;
-                // The root first; then each node in `n` passed, and its two children are tested.
+                // The root first; then each node in `n` passed and is internal, and its
+                // children are tested (`wide`: in place of an internal child, its two).
                 visits += 1;
                 if !hit(&nodes[0]) {
                     return (out, visits);
                 }
                 let mut n = 0usize;
                 loop {
-                    let l = 2 * n + 1;
-                    visits += 2;
-                    let (hit_a, hit_b) = (hit(&nodes[l]), hit(&nodes[l + 1]));
                     // Leaves are the nodes from k - 1 on.
-                    let (inner_a, inner_b) = (l + 1 < k, l + 2 < k);
-                    for (c, leaf) in [(l, hit_a && !inner_a), (l + 1, hit_b && !inner_b)] {
-                        if leaf {
+                    let (l, g) = (2 * n + 1, 4 * n + 3);
+                    let (inner_a, inner_b) = (wide && l + 1 < k, wide && l + 2 < k);
+                    let c = match (inner_a, inner_b) {
+                        (true, true) => &[g, g + 1, g + 2, g + 3][..],
+                        (true, false) => &[g, g + 1, l + 1][..],
+                        _ => &[l, l + 1][..],
+                    };
+                    visits += c.len() as u64;
+                    let mut next = None;
+                    for &c in c.iter().filter(|&&c| hit(&nodes[c])) {
+                        if c + 1 >= k {
                             let t = nodes[c].tri;
                             let adjacent = if shares_vertex(my_tri, &triangles[t as usize]) {
                                 ADJACENT_BIT
@@ -51,22 +58,16 @@ pub fn traverse(nodes: &[Node], triangles: &[[u32; 3]]) -> (Vec<[u32; 2]>, u64) 
                                 0
                             };
                             out.push([me.tri.min(t), me.tri.max(t) | adjacent]);
+                        } else if next.is_none() {
+                            next = Some(c);
+                        } else {
+                            stack[sp] = c as u32;
+                            sp += 1;
                         }
                     }
-                    match (hit_a && inner_a, hit_b && inner_b) {
-                        (true, go_b) => {
-                            if go_b {
-                                stack[sp] = l as u32 + 1;
-                                sp += 1;
-                            }
-                            n = l;
-                            continue;
-                        }
-                        (false, true) => {
-                            n = l + 1;
-                            continue;
-                        }
-                        (false, false) => {}
+                    if let Some(c) = next {
+                        n = c;
+                        continue;
                     }
                     if sp == 0 {
                         break;

@@ -143,7 +143,7 @@ impl Detector {
             return Err(Error::NotCompiled("ccd"));
         }
         let shape = TreeShape::new(topology.num_triangles());
-        let plan = Plan::new(shape, config.schedule);
+        let plan = Plan::new(shape, config.schedule.for_adapter(&device.adapter_info()));
         let capacities = match config.capacities {
             Some(given) => given.with_ccd(config.ccd, shape.triangles),
             // A guess: within the device's binding limit (regrowth finds what a frame needs).

@@ -227,7 +227,11 @@ impl Detector {
                 let label = "selvedge.traverse";
                 let pass = stage_pass(encoder, label, &mut profiler, &mut shared, &mut own);
                 let groups = fold_groups(k, WG_TRAVERSE);
-                kn.traverse.dispatch(pass, 0, Dispatch { slot: 0, groups });
+                let traverse = match self.plan.traverse_wide {
+                    true => &kn.traverse_wide,
+                    false => &kn.traverse,
+                };
+                traverse.dispatch(pass, 0, Dispatch { slot: 0, groups });
             }
             {
                 let mut own = None;

@@ -187,6 +187,8 @@ entry_table! {
         subtree_axes,
         refit,
         traverse,
+        /// `traverse` four nodes an iteration ([`crate::Schedule::traverse_wide_max_triangles`]).
+        traverse_wide,
         narrow_prepare,
         narrow_phase,
         order_prepare,
@@ -291,6 +293,7 @@ pub const KERNELS: Kernels<&'static Entry> = Kernels {
     subtree_axes: &subtree::FROM_AXES,
     refit: &refit::CHUNK,
     traverse: &traverse::MAIN,
+    traverse_wide: &traverse::WIDE,
     narrow_prepare: &narrow_phase::PREPARE,
     narrow_phase: &narrow_phase::MAIN,
     order_prepare: &canonical_order::PREPARE,

@@ -85,7 +85,7 @@ fn cpu_frame(topo: &Topology, positions: &[[f32; 3]], h: f32, t: &CpuTree) -> (C
     let t1 = Instant::now();
     let (nodes, _) = cpu::refit(positions, &topo.triangles, &t.tree, &t.plan, h);
     let t2 = Instant::now();
-    let (pairs, _) = cpu::traverse::traverse(&nodes, &topo.triangles);
+    let (pairs, _) = cpu::traverse::traverse(&nodes, &topo.triangles, t.plan.traverse_wide);
     let t3 = Instant::now();
     let (vertex_face, edge_edge) = cpu::narrow_phase::narrow_phase(
         positions,

@@ -67,7 +67,7 @@ pub fn penetrating_pairs(positions: &[[f32; 3]], triangles: &[[u32; 3]]) -> Vec<
     let topo = Topology::new(positions.len(), triangles).expect("valid mesh");
     let cpu = CpuPipeline::new(&topo, positions, false);
     let (nodes, _) = selvedge::cpu::refit(positions, triangles, &cpu.tree, &cpu.plan, 0.0);
-    let (pairs, _) = selvedge::cpu::traverse::traverse(&nodes, triangles);
+    let (pairs, _) = selvedge::cpu::traverse::traverse(&nodes, triangles, true);
     let p: Vec<DVec3> = positions
         .iter()
         .map(|&x| glam::Vec3::from(x).as_dvec3())
