@@ -178,8 +178,9 @@ pub struct Schedule {
 
 impl Schedule {
     /// `traverse_wide_max_triangles` for this adapter where it is None: never on a CPU adapter
-    /// (lavapipe: its SIMD lanes pay each iteration's four gathers; the traversal 12-35 %
-    /// slower), else [`TRAVERSE_WIDE_MAX_TRIANGLES`].
+    /// (lavapipe: its SIMD lanes pay each iteration's four gathers; the traversal 6-21 % slower
+    /// at 36k, `benches/results/lavapipe/ab_traverse_wide.txt`), else
+    /// [`TRAVERSE_WIDE_MAX_TRIANGLES`].
     pub fn for_adapter(self, info: &wgpu::AdapterInfo) -> Self {
         let cpu = info.device_type == wgpu::DeviceType::Cpu;
         Self {
