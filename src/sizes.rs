@@ -38,8 +38,8 @@ pub const AXIS_SPLIT_MIN_LEVELS: u32 = 6;
 /// (`benches/results/nvidia-h200/ab_build_from_axes.txt`); this lies between.
 pub const RADIX_FUSED_MAX_TRIANGLES: u32 = 1 << 19;
 /// Default [`Schedule::traverse_wide_max_triangles`] on a GPU. The H200 measured the four-node
-/// walk's frame 10 % faster at 36k and 5 % on Newton's 260k sheets, 1.7 % slower on the 250k
-/// pleat and 2.6 % at 1M (`benches/results/nvidia-h200/ab_traverse_wide.txt`); this lies
+/// walk's frame 10 % faster at 36k and 4-5 % on Newton's 260k sheets, 1.7-2.4 % slower on the
+/// 250k pleat and 2.6 % at 1M (`benches/results/nvidia-h200/ab_traverse_wide.txt`); this lies
 /// between 260k and 1M.
 pub const TRAVERSE_WIDE_MAX_TRIANGLES: u32 = 1 << 18;
 /// Deepest tree `axis_split` builds: 3 * 2^22 keys of 8 bytes fit a 128 MiB binding.
