@@ -32,7 +32,7 @@ pub const RADIX_PASSES: u32 = 8;
 /// Values of one radix digit (keep in sync with WGSL DIGITS).
 pub const RADIX_DIGITS: u32 = 16;
 /// Default [`Schedule::axis_split_min_levels`].
-pub const AXIS_SPLIT_MIN_LEVELS: u32 = 6;
+pub const AXIS_SPLIT_MIN_LEVELS: u32 = 3;
 /// Default [`Schedule::radix_fused_max_triangles`]: the H200 measured the scatters' own
 /// histograms faster at 36k-260k triangles and slower at 1M
 /// (`benches/results/nvidia-h200/ab_build_from_axes.txt`); this lies between.
@@ -160,10 +160,13 @@ pub struct Schedule {
     /// else a sort per level. Needs `subtree`; meshes past 2^[`AXIS_SPLIT_MAX_LEVELS`]
     /// triangles sort per level (three arrays would pass the 128 MiB binding limit).
     pub axis_split: bool,
-    /// Fewest levels above `subtree` for `axis_split` to run (default 6, i.e. more than 2^15
-    /// triangles): with fewer, its three sorts cost more than the per-level sorts they replace
-    /// on lavapipe (2-3x the build at 2k-8k triangles, 1.57x at 27k with 5 levels;
-    /// benches/results/lavapipe/compare_e4fe050.md).
+    /// Fewest levels above `subtree` for `axis_split` to run (default 3, i.e. more than 2^12
+    /// triangles): with `subtree.from_axes` its build is faster on lavapipe from three levels
+    /// (8,060 triangles: 9-13 %, 16,000: 31-34 %, 27,120: 48-50 %), mixed at two (3,000
+    /// triangles 18-19 % slower, 4,096 8-21 % faster; `tests/axis_split.rs` `build_time`,
+    /// benches/results/lavapipe/axis_split_min_levels.txt). Not measured on a GPU below 36k,
+    /// where it also takes fewer dispatches from three levels (19 against 22 at 8,060, 23
+    /// against 45 at 27,120).
     pub axis_split_min_levels: u32,
     /// Most triangles for `radix_sort`'s scatters to count the next pass's histograms (one
     /// `count` dispatch in all); above it a `count` dispatch per pass, whose plain stores beat

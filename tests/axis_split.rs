@@ -175,17 +175,19 @@ fn axis_split_at_70k() {
 }
 
 /// Host wall time of `record_build` + submit + wait (median of 7 after 2 warm-ups) for
-/// axis_split and the per-level sort, same device and binary:
+/// axis_split (at any number of levels above `subtree`) and the per-level sort, same device and
+/// binary, from 2 levels (4096 triangles) up (`Schedule::axis_split_min_levels`' measurement):
 /// `cargo test --release -p selvedge --test axis_split build_time -- --ignored --nocapture`.
 #[test]
 #[ignore]
 fn build_time() {
     let g = gpu();
-    for k in [36_000usize, 100_000] {
+    for k in [3000usize, 4096, 8060, 16_000, 27_120, 36_000, 100_000] {
         let mesh = scene::folded_cloth(k, 1);
         for (label, axis_split) in [("axis_split", true), ("per-level sort", false)] {
             let schedule = Schedule {
                 axis_split,
+                axis_split_min_levels: 1,
                 ..Schedule::default()
             };
             let mut det = detector(
