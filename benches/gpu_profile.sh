@@ -6,7 +6,8 @@
 # with .gpu/selvedge_base (another commit's binary) each scene alternates between the two, or
 # between the binaries BINS names. UNORDERED=1 then times the first binary without the GPU
 # ordering (`contacts --unordered`) on Newton's two scenes (260,100 and 921,600 triangles).
-# Everything into $OUT/profile.txt and $OUT/clocks.csv.
+# SMALL (e.g. "8060 16000 27120"): folded cloths of those sizes too, each binary in turn (the
+# build thresholds' sizes). Everything into $OUT/profile.txt and $OUT/clocks.csv.
 set -u
 START=$SECONDS
 for f in .gl/*.deb; do dpkg -x $f /; done; ldconfig
@@ -23,6 +24,9 @@ nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv > $A
 H=$(grep "folded1m" $A | sed 's/.*median edge //' | awk '{print $1/2}')
 ./.gpu/selvedge scene pleated --triangles 250000 --out /tmp/pleat250k.obj >> $A 2>&1
 HP=$(grep "pleat250k" $A | sed 's/.*median edge //' | awk '{print $1/2}')
+for n in ${SMALL:-}; do
+    ./.gpu/selvedge scene folded --triangles $n --out /tmp/folded$n.obj >> $A 2>&1
+done
 # BINS: the binaries under .gpu/ to compare, each list run twice in turn.
 if [ -z "${BINS:-}" ]; then
     BINS="selvedge"
@@ -38,6 +42,10 @@ for b in $BINS; do
     run $b "newton 260100" /tmp/newton.obj 0.012
     run $b "pleated 250k" /tmp/pleat250k.obj $HP
     run $b "folded 1M" /tmp/folded1m.obj $H
+    for n in ${SMALL:-}; do
+        HS=$(grep "folded$n.obj" $A | head -1 | sed 's/.*median edge //' | awk '{print $1/2}')
+        run $b "folded $n" /tmp/folded$n.obj $HS
+    done
     at "$b timings 36k"
     timeout 40 ./.gpu/$b --adapter nvidia timings >> $A 2>&1
     [ $((SECONDS - START)) -gt ${TOTAL:-200} ] && break
