@@ -222,6 +222,46 @@ fn both_traversals_match_the_cpu_mirror() {
     }
 }
 
+/// The CPU mirror's node tests per leaf of both walks on the folded 36k cloth, Newton's 260k
+/// sheets and the folded 1M cloth (`traverse.wgsl`'s 9-22 % fewer for the wide walk): the same
+/// pairs, fewer tests. CPU only:
+/// `cargo test --release --test gpu walk_counts_at_scale -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn walk_counts_at_scale() {
+    let folded = |k| {
+        let m = scene::folded_cloth(k, 1);
+        let h = scene::median_edge_length(&m) * 0.5;
+        (m, h)
+    };
+    for (name, (mesh, h)) in [
+        ("folded 36k", folded(36_000)),
+        (
+            "Newton's sheets",
+            (scene::two_sheets(256, 0.01, 0.006), 0.012),
+        ),
+        ("folded 1M", folded(1_000_000)),
+    ] {
+        let topo = Topology::new(mesh.num_vertices(), &mesh.triangles).unwrap();
+        let mut cpu = cpu::CpuPipeline::new(&topo, &mesh.positions, true);
+        let mut got = vec![];
+        for wide in [false, true] {
+            cpu.plan.traverse_wide = wide;
+            let (raw, _) = cpu.frame(&topo, &mesh.positions, h);
+            got.push((raw.pairs.len(), cpu.visits));
+        }
+        let per_leaf = |v: u64| v as f64 / topo.triangles.len() as f64;
+        println!(
+            "{name}: {} pairs; node tests per leaf {:.1} (two-node walk), {:.1} (four-node walk)",
+            got[0].0,
+            per_leaf(got[0].1),
+            per_leaf(got[1].1)
+        );
+        assert_eq!(got[0].0, got[1].0, "{name}");
+        assert!(got[1].1 < got[0].1, "{name}");
+    }
+}
+
 /// The densest output a pair list can give: a soup whose every pair is in contact in all 15
 /// tests (h past the unit cube's diagonal; isolated triangles own all their features), 6 VF and
 /// 9 EE per pair, 384 VF and 576 EE per 64-pair workgroup (what a narrow phase that stages or

@@ -6,7 +6,7 @@
 // `wide`: its four grandchildren (four adjacent nodes, 128 bytes), or a child itself where it
 //   is a leaf. A grandchild's box and rank lie within its parent's, so skipping the parent's
 //   test loses nothing; it halves a walk's dependent-load iterations and tests 9-22 % fewer
-//   nodes (CPU counts on the folded cloth and Newton's sheets). An iteration descends two
+//   nodes (CPU counts, tests/gpu.rs walk_counts_at_scale). An iteration descends two
 //   levels and stacks at most 3 nodes: 3 * ceil(L / 2) <= STACK for depth L <= 32. Faster
 //   where a frame waits on its walks' latency (small meshes), not where the tree's memory
 //   traffic bounds them (1M triangles) nor on lavapipe, whose SIMD lanes pay each
