@@ -174,8 +174,9 @@ pub struct Schedule {
     pub radix_fused_max_triangles: u32,
     /// Most triangles for `traverse` to test a node's four grandchildren per iteration (else its
     /// two children): half the dependent loads of a walk, which is what a small mesh's frame
-    /// waits on; on 1M triangles and the 250k pleat, whose walks are bound by the tree's memory
-    /// traffic, slightly slower. None: by adapter ([`Schedule::for_adapter`]).
+    /// waits on; slightly slower where the tree's memory traffic bounds the walks (1M
+    /// triangles, and the 250k pleat, which the default still walks wide: Newton's 260k sheets
+    /// gain more). None: by adapter ([`Schedule::for_adapter`]).
     pub traverse_wide_max_triangles: Option<u32>,
 }
 

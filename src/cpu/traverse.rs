@@ -42,14 +42,16 @@ pub fn traverse(nodes: &[Node], triangles: &[[u32; 3]], wide: bool) -> (Vec<[u32
                     // Leaves are the nodes from k - 1 on.
                     let (l, g) = (2 * n + 1, 4 * n + 3);
                     let (inner_a, inner_b) = (wide && l + 1 < k, wide && l + 2 < k);
-                    let c = match (inner_a, inner_b) {
+                    let tested = match (inner_a, inner_b) {
                         (true, true) => &[g, g + 1, g + 2, g + 3][..],
                         (true, false) => &[g, g + 1, l + 1][..],
                         _ => &[l, l + 1][..],
                     };
-                    visits += c.len() as u64;
+                    visits += tested.len() as u64;
+                    // The shader's `take`: the last internal node that passed is entered, the
+                    // earlier ones stacked.
                     let mut next = None;
-                    for &c in c.iter().filter(|&&c| hit(&nodes[c])) {
+                    for &c in tested.iter().filter(|&&c| hit(&nodes[c])) {
                         if c + 1 >= k {
                             let t = nodes[c].tri;
                             let adjacent = if shares_vertex(my_tri, &triangles[t as usize]) {
@@ -58,10 +60,8 @@ pub fn traverse(nodes: &[Node], triangles: &[[u32; 3]], wide: bool) -> (Vec<[u32
                                 0
                             };
                             out.push([me.tri.min(t), me.tri.max(t) | adjacent]);
-                        } else if next.is_none() {
-                            next = Some(c);
-                        } else {
-                            stack[sp] = c as u32;
+                        } else if let Some(held) = next.replace(c) {
+                            stack[sp] = held as u32;
                             sp += 1;
                         }
                     }
