@@ -4,7 +4,8 @@
 // `main` (one thread per pair): tests the features each triangle owns (see r_triangle) against
 //   the other triangle: owned vertices against the other face, owned edges against the other's
 //   owned edges. A contact is kept when its squared distance is <= h^2; its record keeps the
-//   distance and the closest-point parameters. Counters keep counting past capacity.
+//   distance and the closest-point parameters. Counters keep counting past capacity. A pair
+//   whose triangles share a vertex gets ADJACENT_BIT here, not in traverse (see there).
 //   Records are staged in workgroup memory and reserved once per workgroup and list, then copied
 //   out together: dense scenes have more contacts than pairs, and a global atomic per contact
 //   on two counters serialises them. A contact that finds the stage full takes its own global
@@ -15,7 +16,7 @@
 @group(0) @binding(1) var<storage, read> positions: array<f32>;
 @group(0) @binding(2) var<storage, read> triangles: array<u32>;
 @group(0) @binding(3) var<storage, read> owned: array<u32>;
-@group(0) @binding(4) var<storage, read> pairs: array<vec2<u32>>;
+@group(0) @binding(4) var<storage, read_write> pairs: array<vec2<u32>>;
 @group(0) @binding(5) var<storage, read_write> counters: array<atomic<u32>>;
 // The lists as words: VF_WORDS per VertexFace, EE_WORDS per EdgeEdge (see `flush`).
 @group(0) @binding(6) var<storage, read_write> vf: array<u32>;
@@ -176,6 +177,9 @@ fn test_pair(i: u32) {
     var ib = array<u32, 3>(triangles[3u * fb], triangles[3u * fb + 1u], triangles[3u * fb + 2u]);
     var pa = array<vec3<f32>, 3>(vertex(ia[0]), vertex(ia[1]), vertex(ia[2]));
     var pb = array<vec3<f32>, 3>(vertex(ib[0]), vertex(ib[1]), vertex(ib[2]));
+    if (contains(ib, ia[0]) || contains(ib, ia[1]) || contains(ib, ia[2])) {
+        pairs[i].y = pr.y | ADJACENT_BIT;
+    }
     let ma = owned[fa];
     let mb = owned[fb];
     let h2 = params.h2;

@@ -11,17 +11,19 @@
 //   where a frame waits on its walks' latency (small meshes), not where the tree's memory
 //   traffic bounds them (1M triangles) nor on lavapipe, whose SIMD lanes pay each
 //   iteration's four gathers: Schedule::traverse_wide_max_triangles.
-// Writes pairs (min triangle, max triangle | ADJACENT_BIT if they share a vertex) and
-// keeps counting past cap_pairs so the host learns the exact size needed (slots are reserved
-// BATCH pairs at a time). Adds the nodes it tested to counters[C_VISITS] (one atomic per
-// thread): the tree's cost, for the rebuild policy. A thread whose loop ends other than on an
-// empty stack flags FLAG_LOOP_CUT: some adapters end long loops early (lavapipe after 65,535
-// iterations per invocation, reached by a leaf whose box overlaps ~65k others), and a pair
+// Writes pairs (min triangle, max triangle) and keeps counting past cap_pairs so the host
+// learns the exact size needed (slots are reserved BATCH pairs at a time). Which pairs share a
+// vertex (ADJACENT_BIT) the narrow phase marks: it loads both triangles anyway, where here the
+// other's load sat on every walk's path (the traverse pass 3-15 % faster without it,
+// nvidia-h200/ab_adjacent_in_narrow_phase.txt). Adds the nodes it tested to counters[C_VISITS]
+// (one atomic per thread): the tree's cost, for the rebuild policy. A thread whose loop ends
+// other than on an empty stack flags FLAG_LOOP_CUT: some adapters end long loops early
+// (lavapipe after 65,535 iterations per invocation, reached by a leaf whose box overlaps ~65k
+// others), and a pair
 // list cut short must be an error, not a smaller answer.
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> nodes: array<Node>;
-@group(0) @binding(2) var<storage, read> triangles: array<u32>;
 @group(0) @binding(3) var<storage, read_write> pairs: array<vec2<u32>>;
 @group(0) @binding(4) var<storage, read_write> counters: array<atomic<u32>>;
 
@@ -54,9 +56,8 @@ fn flush(batch: ptr<function, array<vec2<u32>, BATCH>>, nb: u32) {
 
 // A leaf's pair into the batch, flushed when full.
 fn emit(batch: ptr<function, array<vec2<u32>, BATCH>>, nb: ptr<function, u32>, me: u32,
-        my_tri: vec3<u32>, other: u32) {
-    let adjacent = select(0u, ADJACENT_BIT, shares_vertex(my_tri, tri(other)));
-    (*batch)[*nb] = vec2<u32>(min(me, other), max(me, other) | adjacent);
+        other: u32) {
+    (*batch)[*nb] = vec2<u32>(min(me, other), max(me, other));
     *nb += 1u;
     if (*nb == BATCH) {
         flush(batch, *nb);
@@ -76,14 +77,6 @@ fn take(stack: ptr<function, array<u32, STACK>>, sp: ptr<function, u32>, next: p
 
 fn overlaps(a_lo: vec3<f32>, a_hi: vec3<f32>, b_lo: vec3<f32>, b_hi: vec3<f32>) -> bool {
     return all(a_lo <= b_hi) && all(b_lo <= a_hi);
-}
-
-fn tri(t: u32) -> vec3<u32> {
-    return vec3<u32>(triangles[3u * t], triangles[3u * t + 1u], triangles[3u * t + 2u]);
-}
-
-fn shares_vertex(a: vec3<u32>, b: vec3<u32>) -> bool {
-    return any(a == b.xxx) || any(a == b.yyy) || any(a == b.zzz);
 }
 
 @compute @workgroup_size(64)
@@ -112,7 +105,6 @@ fn walk(i: u32, wide: bool) {
         return;
     }
     let me = nodes[k - 1u + i];
-    let my_tri = tri(me.tri);
     var stack: array<u32, STACK>;
     var sp = 0u;
     var n = 0u;
@@ -156,16 +148,16 @@ fn walk(i: u32, wide: bool) {
         let leaf = vec4<bool>(c0 + 1u >= k, c1 + 1u >= k, c2 + 1u >= k, c3 + 1u >= k);
         if (any(hit & leaf)) {
             if (hit.x && leaf.x) {
-                emit(&batch, &nb, me.tri, my_tri, n0.tri);
+                emit(&batch, &nb, me.tri, n0.tri);
             }
             if (hit.y && leaf.y) {
-                emit(&batch, &nb, me.tri, my_tri, n1.tri);
+                emit(&batch, &nb, me.tri, n1.tri);
             }
             if (hit.z && leaf.z) {
-                emit(&batch, &nb, me.tri, my_tri, n2.tri);
+                emit(&batch, &nb, me.tri, n2.tri);
             }
             if (hit.w && leaf.w) {
-                emit(&batch, &nb, me.tri, my_tri, n3.tri);
+                emit(&batch, &nb, me.tri, n3.tri);
             }
         }
         var next = NONE;

@@ -220,14 +220,15 @@ impl CpuPipeline {
         h: f32,
     ) -> (RawContacts, bool) {
         let (nodes, finite) = refit(positions, &topo.triangles, &self.tree, &self.plan, h);
-        let (pairs, visits) = traverse::traverse(&nodes, &topo.triangles, self.plan.traverse_wide);
+        let (mut pairs, visits) =
+            traverse::traverse(&nodes, &topo.triangles, self.plan.traverse_wide);
         self.visits = visits;
         let (vertex_face, edge_edge) = narrow_phase::narrow_phase(
             positions,
             &topo.triangles,
             &topo.tri_edges,
             &self.owned,
-            &pairs,
+            &mut pairs,
             h * h,
         );
         (
@@ -252,14 +253,15 @@ impl CpuPipeline {
     ) -> (RawContacts, bool) {
         let (nodes, finite) =
             refit_swept(start, Some(end), &topo.triangles, &self.tree, &self.plan, h);
-        let (pairs, visits) = traverse::traverse(&nodes, &topo.triangles, self.plan.traverse_wide);
+        let (mut pairs, visits) =
+            traverse::traverse(&nodes, &topo.triangles, self.plan.traverse_wide);
         self.visits = visits;
         let (vertex_face, edge_edge) = narrow_phase::narrow_phase(
             start,
             &topo.triangles,
             &topo.tri_edges,
             &self.owned,
-            &pairs,
+            &mut pairs,
             h * h,
         );
         let (vertex_face_ccd, edge_edge_ccd) =

@@ -149,16 +149,24 @@ pub fn canonical_ee(
     }
 }
 
-/// `main` over all pairs: the contacts of each pair, concatenated in pair order.
+/// `main` over all pairs: the contacts of each pair, concatenated in pair order; each pair whose
+/// triangles share a vertex gets [`ADJACENT_BIT`], as the shader sets it.
 pub fn narrow_phase(
     positions: &[[f32; 3]],
     triangles: &[[u32; 3]],
     tri_edges: &[[u32; 3]],
     owned: &[u32],
-    pairs: &[[u32; 2]],
+    pairs: &mut [[u32; 2]],
     h2: f32,
 ) -> (Vec<GpuVertexFace>, Vec<GpuEdgeEdge>) {
     use f32x::{point_triangle, segment_segment};
+    use rayon::prelude::*;
+    pairs.par_iter_mut().for_each(|pr| {
+        let (ia, ib) = (triangles[pr[0] as usize], triangles[pr[1] as usize]);
+        if ia.iter().any(|v| ib.contains(v)) {
+            pr[1] |= ADJACENT_BIT;
+        }
+    });
     let vertex = |i: u32| glam::Vec3::from_array(positions[i as usize]);
     super::per_pair(pairs, |pr, vf, ee| {
         let (fa, fb) = (pr[0], pr[1] & !ADJACENT_BIT);

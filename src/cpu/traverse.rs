@@ -4,18 +4,14 @@
 use rayon::prelude::*;
 
 use crate::sizes::TRAVERSE_STACK_ENTRIES;
-use crate::types::{Node, ADJACENT_BIT};
+use crate::types::Node;
 
 fn overlaps(a: &Node, b: &Node) -> bool {
     (0..3).all(|i| a.lo[i] <= b.hi[i] && b.lo[i] <= a.hi[i])
 }
 
-fn shares_vertex(a: &[u32; 3], b: &[u32; 3]) -> bool {
-    a.iter().any(|v| b.contains(v))
-}
-
-/// Pairs (low triangle, high triangle | ADJACENT_BIT), in leaf order, and the number of node
-/// tests (the shader's visit counter: `main`'s, or with `wide` the `wide` entry's).
+/// Pairs (low triangle, high triangle), in leaf order (the narrow phase marks those sharing a
+/// vertex), and the number of node tests (the shader's visit counter: `main`'s, or with `wide` the `wide` entry's).
 pub fn traverse(nodes: &[Node], triangles: &[[u32; 3]], wide: bool) -> (Vec<[u32; 2]>, u64) {
     let k = triangles.len();
     if k < 2 {
@@ -27,7 +23,6 @@ pub fn traverse(nodes: &[Node], triangles: &[[u32; 3]], wide: bool) -> (Vec<[u32
             || (Vec::new(), 0u64),
             |(mut out, mut visits), i| {
                 let me = &nodes[k - 1 + i];
-                let my_tri = &triangles[me.tri as usize];
                 let hit = |nd: &Node| nd.rank > me.rank && overlaps(nd, me);
                 let mut stack = [0u32; TRAVERSE_STACK_ENTRIES];
                 let mut sp = 0;
@@ -54,12 +49,7 @@ pub fn traverse(nodes: &[Node], triangles: &[[u32; 3]], wide: bool) -> (Vec<[u32
                     for &c in tested.iter().filter(|&&c| hit(&nodes[c])) {
                         if c + 1 >= k {
                             let t = nodes[c].tri;
-                            let adjacent = if shares_vertex(my_tri, &triangles[t as usize]) {
-                                ADJACENT_BIT
-                            } else {
-                                0
-                            };
-                            out.push([me.tri.min(t), me.tri.max(t) | adjacent]);
+                            out.push([me.tri.min(t), me.tri.max(t)]);
                         } else if let Some(held) = next.replace(c) {
                             stack[sp] = held as u32;
                             sp += 1;

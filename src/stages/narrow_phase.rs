@@ -26,7 +26,7 @@ pub const MAIN: Entry = Entry {
         b(1, Positions, Read),
         b(2, Triangles, Read),
         b(3, Owned, Read),
-        b(4, Pairs, Read),
+        b(4, Pairs, ReadWrite),
         b(5, Counters, ReadWrite),
         b(6, VertexFace, ReadWrite),
         b(7, EdgeEdge, ReadWrite),

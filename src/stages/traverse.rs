@@ -7,10 +7,9 @@ use crate::sizes::WG_TRAVERSE;
 
 pub const SHADER: Shader = stage_shader!("traverse");
 
-const BINDINGS: [Binding; 5] = [
+const BINDINGS: [Binding; 4] = [
     b(0, Params, Uniform),
     b(1, Nodes, Read),
-    b(2, Triangles, Read),
     b(3, Pairs, ReadWrite),
     b(4, Counters, ReadWrite),
 ];

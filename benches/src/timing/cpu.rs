@@ -85,14 +85,14 @@ fn cpu_frame(topo: &Topology, positions: &[[f32; 3]], h: f32, t: &CpuTree) -> (C
     let t1 = Instant::now();
     let (nodes, _) = cpu::refit(positions, &topo.triangles, &t.tree, &t.plan, h);
     let t2 = Instant::now();
-    let (pairs, _) = cpu::traverse::traverse(&nodes, &topo.triangles, t.plan.traverse_wide);
+    let (mut pairs, _) = cpu::traverse::traverse(&nodes, &topo.triangles, t.plan.traverse_wide);
     let t3 = Instant::now();
     let (vertex_face, edge_edge) = cpu::narrow_phase::narrow_phase(
         positions,
         &topo.triangles,
         &topo.tri_edges,
         &t.owned,
-        &pairs,
+        &mut pairs,
         h * h,
     );
     let t4 = Instant::now();
