@@ -5,7 +5,8 @@
 # .gpu/selvedge, then the bench's SECTIONS (default paper,peers,scaling) at SIZES (default 36k
 # and 1M) with it, all within DEADLINE seconds (default 480). Set up as benches/gpu_run.sh says.
 # Into $OUT: ab/profile.txt (with the pick and each binary's md5), ab/clocks.csv, frames/,
-# bench/. Commit the winner's source: the report is of the binary the pick names.
+# bench/. Commit the winner's source: the report is of the binary the pick names. KEEP=1: the
+# report is of .gpu/selvedge whatever the pick (the A/B then only measures the others against it).
 set -u
 T0=$SECONDS
 BINS="${BINS:-}" TOTAL=${AB_S:-70} bash benches/gpu_profile.sh > /dev/null 2>&1
@@ -14,7 +15,7 @@ awk -v REF=selvedge -v KEY=${PICK_BY:-frame} -f benches/gpu_pick.awk $OUT/ab/pro
 BEST=$(head -1 /tmp/pick.txt | awk '{print $2}')
 { echo "## pick (sum of per-scene ratios to selvedge):"; cat /tmp/pick.txt; echo "## best: $BEST"; } >> $OUT/ab/profile.txt
 md5sum .gpu/selvedge* >> $OUT/ab/profile.txt
-[ -n "$BEST" ] && [ "$BEST" != selvedge ] && cp .gpu/$BEST .gpu/selvedge
+[ -z "${KEEP:-}" ] && [ -n "$BEST" ] && [ "$BEST" != selvedge ] && cp .gpu/$BEST .gpu/selvedge
 REPORT_S=$((${DEADLINE:-480} - (SECONDS - T0)))
 echo "## report budget $REPORT_S s, binary $(md5sum < .gpu/selvedge)" >> $OUT/ab/profile.txt
 JOB=0 TOTAL=$REPORT_S LAST_ITEM=45 \
