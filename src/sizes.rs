@@ -164,9 +164,9 @@ pub struct Schedule {
     /// triangles): with `subtree.from_axes` its build is faster on lavapipe from three levels
     /// (8,060 triangles: 9-13 %, 16,000: 31-34 %, 27,120: 48-50 %), mixed at two (3,000
     /// triangles 18-19 % slower, 4,096 8-21 % faster; `tests/axis_split.rs` `build_time`,
-    /// benches/results/lavapipe/axis_split_min_levels.txt). Not measured on a GPU below 36k,
-    /// where it also takes fewer dispatches from three levels (19 against 22 at 8,060, 23
-    /// against 45 at 27,120).
+    /// lavapipe/axis_split_min_levels.txt), and on the H100 (fused build GPU time, 8,060 /
+    /// 16,000 / 27,120 triangles: 0.230 / 0.245 / 0.261 ms against six levels' 0.363 / 0.458 /
+    /// 0.582, benches/results/nvidia-h100/ab_axis_split_min_levels.txt).
     pub axis_split_min_levels: u32,
     /// Most triangles for `radix_sort`'s scatters to count the next pass's histograms (one
     /// `count` dispatch in all); above it a `count` dispatch per pass, whose plain stores beat
