@@ -11,7 +11,8 @@ fn overlaps(a: &Node, b: &Node) -> bool {
 }
 
 /// Pairs (low triangle, high triangle), in leaf order (the narrow phase marks those sharing a
-/// vertex), and the number of node tests (the shader's visit counter: `main`'s, or with `wide` the `wide` entry's).
+/// vertex), and the number of node tests (the shader's visit counter: `main`'s, or with `wide`
+/// the `wide` entry's). `triangles` gives the leaf count.
 pub fn traverse(nodes: &[Node], triangles: &[[u32; 3]], wide: bool) -> (Vec<[u32; 2]>, u64) {
     let k = triangles.len();
     if k < 2 {
