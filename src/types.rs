@@ -234,7 +234,8 @@ const _: () = assert!(std::mem::size_of::<GpuObstacleEdgeEdgeCcd>() == 32);
 
 /// "No triangle" / sort sentinel.
 pub const NONE: u32 = u32::MAX;
-/// Bit of a pair's second index: the two triangles share a vertex.
+/// Bit of a pair's second index: the two triangles share a vertex (set by the narrow phase,
+/// which reads both triangles; `traverse` writes the pair without it).
 pub const ADJACENT_BIT: u32 = 0x8000_0000;
 /// Counter slots (`C_*` in WGSL).
 pub const C_PAIRS: usize = 0;

@@ -19,8 +19,7 @@
 // (one atomic per thread): the tree's cost, for the rebuild policy. A thread whose loop ends
 // other than on an empty stack flags FLAG_LOOP_CUT: some adapters end long loops early
 // (lavapipe after 65,535 iterations per invocation, reached by a leaf whose box overlaps ~65k
-// others), and a pair
-// list cut short must be an error, not a smaller answer.
+// others), and a pair list cut short must be an error, not a smaller answer.
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> nodes: array<Node>;
