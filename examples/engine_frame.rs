@@ -136,7 +136,7 @@ async fn run(adapter: Option<String>) -> selvedge::Result<()> {
     let found = det.detect(&device, &queue).await?;
     let topo = Topology::new(mesh.num_vertices(), &mesh.triangles)?;
     let mut cpu = selvedge::cpu::CpuPipeline::new(&topo, &positions, true);
-    let (raw, _) = cpu.frame(&topo, &positions, h);
+    let raw = cpu.frame(&topo, &positions, h)?;
     let expected = raw.into_contacts();
     let same = found.vf_keys() == expected.vf_keys() && found.ee_keys() == expected.ee_keys();
     println!(

@@ -35,6 +35,8 @@ pub enum Error {
     },
     #[error("mesh has {0} triangles; selvedge supports at most 2^31 - 1")]
     TooManyTriangles(usize),
+    #[error("mesh has {0} vertices; selvedge indexes them with u32, at most 2^32 - 1")]
+    TooManyVertices(usize),
     #[error("{what} overflowed: {needed} needed, capacity {capacity} (raise the capacity or enable OverflowPolicy::Regrow)")]
     Overflow {
         what: &'static str,

@@ -16,13 +16,14 @@ pub struct Topology {
 
 impl Topology {
     /// # Errors
-    /// [`Error::IndexOutOfRange`], [`Error::RepeatedIndex`], [`Error::TooManyTriangles`].
+    /// [`Error::IndexOutOfRange`], [`Error::RepeatedIndex`], [`Error::TooManyTriangles`],
+    /// [`Error::TooManyVertices`].
     pub fn new(num_vertices: usize, triangles: &[[u32; 3]]) -> Result<Self> {
-        if triangles.len() >= i32::MAX as usize {
+        if triangles.len() > i32::MAX as usize {
             return Err(Error::TooManyTriangles(triangles.len()));
         }
         if num_vertices > u32::MAX as usize {
-            return Err(Error::TooManyTriangles(triangles.len()));
+            return Err(Error::TooManyVertices(num_vertices));
         }
         for (t, tri) in triangles.iter().enumerate() {
             for &i in tri {

@@ -110,7 +110,7 @@ fn cpu_cloth_object(cloth: &Mesh, obstacles: &[&Mesh], h: f32) -> ClothObjectCon
         .zip(obstacles)
         .map(|(b, o)| (b, &o.positions[..]))
         .collect();
-    cpu.cloth_object(&topo, &cloth.positions, &with, h)
+    cpu.cloth_object(&topo, &cloth.positions, &with, h).unwrap()
 }
 
 /// GPU (canonical, no duplicates) and CPU mirror, each exact against the brute force outside
@@ -258,7 +258,8 @@ fn a_moving_obstacle_is_refitted_every_frame() {
     for frame in 0..4 {
         let d = [0.01 * frame as f32, 0.0, 0.15 * frame as f32];
         let at = Mesh::new(moved(&ball, d), ball.triangles.clone());
-        det.write_obstacle_positions(&g.queue, ObstacleId(0), &at.positions);
+        det.write_obstacle_positions(&g.queue, ObstacleId(0), &at.positions)
+            .unwrap();
         let found = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
         check_found(
             &format!("moving frame {frame}"),
@@ -336,7 +337,8 @@ fn a_deformed_obstacle_is_rebuilt_on_request_and_with_the_cloth() {
     pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
     assert!(obstacle_nodes(&det, id, &ball) == ball_tree);
 
-    det.write_obstacle_positions(&g.queue, id, &spindle.positions);
+    det.write_obstacle_positions(&g.queue, id, &spindle.positions)
+        .unwrap();
     let refitted = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
     check_found("refitted", &refitted.cloth_object, &cloth, &[&spindle], h);
     assert!(!refitted.cloth_object.is_empty());
@@ -355,7 +357,8 @@ fn a_deformed_obstacle_is_rebuilt_on_request_and_with_the_cloth() {
     assert_eq!(refitted.cloth_object, spindle_contacts);
 
     // Back to the ball, then the cloth's rebuild: the moved obstacle is rebuilt with it.
-    det.write_obstacle_positions(&g.queue, id, &ball.positions);
+    det.write_obstacle_positions(&g.queue, id, &ball.positions)
+        .unwrap();
     det.request_rebuild();
     pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
     assert!(
@@ -364,23 +367,32 @@ fn a_deformed_obstacle_is_rebuilt_on_request_and_with_the_cloth() {
     );
 }
 
+/// vec4 positions, as an engine lays them out.
+fn words(p: &[[f32; 3]]) -> Vec<f32> {
+    p.iter().flat_map(|q| [q[0], q[1], q[2], 1.0]).collect()
+}
+
+/// An engine's storage buffer holding these words.
+fn engine_buffer(words: &[f32]) -> wgpu::Buffer {
+    let g = gpu();
+    let buffer = g.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("engine obstacle"),
+        size: 4 * words.len() as u64,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    g.queue
+        .write_buffer(&buffer, 0, bytemuck::cast_slice(words));
+    buffer
+}
+
 #[test]
 fn an_engine_buffer_obstacle_marked_moving() {
     let g = gpu();
     let h = 0.05;
     let cloth = sheet(8, 0.0);
     let ball = sphere([0.0, 0.0, -0.8], 0.3, 8, 12);
-    // vec4 positions, as an engine lays them out.
-    let words =
-        |p: &[[f32; 3]]| -> Vec<f32> { p.iter().flat_map(|q| [q[0], q[1], q[2], 1.0]).collect() };
-    let buffer = g.device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("engine obstacle"),
-        size: 16 * ball.num_vertices() as u64,
-        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    g.queue
-        .write_buffer(&buffer, 0, bytemuck::cast_slice(&words(&ball.positions)));
+    let buffer = engine_buffer(&words(&ball.positions));
     let mut det = with_obstacles(&cloth, &[], Config::new(h));
     let vb = VertexBuffer {
         buffer: &buffer,
@@ -412,6 +424,56 @@ fn an_engine_buffer_obstacle_marked_moving() {
         Err(Error::NonFiniteOnGpu) => {}
         other => panic!("expected NonFiniteOnGpu, got {other:?}"),
     }
+}
+
+/// A static engine-buffer obstacle holding a NaN before the first detect: its tree is built in
+/// the same submission as the frame, and the refit that meets the NaN must run after the
+/// frame clears the counters (a refit in the build had its flag wiped: contacts silently lost).
+#[test]
+fn a_nan_in_a_static_engine_obstacle_is_reported_on_the_building_frame() {
+    let g = gpu();
+    let cloth = sheet(8, 0.0);
+    let ball = sphere([0.0, 0.0, -0.25], 0.3, 8, 12);
+    let mut bad = words(&ball.positions);
+    bad[4] = f32::NAN;
+    let buffer = engine_buffer(&bad);
+    let mut det = with_obstacles(&cloth, &[], Config::new(0.05));
+    let vb = VertexBuffer {
+        buffer: &buffer,
+        offset_bytes: 0,
+        stride_bytes: 16,
+        num_vertices: ball.num_vertices(),
+    };
+    det.add_obstacle_vertex_buffer(&g.queue, vb, &ball.triangles)
+        .unwrap();
+    match pollster::block_on(det.detect(&g.device, &g.queue)) {
+        Err(Error::NonFiniteOnGpu) => {}
+        other => panic!("expected NonFiniteOnGpu, got {other:?}"),
+    }
+}
+
+/// Host obstacle positions are checked as the cloth's are: typed errors, no panic, nothing
+/// written.
+#[test]
+fn bad_obstacle_positions_are_typed_errors() {
+    let g = gpu();
+    let cloth = sheet(8, 0.0);
+    let ball = sphere([0.0, 0.0, -0.8], 0.3, 8, 12);
+    let mut det = with_obstacles(&cloth, &[&ball], Config::new(0.05));
+    let id = ObstacleId(0);
+    let before = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+    assert!(matches!(
+        det.write_obstacle_positions(&g.queue, id, &ball.positions[1..]),
+        Err(Error::PositionCount { .. })
+    ));
+    let mut nan = ball.positions.clone();
+    nan[3][2] = f32::NAN;
+    assert!(matches!(
+        det.write_obstacle_positions(&g.queue, id, &nan),
+        Err(Error::NonFinitePosition { vertex: 3, .. })
+    ));
+    let after = pollster::block_on(det.detect(&g.device, &g.queue)).unwrap();
+    assert_eq!(before.cloth_object, after.cloth_object);
 }
 
 #[test]

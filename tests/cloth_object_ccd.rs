@@ -87,6 +87,7 @@ fn cpu_step(cloth: Moving<'_>, obstacles: &[Moving<'_>], h: f32) -> ClothObjectC
         .map(|(b, (o, end))| (b, &o.positions[..], *end))
         .collect();
     cpu.cloth_object_ccd(&topo, (&cloth.0.positions, cloth.1), &with, h)
+        .unwrap()
 }
 
 /// The reference's cross pairs of cloth and one obstacle, keyed as `ClothObjectContacts`'
@@ -394,7 +395,7 @@ fn a_moving_obstacle_across_steps_is_refitted_on_its_swept_boxes() {
     let mut seen = Vec::new();
     for step in 0..4 {
         let next = shift(&at, [0.0, 0.0, -0.6]);
-        det.write_obstacle_positions(&g.queue, id, &at);
+        det.write_obstacle_positions(&g.queue, id, &at).unwrap();
         det.write_obstacle_end_positions(&g.queue, id, &next)
             .unwrap();
         let got = pollster::block_on(det.detect(&g.device, &g.queue))

@@ -684,6 +684,79 @@ fn nearly_parallel_crossing_edges() {
     check_against_oracle("nearly parallel crossing edges", &mesh, h);
 }
 
+/// Long slivers (width 10^U(-4.5, -3.5) of their length, needles and caps, each turned its own
+/// way), four probe vertices hovering over each one's interior at 1e-7 to 5e-7, h just past the
+/// band (δ): every probe is a sure vertex–face contact. The shared body used to take the plane
+/// projection's weights from cross products of the edges, whose rounding (~ε L² against areas of
+/// ~L w) put the projected point off by more than the band; the GPU and the mirror both missed
+/// contacts the oracle had (24 of the 64 on lavapipe). The projection now comes from a frame on
+/// the longest edge (wgsl/shared/geometry.wgsl `plane_weights`).
+#[test]
+fn slivers_with_a_vertex_hovering_just_inside_h() {
+    let mut state = 0x51_1e4u64;
+    let mut unit = move || {
+        // splitmix64: fixed cases on every machine.
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    // Layers 0.04 apart in z, coordinates below 0.8: δ = 64 ε (0.8 + h).
+    let delta = validate::band(&[[0.8, 0.0, 0.0]], 1e-5);
+    let h = (1.2 * delta + 5e-7) as f32;
+    let (mut positions, mut triangles) = (vec![], vec![]);
+    for layer in 0..16u32 {
+        let centre = glam::DVec3::new(0.0, 0.0, -0.3 + 0.04 * layer as f64);
+        let turn = glam::DQuat::from_euler(
+            glam::EulerRot::ZXY,
+            6.3 * unit(),
+            0.3 * (unit() - 0.5),
+            0.3 * (unit() - 0.5),
+        );
+        let len = 0.8 + 0.2 * unit();
+        let width = len * 10f64.powf(-4.5 + unit());
+        let along = if layer % 2 == 0 {
+            1.0
+        } else {
+            0.1 + 0.8 * unit()
+        };
+        let local = [
+            glam::DVec3::new(-0.5 * len, 0.0, 0.0),
+            glam::DVec3::new(0.5 * len, 0.0, 0.0),
+            glam::DVec3::new((along - 0.5) * len, width, 0.0),
+        ];
+        let [a, b, c] = local.map(|q| (centre + turn * q).as_vec3().as_dvec3());
+        let n = (b - a).cross(c - a).normalize();
+        triangles.push([0, 1, 2].map(|i| positions.len() as u32 + i));
+        positions.extend([a, b, c].map(|q| q.as_vec3().to_array()));
+        for probe in 0..4 {
+            // A point of the interior (weights of b and c from s, t), lifted along the normal.
+            let s = 0.15 + 0.2 * probe as f64 + 0.1 * unit();
+            let t = 0.2 + 0.6 * unit();
+            let inside = a + (b - a) * (s * (1.0 - t)) + (c - a) * (s * t);
+            let p = inside + n * (1e-7 + 4e-7 * unit());
+            let up = turn * glam::DVec3::Z * 0.004;
+            let side = [turn * glam::DVec3::X * 0.002, turn * glam::DVec3::Y * 0.002];
+            triangles.push([0, 1, 2].map(|i| positions.len() as u32 + i));
+            positions
+                .extend([p, p + up + side[0], p + up + side[1]].map(|q| q.as_vec3().to_array()));
+        }
+    }
+    let mesh = Mesh::new(positions, triangles);
+    assert!(validate::band(&mesh.positions, h) <= delta);
+    let topo = Topology::new(mesh.num_vertices(), &mesh.triangles).unwrap();
+    let oracle = brute_force::contacts(&mesh, &topo, h as f64, delta);
+    let sure = oracle
+        .vertex_face
+        .iter()
+        .filter(|c| c.1 <= h as f64 - delta)
+        .count();
+    assert!(sure >= 64, "the probes are sure contacts: {sure}");
+    // Built at the band's edge: incidental edge–edge contacts may crowd the band.
+    check_against_oracle_with("slivers", &mesh, h, false);
+}
+
 /// A device whose binding limit holds everything a scene needs but not the starting guess sized
 /// from the mesh (four edge-edge records per triangle): the guess is cut to the limit, regrowth
 /// stays within it (the largest list fills its binding exactly), and the contacts equal the CPU

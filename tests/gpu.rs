@@ -202,7 +202,7 @@ fn both_traversals_match_the_cpu_mirror() {
             let counts = pollster::block_on(det.counts(&g.device)).unwrap();
             let mut cpu = cpu::CpuPipeline::new(&topo, &mesh.positions, true);
             cpu.plan.traverse_wide = wide;
-            let (raw, _) = cpu.frame(&topo, &mesh.positions, h);
+            let raw = cpu.frame(&topo, &mesh.positions, h).unwrap();
             let want = raw.into_contacts();
             assert_eq!(
                 found.triangle_pairs, want.triangle_pairs,
@@ -247,7 +247,7 @@ fn walk_counts_at_scale() {
         let mut got = vec![];
         for wide in [false, true] {
             cpu.plan.traverse_wide = wide;
-            let (raw, _) = cpu.frame(&topo, &mesh.positions, h);
+            let raw = cpu.frame(&topo, &mesh.positions, h).unwrap();
             got.push((raw.pairs.len(), cpu.visits));
         }
         let per_leaf = |v: u64| v as f64 / topo.triangles.len() as f64;
@@ -446,6 +446,37 @@ fn bad_input_is_a_typed_error() {
             Err(Error::BadThickness(_))
         ));
     }
+}
+
+/// The CPU path checks its inputs as the GPU path does: a negative h shrank its boxes while h²
+/// stayed positive (a silent subset), and a NaN came back only as a flag.
+#[test]
+fn the_cpu_path_refuses_bad_input() {
+    let mesh = scene::folded_cloth(200, 1);
+    let topo = Topology::new(mesh.num_vertices(), &mesh.triangles).unwrap();
+    let mut cpu = cpu::CpuPipeline::new(&topo, &mesh.positions, true);
+    for h in [-0.01, f32::NAN, f32::INFINITY] {
+        assert!(matches!(
+            cpu.frame(&topo, &mesh.positions, h),
+            Err(Error::BadThickness(_))
+        ));
+    }
+    let mut nan = mesh.positions.clone();
+    nan[7][0] = f32::NAN;
+    assert!(matches!(
+        cpu.frame(&topo, &nan, 0.01),
+        Err(Error::NonFinitePosition { vertex: 7, .. })
+    ));
+    assert!(matches!(
+        cpu.frame_ccd(&topo, &mesh.positions, &nan, 0.01),
+        Err(Error::NonFinitePosition { vertex: 7, .. })
+    ));
+    assert!(matches!(
+        cpu.frame(&topo, &mesh.positions[1..], 0.01),
+        Err(Error::PositionCount { .. })
+    ));
+    let ok = cpu.frame(&topo, &mesh.positions, 0.01).unwrap();
+    assert!(!ok.pairs.is_empty());
 }
 
 #[test]

@@ -10,8 +10,10 @@
 //!   absolute coordinates, which costs it a few ulps of the coordinates (the oracle works
 //!   relative to a vertex). The third: σ is how far from degenerate the query is (2·area /
 //!   longest edge² for a triangle, the sine of the angle for two segments); an interior solve
-//!   can lose ~ε / σ of the size (either body's plane of a sliver; the shared body's Gram
-//!   denominator a·e − b² for segments, see `brute_force::distance`) and both fall back to the
+//!   can lose ~ε / σ of the size (the oracle's plane of a sliver; the shared body finds the
+//!   projection in a frame on the longest edge, within a few ε of exact there, see the f32 test
+//!   at the end; the shared body's Gram denominator a·e − b² for segments, see
+//!   `brute_force::distance`) and both fall back to the
 //!   boundary, off by at most about σ · size, so slivers and nearly parallel segments cost at
 //!   most ~sqrt(ε) · size. It is below 1e-12 · size for σ > 3.5e-3, i.e. for every query that
 //!   is not nearly degenerate.
@@ -710,4 +712,62 @@ fn the_oracle_sees_what_its_own_formulation_says() {
         assert_eq!(vf_distance(&p, 0, [1, 2, 3]), pt_oracle(&q));
         assert_eq!(ee_distance(&p, [0, 1], [2, 3]), ss_oracle(&q));
     }
+}
+
+/// The f32 body the GPU runs (its CPU mirror) against the oracle on slivers stored in f32,
+/// each with a point hovering over its interior: within the borderline band the validators
+/// use (64 ε_f32 · the largest |coordinate|, `validate::band` with h = 0), so a contact the
+/// oracle calls sure is never missed. The body before `plane_weights` (weights from cross
+/// products of the edges) failed it at case 116: 2.26e-5 against the oracle's 1.33e-6, band
+/// 9.6e-6.
+#[test]
+fn the_f32_body_stays_within_the_band_on_slivers() {
+    use selvedge::cpu::narrow_phase::f32x;
+    let mut rng = Rng(0x5_11e4);
+    let mut worst = (0.0f64, String::new());
+    for i in 0..200_000 {
+        let (a, u, w) = (rng.point() * 2.0 - 1.0, rng.dir(), rng.dir());
+        let w = (w - u * u.dot(w)).normalize();
+        let len = rng.range(0.2, 1.5);
+        let width = len * rng.pow10(-6.0, -2.0);
+        let b = a + u * len;
+        // A needle (c beside b) or a cap (c beside a point inside ab).
+        let c = a
+            + u * (len
+                * if i % 2 == 0 {
+                    1.0
+                } else {
+                    rng.range(0.05, 0.95)
+                })
+            + w * width;
+        let [a, b, c] = [a, b, c].map(|p| p.as_vec3().as_dvec3());
+        let (s, t) = (rng.unit(), rng.unit());
+        let (s, t) = if s + t > 1.0 {
+            (1.0 - s, 1.0 - t)
+        } else {
+            (s, t)
+        };
+        let k = len * rng.pow10(-7.0, -2.0) * if rng.unit() < 0.5 { -1.0 } else { 1.0 };
+        let p = (a + (b - a) * s + (c - a) * t + u.cross(w) * k)
+            .as_vec3()
+            .as_dvec3();
+        let q = [p, a, b, c];
+        let band = 64.0 * f32::EPSILON as f64 * reach(&q);
+        let dor = pt_oracle(&q);
+        let d32 = (f32x::point_triangle(p.as_vec3(), a.as_vec3(), b.as_vec3(), c.as_vec3()).0
+            as f64)
+            .sqrt();
+        let ratio = (d32 - dor).abs() / band;
+        assert!(
+            ratio <= 1.0,
+            "case {i}: oracle {dor:e}, f32 body {d32:e}, band {band:e} at {q:?}"
+        );
+        if ratio > worst.0 {
+            worst = (ratio, format!("oracle {dor:e}, f32 {d32:e}"));
+        }
+    }
+    eprintln!(
+        "f32 slivers: 200000 cases, worst |Δ| = {:.3} of the band ({})",
+        worst.0, worst.1
+    );
 }

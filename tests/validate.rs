@@ -10,7 +10,10 @@ fn reference_comparison_tells_misses_from_band_cases() {
     let h = selvedge_scenes::median_edge_length(&mesh) * 0.5;
     let topo = Topology::new(mesh.num_vertices(), &mesh.triangles).unwrap();
     let mut cpu = CpuPipeline::new(&topo, &mesh.positions, true);
-    let reference = cpu.frame(&topo, &mesh.positions, h).0.into_contacts();
+    let reference = cpu
+        .frame(&topo, &mesh.positions, h)
+        .unwrap()
+        .into_contacts();
     let band = band(&mesh.positions, h);
     let same = compare_with_reference(&reference, &reference, &mesh, h as f64, band);
     assert!(same.is_exact() && same.borderline == 0);

@@ -97,7 +97,7 @@ pub fn soak(
                 report.host_bytes_growth_outside_checks += grown(s);
             }
             let mut cpu = CpuPipeline::new(&topo, &positions, true);
-            let (raw, _) = cpu.frame(&topo, &positions, h);
+            let raw = cpu.frame(&topo, &positions, h)?;
             report.checked_frames += 1;
             // Contacts only: the detector reads no triangle pairs (`Config::read_pairs`).
             if !crate::measure::same_contacts(&raw.into_contacts(), &got) {

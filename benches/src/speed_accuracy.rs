@@ -151,7 +151,7 @@ fn scene_points(ctx: &Ctx, anim: &dyn Animation, report: &mut Report) -> Result<
         for p in &positions[1..] {
             let t0 = Instant::now();
             let mut cpu = CpuPipeline::new(&topo, p, true);
-            let (raw, _) = cpu.frame(&topo, p, h);
+            let raw = cpu.frame(&topo, p, h)?;
             let c = raw.into_contacts();
             times.push(t0.elapsed());
             found.push(keys(&c));

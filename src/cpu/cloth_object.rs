@@ -5,8 +5,9 @@
 use rayon::prelude::*;
 
 use super::narrow_phase::f32x::{point_triangle, segment_segment};
-use super::{build, r_triangle, refit, Tree};
+use super::{build, check_frame, r_triangle, refit, Tree};
 use crate::contacts::ClothObjectContacts;
+use crate::error::Result;
 use crate::sizes::{Plan, Schedule, TreeShape};
 use crate::topology::Topology;
 use crate::types::{
@@ -182,13 +183,20 @@ impl CpuObstacle {
 impl super::CpuPipeline {
     /// The cloth–object contacts at these positions, obstacles in id order, sorted (duplicates
     /// kept, so a test can count them).
+    ///
+    /// # Errors
+    /// As [`CpuPipeline::frame`](super::CpuPipeline::frame), for the cloth and each obstacle.
     pub fn cloth_object(
         &self,
         topo: &Topology,
         positions: &[[f32; 3]],
         obstacles: &[(&CpuObstacle, &[[f32; 3]])],
         h: f32,
-    ) -> ClothObjectContacts {
+    ) -> Result<ClothObjectContacts> {
+        check_frame(topo, &[positions], h)?;
+        for (o, op) in obstacles {
+            check_frame(&o.topology, &[op], h)?;
+        }
         let (nodes, _) = refit(positions, &topo.triangles, &self.tree, &self.plan, h);
         let mut raw: Raw = Default::default();
         for (id, (o, op)) in obstacles.iter().enumerate() {
@@ -213,6 +221,6 @@ impl super::CpuPipeline {
         ];
         let mut c = ClothObjectContacts::from_gpu_bytes(bytes);
         c.sort();
-        c
+        Ok(c)
     }
 }

@@ -7,8 +7,9 @@ use glam::Vec3;
 use super::ccd::{impact, Quad};
 use super::cloth_object::{narrow_phase, traverse, CpuObstacle};
 use super::narrow_phase::f32x::{point_triangle, segment_segment};
-use super::refit_swept;
+use super::{check_frame, refit_swept};
 use crate::contacts::ClothObjectContacts;
+use crate::error::Result;
 use crate::topology::Topology;
 use crate::types::{
     GpuObstacleEdgeEdgeCcd, GpuObstacleFaceVertexCcd, GpuObstacleVertexFaceCcd, ObjectPair,
@@ -120,13 +121,21 @@ impl super::CpuPipeline {
     /// The cloth–object contacts at the start of the step and the continuous impacts over it
     /// (cloth from `cloth.0` to `cloth.1`, each obstacle from its `.1` to its `.2`), obstacles
     /// in id order, sorted (duplicates kept): the GPU's `record_frame` with CCD.
+    ///
+    /// # Errors
+    /// As [`CpuPipeline::frame`](super::CpuPipeline::frame), for both ends of the cloth and
+    /// of each obstacle.
     pub fn cloth_object_ccd(
         &self,
         topo: &Topology,
         cloth: Motion<'_>,
         obstacles: &[MovingObstacle<'_>],
         h: f32,
-    ) -> ClothObjectContacts {
+    ) -> Result<ClothObjectContacts> {
+        check_frame(topo, &[cloth.0, cloth.1], h)?;
+        for (o, start, end) in obstacles {
+            check_frame(&o.topology, &[start, end], h)?;
+        }
         let (nodes, _) = refit_swept(
             cloth.0,
             Some(cloth.1),
@@ -162,6 +171,6 @@ impl super::CpuPipeline {
             bytemuck::cast_slice(&impacts.2),
         ]);
         c.sort();
-        c
+        Ok(c)
     }
 }

@@ -19,8 +19,9 @@ pub mod subdivide;
 pub mod traverse;
 
 use crate::contacts::RawContacts;
+use crate::error::{Error, Result};
 use crate::sizes::{Plan, Schedule, TreeShape};
-use crate::topology::Topology;
+use crate::topology::{check_positions, check_thickness, Topology};
 use crate::types::{Node, NONE, PAD_REL};
 
 /// A per-pair stage's loop (`narrow_phase`, `ccd`): `f` pushes each pair's records onto two
@@ -213,13 +214,18 @@ impl CpuPipeline {
     }
 
     /// Refit, traverse and narrow phase at `positions` (the per-frame part).
+    ///
+    /// # Errors
+    /// As the GPU path: a count other than the mesh's vertices ([`Error::PositionCount`]),
+    /// non-finite positions, `h` negative or not finite. Never a smaller answer.
     pub fn frame(
         &mut self,
         topo: &Topology,
         positions: &[[f32; 3]],
         h: f32,
-    ) -> (RawContacts, bool) {
-        let (nodes, finite) = refit(positions, &topo.triangles, &self.tree, &self.plan, h);
+    ) -> Result<RawContacts> {
+        check_frame(topo, &[positions], h)?;
+        let (nodes, _) = refit(positions, &topo.triangles, &self.tree, &self.plan, h);
         let (mut pairs, visits) =
             traverse::traverse(&nodes, &topo.triangles, self.plan.traverse_wide);
         self.visits = visits;
@@ -231,28 +237,28 @@ impl CpuPipeline {
             &mut pairs,
             h * h,
         );
-        (
-            RawContacts {
-                pairs,
-                vertex_face,
-                edge_edge,
-                ..Default::default()
-            },
-            finite,
-        )
+        Ok(RawContacts {
+            pairs,
+            vertex_face,
+            edge_edge,
+            ..Default::default()
+        })
     }
 
     /// The frame of a step from `start` to `end` with CCD: swept refit, traversal, the narrow
     /// phase at the start and the continuous tests over the step.
+    ///
+    /// # Errors
+    /// As [`CpuPipeline::frame`], for both ends.
     pub fn frame_ccd(
         &mut self,
         topo: &Topology,
         start: &[[f32; 3]],
         end: &[[f32; 3]],
         h: f32,
-    ) -> (RawContacts, bool) {
-        let (nodes, finite) =
-            refit_swept(start, Some(end), &topo.triangles, &self.tree, &self.plan, h);
+    ) -> Result<RawContacts> {
+        check_frame(topo, &[start, end], h)?;
+        let (nodes, _) = refit_swept(start, Some(end), &topo.triangles, &self.tree, &self.plan, h);
         let (mut pairs, visits) =
             traverse::traverse(&nodes, &topo.triangles, self.plan.traverse_wide);
         self.visits = visits;
@@ -266,15 +272,29 @@ impl CpuPipeline {
         );
         let (vertex_face_ccd, edge_edge_ccd) =
             ccd::ccd(start, end, &topo.triangles, &self.owned, &pairs, h);
-        (
-            RawContacts {
-                pairs,
-                vertex_face,
-                edge_edge,
-                vertex_face_ccd,
-                edge_edge_ccd,
-            },
-            finite,
-        )
+        Ok(RawContacts {
+            pairs,
+            vertex_face,
+            edge_edge,
+            vertex_face_ccd,
+            edge_edge_ccd,
+        })
     }
+}
+
+/// The CPU path's inputs checked as the GPU path checks them: each set of positions one per
+/// vertex of `topo`, finite, and `h` finite and >= 0 (a negative one shrinks the boxes while h²
+/// stays positive: a silent subset).
+pub(crate) fn check_frame(topo: &Topology, positions: &[&[[f32; 3]]], h: f32) -> Result<()> {
+    check_thickness(h)?;
+    for p in positions {
+        if p.len() != topo.num_vertices as usize {
+            return Err(Error::PositionCount {
+                expected: topo.num_vertices as usize,
+                got: p.len(),
+            });
+        }
+        check_positions(p)?;
+    }
+    Ok(())
 }

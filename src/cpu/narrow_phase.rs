@@ -28,8 +28,9 @@ macro_rules! distance_functions {
             }
 
             /// (squared distance, barycentric weights of the closest point). Every candidate
-            /// (plane projection when inside, nearest point of each edge) is measured to an
-            /// actual point of the triangle, so degenerate triangles stay exact.
+            /// (nearest point of each edge, plane projection when inside) is measured to an
+            /// actual point of the triangle; the projection comes from a frame on the longest
+            /// edge, so slivers stay exact too (`wgsl/shared/geometry.wgsl` says why).
             pub fn point_triangle(p: V, a: V, b: V, c: V) -> (S, [S; 3]) {
                 let tab = segment_param(p, a, b);
                 let tbc = segment_param(p, b, c);
@@ -43,22 +44,57 @@ macro_rules! distance_functions {
                 if dca < best.0 {
                     best = (dca, [tca, 0.0, 1.0 - tca]);
                 }
-                let n = (b - a).cross(c - a);
-                let nn = n.dot(n);
-                if nn > 0.0 {
-                    let wa = (b - p).cross(c - p).dot(n);
-                    let wb = (c - p).cross(a - p).dot(n);
-                    let wc = (a - p).cross(b - p).dot(n);
-                    let sum = wa + wb + wc;
-                    if wa >= 0.0 && wb >= 0.0 && wc >= 0.0 && sum > 0.0 {
-                        let w = [wa / sum, wb / sum, wc / sum];
-                        let d = dist2(p, a * w[0] + b * w[1] + c * w[2]);
-                        if d < best.0 {
-                            best = (d, w);
-                        }
+                if let Some(w) = plane_weights(p, a, b, c) {
+                    let d = dist2(p, a * w[0] + b * w[1] + c * w[2]);
+                    if d < best.0 {
+                        best = (d, w);
                     }
                 }
                 best
+            }
+
+            /// Barycentric weights of p's projection onto the plane of (a, b, c) where it
+            /// falls inside: computed for (o, o + e, t), the longest edge and the vertex
+            /// opposite, and rotated back.
+            pub fn plane_weights(p: V, a: V, b: V, c: V) -> Option<[S; 3]> {
+                let (lab, lbc, lca) = (dist2(a, b), dist2(b, c), dist2(c, a));
+                let (rot, o, e, t) = if lbc > lab && lbc >= lca {
+                    (1, b, c - b, a)
+                } else if lca > lab && lca > lbc {
+                    (2, c, a - c, b)
+                } else {
+                    (0, a, b - a, c)
+                };
+                let l2 = e.dot(e);
+                if l2 <= 0.0 {
+                    return None;
+                }
+                let l = l2.sqrt();
+                let u = e / l;
+                let tc = t - o;
+                let cu = tc.dot(u);
+                let cp = tc - u * cu;
+                let cv2 = cp.dot(cp);
+                if cv2 <= 0.0 {
+                    return None;
+                }
+                let cv = cv2.sqrt();
+                let v = cp / cv;
+                let po = p - o;
+                let pu = po.dot(u);
+                let pv = (po - u * pu).dot(v);
+                // Twice the areas of (p, o + e, t), (o, p, t), (o, o + e, p) in the (u, v) plane.
+                let w = [(cu - l) * pv - cv * (pu - l), cv * pu - cu * pv, l * pv];
+                if w.iter().any(|&x| x < 0.0) {
+                    return None;
+                }
+                let sum = w[0] + w[1] + w[2];
+                let r = [w[0] / sum, w[1] / sum, w[2] / sum];
+                Some(match rot {
+                    1 => [r[2], r[0], r[1]],
+                    2 => [r[1], r[2], r[0]],
+                    _ => r,
+                })
             }
 
             /// (squared distance, s, t) between segments [p1, q1] and [p2, q2].

@@ -164,7 +164,7 @@ impl Detector {
         check_positions(&mesh.positions)?;
         let topology = Topology::new(mesh.num_vertices(), &mesh.triangles)?;
         let id = self.add_obstacle_topology(queue, topology, None)?;
-        self.write_obstacle_positions(queue, id, &mesh.positions);
+        self.write_obstacle_positions(queue, id, &mesh.positions)?;
         Ok(id)
     }
 
@@ -342,23 +342,24 @@ impl Detector {
     /// With [`Config::ccd`](crate::Config::ccd) they are the start and the end of the step
     /// (no motion): call [`Detector::write_obstacle_end_positions`] after it to move it.
     ///
-    /// # Panics
-    /// On a wrong count, or an obstacle reading an engine's vertex buffer (write that instead
-    /// and mark it moving).
+    /// # Errors
+    /// A wrong count ([`Error::PositionCount`]), non-finite values, or an obstacle reading an
+    /// engine's vertex buffer (write that instead and mark it moving).
     pub fn write_obstacle_positions(
         &mut self,
         queue: &wgpu::Queue,
         id: ObstacleId,
         positions: &[[f32; 3]],
-    ) {
+    ) -> Result<()> {
         let ccd = self.config.ccd;
-        let o = self.host_obstacle(id, positions.len());
+        let o = self.host_obstacle(id, positions)?;
         let bytes = bytemuck::cast_slice(positions);
         queue.write_buffer(&o.buffers.positions.buffer, 0, bytes);
         if ccd {
             queue.write_buffer(&o.buffers.end_positions.buffer, 0, bytes);
         }
         o.dirty = true;
+        Ok(())
     }
 
     /// The obstacle's positions at the end of the step (CCD): within the step it moves
@@ -367,11 +368,8 @@ impl Detector {
     /// [`Detector::write_obstacle_positions`] (which sets both ends), every step it moves.
     ///
     /// # Errors
-    /// CCD off, or an obstacle reading an engine's vertex buffer (it has no motion within a
-    /// step).
-    ///
-    /// # Panics
-    /// On a wrong count.
+    /// CCD off, a wrong count, non-finite values, or an obstacle reading an engine's vertex
+    /// buffer (it has no motion within a step).
     pub fn write_obstacle_end_positions(
         &mut self,
         queue: &wgpu::Queue,
@@ -383,31 +381,30 @@ impl Detector {
                 "end positions need Config::ccd".into(),
             ));
         }
-        if !self.obstacles[id.0 as usize].buffers.positions.owned {
-            return Err(Error::BadPositionLayout(format!(
-                "obstacle {id:?} reads an engine buffer: it has no end positions"
-            )));
-        }
-        check_positions(positions)?;
-        let o = self.host_obstacle(id, positions.len());
+        let o = self.host_obstacle(id, positions)?;
         let bytes = bytemuck::cast_slice(positions);
         queue.write_buffer(&o.buffers.end_positions.buffer, 0, bytes);
         o.dirty = true;
         Ok(())
     }
 
-    /// A host-positioned obstacle taking `count` positions.
-    fn host_obstacle(&mut self, id: ObstacleId, count: usize) -> &mut Obstacle {
+    /// A host-positioned obstacle taking these positions: the right count, finite.
+    fn host_obstacle(&mut self, id: ObstacleId, positions: &[[f32; 3]]) -> Result<&mut Obstacle> {
         let o = &mut self.obstacles[id.0 as usize];
-        assert_eq!(
-            count, o.topology.num_vertices as usize,
-            "obstacle {id:?}: position count"
-        );
-        assert!(
-            o.buffers.positions.owned,
-            "obstacle {id:?} reads an engine buffer"
-        );
-        o
+        if !o.buffers.positions.owned {
+            return Err(Error::BadPositionLayout(format!(
+                "obstacle {id:?} reads an engine buffer: write that buffer instead"
+            )));
+        }
+        let expected = o.topology.num_vertices as usize;
+        if positions.len() != expected {
+            return Err(Error::PositionCount {
+                expected,
+                got: positions.len(),
+            });
+        }
+        check_positions(positions)?;
+        Ok(o)
     }
 
     /// Marks an obstacle as moving: `record_frame` refits its tree every frame and

@@ -153,8 +153,10 @@ impl Detector {
         );
     }
 
-    /// Builds and refits every obstacle tree not built yet or asked to be rebuilt (static ones
-    /// stay as built).
+    /// Builds every obstacle tree not built yet or asked to be rebuilt (static ones stay as
+    /// built) and leaves its boxes to the frame's refit: that one runs after the frame clears
+    /// the counters, so a non-finite position it meets is reported (a refit here, in a build
+    /// recorded before the frame, had its flag cleared).
     fn record_obstacle_builds(
         &mut self,
         encoder: &mut wgpu::CommandEncoder,
@@ -169,10 +171,8 @@ impl Detector {
                 None,
                 (&o.plan, &o.buffers, &o.kernels),
             );
-            let mut pass = Profiler::begin_pass(encoder, "selvedge.refit", &mut profiler);
-            record_refit(&mut pass, &o.plan, o.refit_kernel());
             o.built = true;
-            o.dirty = false;
+            o.dirty = true;
         }
     }
 

@@ -51,9 +51,9 @@ pub fn gpu_discrete(mesh: &Mesh, h: f32) -> Contacts {
 pub fn cpu_ccd(start: &Mesh, end: &[[f32; 3]], h: f32) -> Contacts {
     let topo = Topology::new(start.num_vertices(), &start.triangles).unwrap();
     let mut cpu = CpuPipeline::new(&topo, &start.positions, true);
-    let (raw, finite) = cpu.frame_ccd(&topo, &start.positions, end, h);
-    assert!(finite);
-    raw.into_contacts()
+    cpu.frame_ccd(&topo, &start.positions, end, h)
+        .unwrap()
+        .into_contacts()
 }
 
 pub fn f64s(p: &[[f32; 3]]) -> Vec<DVec3> {

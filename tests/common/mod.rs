@@ -147,8 +147,7 @@ pub fn dedup(mut c: Contacts) -> Contacts {
 pub fn cpu_contacts(mesh: &Mesh, h: f32, ownership: bool) -> (RawContacts, Contacts) {
     let topo = Topology::new(mesh.num_vertices(), &mesh.triangles).unwrap();
     let mut cpu = selvedge::cpu::CpuPipeline::new(&topo, &mesh.positions, ownership);
-    let (raw, finite) = cpu.frame(&topo, &mesh.positions, h);
-    assert!(finite);
+    let raw = cpu.frame(&topo, &mesh.positions, h).unwrap();
     (raw.clone(), raw.into_contacts())
 }
 

@@ -18,9 +18,13 @@ fn dist2(a: vec3<f32>, b: vec3<f32>) -> f32 {
 }
 
 // Squared distance from p to triangle (a, b, c) and the closest point's barycentric weights.
-// Candidates: the projection onto the plane when it falls inside, and the nearest point of each
-// edge. Every candidate is measured to an actual point of the triangle and the smallest wins, so
-// a (nearly) degenerate triangle, whose plane is rounding noise, cannot produce a wrong distance.
+// Candidates: the nearest point of each edge, and the projection onto the plane when it falls
+// inside. Every candidate is measured to an actual point of the triangle and the smallest wins.
+// The projection is found in a frame on the longest edge (u along it, v across to the third
+// vertex), not from cross products of the edges: for a sliver of length L and width w those
+// carry rounding of ~eps L^2 against areas of ~L w, the inside test failed and the distance
+// fell back to an edge, off by up to ~w^2 / 8d, past the borderline band (tests/oracle.rs
+// slivers). In the frame each term's rounding is ~eps times the lengths it multiplies.
 fn point_triangle(p: vec3<f32>, a: vec3<f32>, b: vec3<f32>, c: vec3<f32>) -> vec4<f32> {
     let tab = segment_param(p, a, b);
     let tbc = segment_param(p, b, c);
@@ -34,22 +38,70 @@ fn point_triangle(p: vec3<f32>, a: vec3<f32>, b: vec3<f32>, c: vec3<f32>) -> vec
     if (dca < best.x) {
         best = vec4<f32>(dca, tca, 0.0, 1.0 - tca);
     }
-    let n = cross(b - a, c - a);
-    let nn = dot(n, n);
-    if (nn > 0.0) {
-        let wa = dot(cross(b - p, c - p), n);
-        let wb = dot(cross(c - p, a - p), n);
-        let wc = dot(cross(a - p, b - p), n);
-        let sum = wa + wb + wc;
-        if (wa >= 0.0 && wb >= 0.0 && wc >= 0.0 && sum > 0.0) {
-            let w = vec3<f32>(wa, wb, wc) / sum;
-            let d = dist2(p, a * w.x + b * w.y + c * w.z);
-            if (d < best.x) {
-                best = vec4<f32>(d, w.x, w.y, w.z);
-            }
+    let w = plane_weights(p, a, b, c);
+    if (w.x >= 0.0) {
+        let d = dist2(p, a * w.x + b * w.y + c * w.z);
+        if (d < best.x) {
+            best = vec4<f32>(d, w.x, w.y, w.z);
         }
     }
     return best;
+}
+
+// Barycentric weights of p's projection onto the plane of (a, b, c), or (-1, 0, 0) where it
+// falls outside or the triangle has no plane. The base (o, o + e) is the longest edge, t the
+// vertex opposite; weights come out for (o, o + e, t) and are rotated back.
+fn plane_weights(p: vec3<f32>, a: vec3<f32>, b: vec3<f32>, c: vec3<f32>) -> vec3<f32> {
+    let lab = dist2(a, b);
+    let lbc = dist2(b, c);
+    let lca = dist2(c, a);
+    var rot = 0u;
+    var o = a;
+    var e = b - a;
+    var t = c;
+    if (lbc > lab && lbc >= lca) {
+        rot = 1u;
+        o = b;
+        e = c - b;
+        t = a;
+    } else if (lca > lab && lca > lbc) {
+        rot = 2u;
+        o = c;
+        e = a - c;
+        t = b;
+    }
+    let outside = vec3<f32>(-1.0, 0.0, 0.0);
+    let l2 = dot(e, e);
+    if (l2 <= 0.0) {
+        return outside;
+    }
+    let l = sqrt(l2);
+    let u = e / l;
+    let tc = t - o;
+    let cu = dot(tc, u);
+    let cp = tc - u * cu;
+    let cv2 = dot(cp, cp);
+    if (cv2 <= 0.0) {
+        return outside;
+    }
+    let cv = sqrt(cv2);
+    let v = cp / cv;
+    let po = p - o;
+    let pu = dot(po, u);
+    let pv = dot(po - u * pu, v);
+    // Twice the areas of (p, o + e, t), (o, p, t), (o, o + e, p) in the (u, v) plane.
+    let w = vec3<f32>((cu - l) * pv - cv * (pu - l), cv * pu - cu * pv, l * pv);
+    if (any(w < vec3<f32>(0.0))) {
+        return outside;
+    }
+    let r = w / (w.x + w.y + w.z);
+    if (rot == 1u) {
+        return r.zxy;
+    }
+    if (rot == 2u) {
+        return r.yzx;
+    }
+    return r;
 }
 
 // Squared distance between segments [p1, q1] and [p2, q2] and the parameters (s, t) of the

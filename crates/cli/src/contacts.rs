@@ -279,8 +279,7 @@ pub async fn ccd(
     let on_cpu = || -> Res<Contacts> {
         let mut cpu = selvedge::cpu::CpuPipeline::new(&topo, &mesh.positions, true);
         let mut c = cpu
-            .frame_ccd(&topo, &mesh.positions, &end, h)
-            .0
+            .frame_ccd(&topo, &mesh.positions, &end, h)?
             .into_contacts();
         if !obstacles.is_empty() {
             use selvedge::cpu::cloth_object::CpuObstacle;
@@ -294,7 +293,7 @@ pub async fn ccd(
                 .zip(&obstacles)
                 .map(|(b, (o, e))| (b, &o.positions[..], &e[..]))
                 .collect();
-            c.cloth_object = cpu.cloth_object_ccd(&topo, (&mesh.positions, &end), &with, h);
+            c.cloth_object = cpu.cloth_object_ccd(&topo, (&mesh.positions, &end), &with, h)?;
         }
         Ok(c)
     };
@@ -417,7 +416,7 @@ fn cpu_cloth_object(
         .zip(obstacles)
         .map(|(b, o)| (b, &o.positions[..]))
         .collect();
-    Ok(cpu.cloth_object(topo, &mesh.positions, &with, h))
+    Ok(cpu.cloth_object(topo, &mesh.positions, &with, h)?)
 }
 
 /// `--check` for the cloth–object lists: the found ones and the CPU mirror's, each exact against

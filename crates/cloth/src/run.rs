@@ -127,11 +127,11 @@ impl Run {
             let moved = self.scene.obstacle_mesh(self.step);
             self.cloth
                 .detector
-                .write_obstacle_positions(queue, id, &moved.positions);
+                .write_obstacle_positions(queue, id, &moved.positions)?;
             if let Some(g) = &mut self.cloth.guard {
                 // Where the walls end the step: the guard cannot hold kinematic walls back,
                 // so it checks the cloth's motion against their end pose (see guard.wgsl).
-                g.place_obstacle(queue, &moved);
+                g.place_obstacle(queue, &moved)?;
             }
         }
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -263,7 +263,7 @@ impl Run {
     pub fn cpu_contacts(&self, positions: &[[f32; 3]]) -> Result<selvedge::Contacts, Error> {
         let topo = Topology::new(positions.len(), &self.scene.mesh.triangles)?;
         let mut cpu = CpuPipeline::new(&topo, positions, true);
-        let mut contacts = cpu.frame(&topo, positions, self.scene.h).0.into_contacts();
+        let mut contacts = cpu.frame(&topo, positions, self.scene.h)?.into_contacts();
         if self.cloth.obstacle.is_some() {
             let obstacle = self.scene.obstacle_mesh(self.step);
             let otopo = Topology::new(obstacle.positions.len(), &obstacle.triangles)?;
@@ -273,7 +273,7 @@ impl Run {
                 positions,
                 &[(&o, &obstacle.positions[..])],
                 self.scene.h,
-            );
+            )?;
         }
         Ok(contacts)
     }

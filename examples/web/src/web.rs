@@ -307,11 +307,10 @@ pub async fn run_scene(
     let t0 = now_ms();
     let topo = Topology::new(mesh.num_vertices(), &mesh.triangles).map_err(|e| e.to_string())?;
     let mut cpu = CpuPipeline::new(&topo, &mesh.positions, det.config().ownership);
-    let (raw, finite) = cpu.frame(&topo, &mesh.positions, h);
-    if !finite {
-        return Err("the CPU path saw non-finite positions".into());
-    }
-    let cpu_contacts = raw.into_contacts();
+    let cpu_contacts = cpu
+        .frame(&topo, &mesh.positions, h)
+        .map_err(|e| format!("the CPU path: {e}"))?
+        .into_contacts();
     let cpu_ms = now_ms() - t0;
 
     Ok(Report {

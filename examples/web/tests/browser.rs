@@ -37,9 +37,9 @@ async fn gpu() -> Rc<Gpu> {
 fn cpu_contacts(mesh: &Mesh, h: f32) -> Contacts {
     let topo = Topology::new(mesh.num_vertices(), &mesh.triangles).expect("topology");
     let mut cpu = CpuPipeline::new(&topo, &mesh.positions, true);
-    let (raw, finite) = cpu.frame(&topo, &mesh.positions, h);
-    assert!(finite);
-    raw.into_contacts()
+    cpu.frame(&topo, &mesh.positions, h)
+        .expect("the CPU path")
+        .into_contacts()
 }
 
 /// Differences between two contact sets, for a readable failure.

@@ -105,11 +105,15 @@ impl Guard {
     /// The obstacle where this step ends (the scene's moving walls), static over the step:
     /// the guard stops the cloth, not the walls, so the cloth's motion is checked against the
     /// pose the walls keep.
-    pub fn place_obstacle(&mut self, queue: &wgpu::Queue, at: &Mesh) {
+    ///
+    /// # Errors
+    /// Positions the detector refuses (a count other than the walls', non-finite values).
+    pub fn place_obstacle(&mut self, queue: &wgpu::Queue, at: &Mesh) -> Result<(), Error> {
         if let Some((id, _)) = self.obstacle {
             self.detector
-                .write_obstacle_positions(queue, id, &at.positions);
+                .write_obstacle_positions(queue, id, &at.positions)?;
         }
+        Ok(())
     }
 
     fn groups(
