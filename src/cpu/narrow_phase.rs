@@ -69,22 +69,21 @@ macro_rules! distance_functions {
                 if l2 <= 0.0 {
                     return None;
                 }
-                let l = l2.sqrt();
-                let u = e / l;
+                // Coordinates scaled by |e| and |cp|: no square roots (the weights are ratios).
+                let inv = 1.0 / l2;
                 let tc = t - o;
-                let cu = tc.dot(u);
-                let cp = tc - u * cu;
-                let cv2 = cp.dot(cp);
-                if cv2 <= 0.0 {
+                let cu = tc.dot(e);
+                let cp = tc - e * (cu * inv);
+                let cv = cp.dot(cp);
+                if cv <= 0.0 {
                     return None;
                 }
-                let cv = cv2.sqrt();
-                let v = cp / cv;
                 let po = p - o;
-                let pu = po.dot(u);
-                let pv = (po - u * pu).dot(v);
-                // Twice the areas of (p, o + e, t), (o, p, t), (o, o + e, p) in the (u, v) plane.
-                let w = [(cu - l) * pv - cv * (pu - l), cv * pu - cu * pv, l * pv];
+                let pu = po.dot(e);
+                let pv = (po - e * (pu * inv)).dot(cp);
+                // Twice the areas of (p, o + e, t), (o, p, t), (o, o + e, p) in the (u, v)
+                // plane, each times |e|² |cp|² / 2.
+                let w = [(cu - l2) * pv - cv * (pu - l2), cv * pu - cu * pv, l2 * pv];
                 if w.iter().any(|&x| x < 0.0) {
                     return None;
                 }

@@ -50,7 +50,8 @@ fn point_triangle(p: vec3<f32>, a: vec3<f32>, b: vec3<f32>, c: vec3<f32>) -> vec
 
 // Barycentric weights of p's projection onto the plane of (a, b, c), or (-1, 0, 0) where it
 // falls outside or the triangle has no plane. The base (o, o + e) is the longest edge, t the
-// vertex opposite; weights come out for (o, o + e, t) and are rotated back.
+// vertex opposite; the (u, v) coordinates are kept scaled by |e| and |cp| (no square roots:
+// the weights are ratios), and the weights come out for (o, o + e, t), rotated back.
 fn plane_weights(p: vec3<f32>, a: vec3<f32>, b: vec3<f32>, c: vec3<f32>) -> vec3<f32> {
     let lab = dist2(a, b);
     let lbc = dist2(b, c);
@@ -75,22 +76,20 @@ fn plane_weights(p: vec3<f32>, a: vec3<f32>, b: vec3<f32>, c: vec3<f32>) -> vec3
     if (l2 <= 0.0) {
         return outside;
     }
-    let l = sqrt(l2);
-    let u = e / l;
+    let inv = 1.0 / l2;
     let tc = t - o;
-    let cu = dot(tc, u);
-    let cp = tc - u * cu;
-    let cv2 = dot(cp, cp);
-    if (cv2 <= 0.0) {
+    let cu = dot(tc, e);
+    let cp = tc - e * (cu * inv);
+    let cv = dot(cp, cp);
+    if (cv <= 0.0) {
         return outside;
     }
-    let cv = sqrt(cv2);
-    let v = cp / cv;
     let po = p - o;
-    let pu = dot(po, u);
-    let pv = dot(po - u * pu, v);
-    // Twice the areas of (p, o + e, t), (o, p, t), (o, o + e, p) in the (u, v) plane.
-    let w = vec3<f32>((cu - l) * pv - cv * (pu - l), cv * pu - cu * pv, l * pv);
+    let pu = dot(po, e);
+    let pv = dot(po - e * (pu * inv), cp);
+    // Twice the areas of (p, o + e, t), (o, p, t), (o, o + e, p) in the (u, v) plane, each
+    // times |e|^2 |cp|^2 / 2.
+    let w = vec3<f32>((cu - l2) * pv - cv * (pu - l2), cv * pu - cu * pv, l2 * pv);
     if (any(w < vec3<f32>(0.0))) {
         return outside;
     }
