@@ -841,8 +841,9 @@ mod tests {
         assert_eq!(steps(&l0.sort), 1 + 2 + 3 + 4 + 5);
         let axes = p.axis_split.as_ref().unwrap();
         assert_eq!(axes.radix.len(), RADIX_PASSES as usize);
-        // 36,000 triangles: 18 tiles per array.
-        assert!(axes.radix.iter().all(|d| d.groups == [54, 1]));
+        // 36,000 triangles: one workgroup per tile of each array.
+        let groups = 3 * 36_000u32.div_ceil(RADIX_TILE);
+        assert!(axes.radix.iter().all(|d| d.groups == [groups, 1]));
         let shifts: Vec<_> = axes
             .radix
             .iter()
