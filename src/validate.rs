@@ -127,10 +127,18 @@ impl Comparison {
     }
 }
 
-/// The borderline band for a mesh: a few f32 ulps of the scene scale (max |coordinate| + h).
-pub fn band(positions: &[[f32; 3]], h: f32) -> f64 {
-    let scale = positions
+/// The borderline band for meshes tested together (a cloth and its obstacles): a few f32 ulps of
+/// the scene scale, the largest |coordinate| of a vertex some triangle uses + h. A vertex no
+/// triangle uses takes part in no test, so a stray one far away does not widen the band.
+pub fn band(meshes: &[&Mesh], h: f32) -> f64 {
+    let scale = meshes
         .iter()
+        .flat_map(|m| {
+            m.triangles
+                .iter()
+                .flatten()
+                .map(|&v| m.positions[v as usize])
+        })
         .flatten()
         .fold(0.0f32, |m, x| m.max(x.abs())) as f64
         + h as f64;

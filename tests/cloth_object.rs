@@ -123,10 +123,9 @@ fn check_found(
     h: f32,
 ) {
     assert!(gpu_found.is_canonical(), "{name}: GPU lists not canonical");
-    let mut all = cloth.positions.clone();
-    obstacles
-        .iter()
-        .for_each(|o| all.extend_from_slice(&o.positions));
+    let all: Vec<&Mesh> = std::iter::once(cloth)
+        .chain(obstacles.iter().copied())
+        .collect();
     let band = selvedge::validate::band(&all, h);
     let oracle = brute_force::cloth_object(cloth, obstacles, h as f64, band);
     let cpu = cpu_cloth_object(cloth, obstacles, h);

@@ -277,7 +277,7 @@ fn pair_explosion_regrows_to_brute_force_or_reports_exact_count() {
     let h = 2.0 * scene::median_edge_length(&mesh);
     let initial = Capacities::for_triangles(mesh.num_triangles() as u32);
     let topo = Topology::new(mesh.num_vertices(), &mesh.triangles).unwrap();
-    let band = validate::band(&mesh.positions, h);
+    let band = validate::band(&[&mesh], h);
     let oracle = brute_force::contacts(&mesh, &topo, h as f64, band);
     let contacts = oracle.vertex_face.len() + oracle.edge_edge.len();
     eprintln!(
@@ -703,7 +703,10 @@ fn slivers_with_a_vertex_hovering_just_inside_h() {
         ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
     };
     // Layers 0.04 apart in z, coordinates below 0.8: δ = 64 ε (0.8 + h).
-    let delta = validate::band(&[[0.8, 0.0, 0.0]], 1e-5);
+    let delta = validate::band(
+        &[&Mesh::new(vec![[0.8, 0.0, 0.0]; 3], vec![[0, 1, 2]])],
+        1e-5,
+    );
     let h = (1.2 * delta + 5e-7) as f32;
     let (mut positions, mut triangles) = (vec![], vec![]);
     for layer in 0..16u32 {
@@ -744,7 +747,7 @@ fn slivers_with_a_vertex_hovering_just_inside_h() {
         }
     }
     let mesh = Mesh::new(positions, triangles);
-    assert!(validate::band(&mesh.positions, h) <= delta);
+    assert!(validate::band(&[&mesh], h) <= delta);
     let topo = Topology::new(mesh.num_vertices(), &mesh.triangles).unwrap();
     let oracle = brute_force::contacts(&mesh, &topo, h as f64, delta);
     let sure = oracle

@@ -14,7 +14,7 @@ fn reference_comparison_tells_misses_from_band_cases() {
         .frame(&topo, &mesh.positions, h)
         .unwrap()
         .into_contacts();
-    let band = band(&mesh.positions, h);
+    let band = band(&[&mesh], h);
     let same = compare_with_reference(&reference, &reference, &mesh, h as f64, band);
     assert!(same.is_exact() && same.borderline == 0);
 
@@ -42,4 +42,32 @@ fn reference_comparison_tells_misses_from_band_cases() {
     found.vertex_face.push(VertexFace { vertex: v, ..far });
     let c = compare_with_reference(&found, &reference, &mesh, h as f64, band);
     assert_eq!((c.missing.len(), c.extra.len()), (1, 1), "{c:?}");
+}
+
+#[test]
+fn band_follows_the_vertices_triangles_use() {
+    let mut mesh = selvedge_scenes::folded_cloth(2_000, 1);
+    let h = 0.01;
+    let scale = mesh
+        .positions
+        .iter()
+        .flatten()
+        .fold(0f32, |m, x| m.max(x.abs()));
+    let tight = band(&[&mesh], h);
+    assert_eq!(
+        tight,
+        64.0 * f32::EPSILON as f64 * (scale as f64 + h as f64)
+    );
+    // A vertex no triangle uses, far away: no test reads it, so the band stays.
+    mesh.positions.push([1e4, 0.0, 0.0]);
+    assert_eq!(band(&[&mesh], h), tight);
+    // An obstacle tested with the cloth widens it to its own scale.
+    let far = selvedge::Mesh::new(
+        vec![[0.0, 0.0, 50.0], [1.0, 0.0, 50.0], [0.0, 1.0, 50.0]],
+        vec![[0, 1, 2]],
+    );
+    assert_eq!(
+        band(&[&mesh, &far], h),
+        64.0 * f32::EPSILON as f64 * (50.0 + h as f64)
+    );
 }

@@ -191,7 +191,7 @@ impl Ctx {
         cpu: &Contacts,
         reference: Reference,
     ) -> Accuracy {
-        let band = validate::band(&mesh.positions, h);
+        let band = validate::band(&[mesh], h);
         if reference == Reference::Auto && mesh.num_triangles() <= self.opts.max_oracle {
             let topo = Topology::new(mesh.num_vertices(), &mesh.triangles).expect("valid scene");
             let oracle = brute_force::contacts(mesh, &topo, h as f64, band);

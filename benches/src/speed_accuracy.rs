@@ -93,8 +93,8 @@ fn truth(
     positions: &[Vec<[f32; 3]>],
     h: f32,
 ) -> (Vec<Truth>, Vec<Duration>) {
-    let band = validate::band(&positions[0], h);
     let mesh_at = |p: &[[f32; 3]]| Mesh::new(p.to_vec(), rest.triangles.clone());
+    let band = validate::band(&[&mesh_at(&positions[0])], h);
     let (mut out, mut times) = (vec![], vec![]);
     for f in 1..positions.len() {
         let t0 = Instant::now();

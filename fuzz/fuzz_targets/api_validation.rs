@@ -33,7 +33,7 @@ fuzz_target!(|data: &[u8]| {
     assert!(finite);
     assert_eq!(raw.duplicates(), 0);
     let found = raw.into_contacts();
-    let band = selvedge::validate::band(&positions, h);
+    let band = selvedge::validate::band(&[&mesh], h);
     let oracle = selvedge::cpu::brute_force::contacts(&mesh, &topo, h as f64, band);
     let cmp = selvedge::validate::compare_with_oracle(&found, &oracle, band);
     assert!(cmp.is_exact(), "{:?} {:?}", cmp.missing.first(), cmp.extra.first());

@@ -172,7 +172,7 @@ pub fn check_against_oracle(name: &str, mesh: &Mesh, h: f32) {
 /// (quantized coordinates at h = 0 put most contacts at d = h exactly).
 pub fn check_against_oracle_with(name: &str, mesh: &Mesh, h: f32, band_share: bool) {
     let topo = Topology::new(mesh.num_vertices(), &mesh.triangles).unwrap();
-    let band = selvedge::validate::band(&mesh.positions, h);
+    let band = selvedge::validate::band(&[mesh], h);
     let oracle = brute_force::contacts(mesh, &topo, h as f64, band);
     let (graw, g) = gpu_contacts(mesh, Config::new(h));
     let (_, c) = cpu_contacts(mesh, h, true);

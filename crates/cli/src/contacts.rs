@@ -140,7 +140,7 @@ pub async fn run(
     };
     println!("{} in {} total", counts(&found), ms(t0.elapsed()));
     if check {
-        let band = selvedge::validate::band(&mesh.positions, h);
+        let band = selvedge::validate::band(&[mesh], h);
         let t = Instant::now();
         let oracle = selvedge::cpu::brute_force::contacts(mesh, &topo, h as f64, band);
         let cmp = selvedge::validate::compare_with_oracle(&found, &oracle, band);
@@ -428,10 +428,9 @@ fn check_cloth_object(
     found: &Contacts,
     h: f32,
 ) -> Res<()> {
-    let mut all = mesh.positions.clone();
-    obstacles
-        .iter()
-        .for_each(|o| all.extend_from_slice(&o.positions));
+    let all: Vec<&Mesh> = std::iter::once(mesh)
+        .chain(obstacles.iter().copied())
+        .collect();
     let band = selvedge::validate::band(&all, h);
     let oracle = selvedge::cpu::brute_force::cloth_object(mesh, obstacles, h as f64, band);
     let mirror = cpu_cloth_object(topo, mesh, obstacles, h)?;

@@ -294,8 +294,7 @@ fn against_oracle(
 ) -> (Comparison, f64) {
     let cloth = selvedge::Mesh::new(positions.to_vec(), run.scene.mesh.triangles.clone());
     let h = run.scene.h;
-    let mut all: Vec<[f32; 3]> = positions.to_vec();
-    all.extend(obstacle.iter().flat_map(|o| o.positions.iter().copied()));
+    let all: Vec<&selvedge::Mesh> = std::iter::once(&cloth).chain(obstacle).collect();
     let band = validate::band(&all, h);
     let topo =
         selvedge::Topology::new(cloth.num_vertices(), &cloth.triangles).expect("valid cloth");
