@@ -94,11 +94,13 @@ fn truth(
     h: f32,
 ) -> (Vec<Truth>, Vec<Duration>) {
     let mesh_at = |p: &[[f32; 3]]| Mesh::new(p.to_vec(), rest.triangles.clone());
-    let band = validate::band(&[&mesh_at(&positions[0])], h);
     let (mut out, mut times) = (vec![], vec![]);
     for f in 1..positions.len() {
+        // The band of this frame's scale (the cloth moves).
+        let mesh = mesh_at(&positions[f]);
+        let band = validate::band(&[&mesh], h);
         let t0 = Instant::now();
-        let o = brute_force::contacts(&mesh_at(&positions[f]), topo, h as f64, band);
+        let o = brute_force::contacts(&mesh, topo, h as f64, band);
         times.push(t0.elapsed());
         let travel = positions[f - 1]
             .iter()
