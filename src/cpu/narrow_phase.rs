@@ -82,7 +82,7 @@ macro_rules! distance_functions {
                 let pu = po.dot(e);
                 let pv = (po - e * (pu * inv)).dot(cp);
                 // Twice the areas of (p, o + e, t), (o, p, t), (o, o + e, p) in the (u, v)
-                // plane, each times |e|² |cp|² / 2.
+                // plane, each times |e| |cp| (u scaled by |e|, v by |cp|).
                 let w = [(cu - l2) * pv - cv * (pu - l2), cv * pu - cu * pv, l2 * pv];
                 if w.iter().any(|&x| x < 0.0) {
                     return None;

@@ -88,7 +88,7 @@ fn plane_weights(p: vec3<f32>, a: vec3<f32>, b: vec3<f32>, c: vec3<f32>) -> vec3
     let pu = dot(po, e);
     let pv = dot(po - e * (pu * inv), cp);
     // Twice the areas of (p, o + e, t), (o, p, t), (o, o + e, p) in the (u, v) plane, each
-    // times |e|^2 |cp|^2 / 2.
+    // times |e| |cp| (u scaled by |e|, v by |cp|).
     let w = vec3<f32>((cu - l2) * pv - cv * (pu - l2), cv * pu - cu * pv, l2 * pv);
     if (any(w < vec3<f32>(0.0))) {
         return outside;
