@@ -129,9 +129,14 @@ impl ClothObjectContacts {
     /// [`Self::from_gpu_bytes`] into these lists, reusing their allocations (the CCD lists
     /// are left as they are).
     pub fn fill_from_gpu_bytes(&mut self, bytes: [&[u8]; 3]) {
+        self.put_gpu_bytes(bytes, Put::Replace);
+    }
+
+    pub(crate) fn put_gpu_bytes(&mut self, bytes: [&[u8]; 3], put: Put) {
         records_into(
             bytes[0],
             &mut self.vertex_face,
+            put,
             |c: GpuObstacleVertexFace| ObstacleVertexFace {
                 vertex: c.v,
                 obstacle: c.obstacle,
@@ -143,6 +148,7 @@ impl ClothObjectContacts {
         records_into(
             bytes[1],
             &mut self.face_vertex,
+            put,
             |c: GpuObstacleFaceVertex| ObstacleFaceVertex {
                 face: c.f,
                 obstacle: c.obstacle,
@@ -151,25 +157,33 @@ impl ClothObjectContacts {
                 barycentric: c.bary,
             },
         );
-        records_into(bytes[2], &mut self.edge_edge, |c: GpuObstacleEdgeEdge| {
-            ObstacleEdgeEdge {
+        records_into(
+            bytes[2],
+            &mut self.edge_edge,
+            put,
+            |c: GpuObstacleEdgeEdge| ObstacleEdgeEdge {
                 a: c.a,
                 obstacle: c.obstacle,
                 b: c.b,
                 distance: c.dist,
                 s: c.s,
                 t: c.t,
-            }
-        });
+            },
+        );
     }
 
     /// The continuous impacts from the GPU's records (vertex–face, face–vertex, edge–edge),
     /// converted as they are (no sort, no dedup; `cloth_object_order` ordered them), reusing
     /// the lists' allocations.
     pub fn fill_ccd_from_gpu_bytes(&mut self, bytes: [&[u8]; 3]) {
+        self.put_ccd_gpu_bytes(bytes, Put::Replace);
+    }
+
+    pub(crate) fn put_ccd_gpu_bytes(&mut self, bytes: [&[u8]; 3], put: Put) {
         records_into(
             bytes[0],
             &mut self.vertex_face_ccd,
+            put,
             |c: GpuObstacleVertexFaceCcd| ObstacleVertexFaceCcd {
                 vertex: c.v,
                 obstacle: c.obstacle,
@@ -181,6 +195,7 @@ impl ClothObjectContacts {
         records_into(
             bytes[1],
             &mut self.face_vertex_ccd,
+            put,
             |c: GpuObstacleFaceVertexCcd| ObstacleFaceVertexCcd {
                 face: c.f,
                 obstacle: c.obstacle,
@@ -192,6 +207,7 @@ impl ClothObjectContacts {
         records_into(
             bytes[2],
             &mut self.edge_edge_ccd,
+            put,
             |c: GpuObstacleEdgeEdgeCcd| ObstacleEdgeEdgeCcd {
                 a: c.a,
                 obstacle: c.obstacle,
@@ -404,7 +420,7 @@ fn edge_edge_ccd(c: GpuEdgeEdgeCcd) -> EdgeEdgeCcd {
 /// Records of type `T` packed in `bytes` (any alignment: a mapped GPU range), each read once.
 fn records<T: bytemuck::Pod, U: Copy + Send>(bytes: &[u8], f: impl Fn(T) -> U + Sync) -> Vec<U> {
     let mut out = Vec::new();
-    records_into(bytes, &mut out, f);
+    records_into(bytes, &mut out, Put::Replace, f);
     out
 }
 
@@ -414,28 +430,40 @@ fn records<T: bytemuck::Pod, U: Copy + Send>(bytes: &[u8], f: impl Fn(T) -> U + 
 #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
 const PARALLEL_CHUNK: usize = 8192;
 
-/// [`records`] into `out`, replacing what it held and keeping its allocation: a list refilled
-/// every frame touches no fresh pages (at millions of records, the page faults of a new
-/// allocation cost more than the copy).
+/// Whether [`records_into`] replaces what a list held or appends to it (a readback in chunks
+/// appends each chunk's records in order).
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Put {
+    Replace,
+    Append,
+}
+
+/// [`records`] into `out` per `put`, keeping its allocation: a list refilled every frame
+/// touches no fresh pages (at millions of records, the page faults of a new allocation cost
+/// more than the copy).
 fn records_into<T: bytemuck::Pod, U: Copy + Send>(
     bytes: &[u8],
     out: &mut Vec<U>,
+    put: Put,
     f: impl Fn(T) -> U + Sync,
 ) {
+    if put == Put::Replace {
+        out.clear();
+    }
     let size = std::mem::size_of::<T>();
     let convert = |c: &[u8]| f(bytemuck::pod_read_unaligned(c));
     #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
     if bytes.len() >= 2 * PARALLEL_CHUNK * size {
         use rayon::prelude::*;
-        // Written in place, in parallel (a fresh list's page faults too).
-        bytes
-            .par_chunks_exact(size)
-            .with_min_len(PARALLEL_CHUNK)
-            .map(convert)
-            .collect_into_vec(out);
+        // Written in place past the list's end, in parallel (a fresh list's page faults too).
+        out.par_extend(
+            bytes
+                .par_chunks_exact(size)
+                .with_min_len(PARALLEL_CHUNK)
+                .map(convert),
+        );
         return;
     }
-    out.clear();
     out.extend(bytes.chunks_exact(size).map(convert));
 }
 
@@ -486,6 +514,17 @@ impl RawContacts {
 }
 
 impl Contacts {
+    /// Every list's records in readback order (the five self lists, the cloth–object lists,
+    /// then their CCD lists), converted as they are, per `put`.
+    pub(crate) fn put_all_gpu_bytes(&mut self, b: [&[u8]; 11], put: Put) {
+        self.put_gpu_bytes([b[0], b[1], b[2], b[3], b[4]], put);
+        self.cloth_object.put_gpu_bytes([b[5], b[6], b[7]], put);
+        self.cloth_object
+            .put_ccd_gpu_bytes([b[8], b[9], b[10]], put);
+    }
+}
+
+impl Contacts {
     /// Lists already in canonical order on the GPU, converted as they are (no sort, no dedup).
     pub fn from_gpu_bytes(bytes: ListBytes<'_>) -> Self {
         let mut c = Self::default();
@@ -496,15 +535,19 @@ impl Contacts {
     /// [`Self::from_gpu_bytes`] into these lists, reusing their allocations (`cloth_object` is
     /// left as it is).
     pub fn fill_from_gpu_bytes(&mut self, bytes: ListBytes<'_>) {
-        records_into(bytes[0], &mut self.triangle_pairs, pair);
-        records_into(bytes[1], &mut self.vertex_face, |c: GpuVertexFace| {
+        self.put_gpu_bytes(bytes, Put::Replace);
+    }
+
+    pub(crate) fn put_gpu_bytes(&mut self, bytes: ListBytes<'_>, put: Put) {
+        records_into(bytes[0], &mut self.triangle_pairs, put, pair);
+        records_into(bytes[1], &mut self.vertex_face, put, |c: GpuVertexFace| {
             vertex_face(&c)
         });
-        records_into(bytes[2], &mut self.edge_edge, |c: GpuEdgeEdge| {
+        records_into(bytes[2], &mut self.edge_edge, put, |c: GpuEdgeEdge| {
             edge_edge(&c)
         });
-        records_into(bytes[3], &mut self.vertex_face_ccd, vertex_face_ccd);
-        records_into(bytes[4], &mut self.edge_edge_ccd, edge_edge_ccd);
+        records_into(bytes[3], &mut self.vertex_face_ccd, put, vertex_face_ccd);
+        records_into(bytes[4], &mut self.edge_edge_ccd, put, edge_edge_ccd);
     }
 
     /// Sorts every list into canonical order on the host (duplicates kept).

@@ -107,18 +107,31 @@ pub async fn request_device(
 /// Waits for submitted work and runs map callbacks (native); a no-op on the web, where the
 /// browser drives callbacks.
 pub fn poll_wait(device: &wgpu::Device) -> Result<()> {
+    poll_until(device, None)
+}
+
+/// Blocks until `submission` (None: the last one) has run and its callbacks have been invoked;
+/// on the web a no-op (the browser runs them).
+///
+/// # Errors
+/// [`Error::Poll`] (device lost).
+pub fn poll_until(device: &wgpu::Device, submission: Option<wgpu::SubmissionIndex>) -> Result<()> {
     device
-        .poll(wgpu::PollType::wait_indefinitely())
+        .poll(wgpu::PollType::Wait {
+            submission_index: submission,
+            timeout: None,
+        })
         .map(|_| ())
         .map_err(|e| Error::Poll(e.to_string()))
 }
 
-/// Maps `buffer[..size]` of every part for reading, with one wait for all of them (one round
-/// trip). Parts of size 0 are skipped. The caller reads the mapped ranges, then unmaps.
-///
-/// # Errors
-/// [`Error::Map`] if a mapping fails (device lost), [`Error::Poll`].
-pub async fn map_read(device: &wgpu::Device, parts: &[(&wgpu::Buffer, u64)]) -> Result<()> {
+/// Mappings requested by [`request_maps`], one receiver each.
+pub type PendingMaps =
+    Vec<futures_channel::oneshot::Receiver<std::result::Result<(), wgpu::BufferAsyncError>>>;
+
+/// Requests the mapping of `buffer[..size]` of every part for reading (parts of size 0 are
+/// skipped); [`finish_maps`] waits for them.
+pub fn request_maps(parts: &[(&wgpu::Buffer, u64)]) -> PendingMaps {
     let mut pending = Vec::new();
     for &(buffer, size) in parts.iter().filter(|p| p.1 > 0) {
         let (tx, rx) = futures_channel::oneshot::channel();
@@ -129,12 +142,33 @@ pub async fn map_read(device: &wgpu::Device, parts: &[(&wgpu::Buffer, u64)]) -> 
             });
         pending.push(rx);
     }
-    poll_wait(device)?;
+    pending
+}
+
+/// Waits until `submission` (None: the last one) has run, then for every mapping in `pending`.
+///
+/// # Errors
+/// [`Error::Map`] if a mapping fails (device lost), [`Error::Poll`].
+pub async fn finish_maps(
+    device: &wgpu::Device,
+    submission: Option<wgpu::SubmissionIndex>,
+    pending: PendingMaps,
+) -> Result<()> {
+    poll_until(device, submission)?;
     for rx in pending {
         rx.await
             .map_err(|_| Error::Poll("map callback dropped".into()))??;
     }
     Ok(())
+}
+
+/// Maps `buffer[..size]` of every part for reading, with one wait for all of them (one round
+/// trip). Parts of size 0 are skipped. The caller reads the mapped ranges, then unmaps.
+///
+/// # Errors
+/// [`Error::Map`] if a mapping fails (device lost), [`Error::Poll`].
+pub async fn map_read(device: &wgpu::Device, parts: &[(&wgpu::Buffer, u64)]) -> Result<()> {
+    finish_maps(device, None, request_maps(parts)).await
 }
 
 /// Maps `buffer[..size]` for reading and copies it out.

@@ -56,7 +56,7 @@ pub use contacts::{
 };
 pub use detector::{
     ClothObjectBuffers, ContactsView, Counts, DetectPhases, Detector, FrameId, ObstacleBuffers,
-    ObstacleId, OutputBuffers, VertexBuffer,
+    ObstacleId, OutputBuffers, VertexBuffer, READBACK_CHUNKS,
 };
 pub use error::{Error, Result};
 pub use mesh::Mesh;

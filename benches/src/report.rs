@@ -137,10 +137,10 @@ fn headline(s: &mut String, r: &Report) {
             acc(&x.accuracy)
         );
     }
-    let _ = writeln!(s, "\nWhere `detect_into()`'s host time goes (`Detector::last_detect_phases`, medians of the same calls): record = recording and submitting the frame and the records' copy; wait = until the GPU has run both and the counters and records are mapped; convert = the mapped records into the caller's lists. Frame wall = the frame alone submitted and waited for (no records copied), so wait − frame wall ≈ the records' copy and mapping. Beside them `detect_view()` (the same frame, its records read in place in the mapped buffers: no conversion; reading them is the caller's), and `detect_view()` reading one word of every record before it drops the view (what a caller that walks them once pays: against convert, reading the mapping against converting it), interleaved call for call with the same calls, median (min). All times in ms.\n");
+    let _ = writeln!(s, "\nWhere `detect_into()`'s host time goes (`Detector::last_detect_phases`, medians of the same calls): record = recording and submitting the frame and the records' copy; wait = until the GPU has run both and the counters and records are mapped; convert = the mapped records into the caller's lists. Frame wall = the frame alone submitted and waited for (no records copied), so wait − frame wall ≈ the records' copy and mapping. Beside them `detect_view()` (the same frame, its records read in place in the mapped buffers: no conversion; reading them is the caller's), and `detect_view()` reading one word of every record before it drops the view (what a caller that walks them once pays: against convert, reading the mapping against converting it), interleaved call for call with the same calls, median (min). Last, `detect_into()` with its records read back in one submission (`Config::readback_chunk` = 0) against the default, which past 8 MiB of records copies them in up to 8 chunks, each in its own submission, and converts one while the GPU copies the next: the same calls interleaved, median (min), with the one-submission calls' wait and convert. All times in ms.\n");
     let _ = writeln!(
         s,
-        "| scene | triangles | contacts | record | wait | convert | frame wall | GPU frame | detect_view() | detect_view() + read |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+        "| scene | triangles | contacts | record | wait | convert | frame wall | GPU frame | detect_view() | detect_view() + read | chunks | detect_into() | one submission | its wait | its convert |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
     );
     let rows = r
         .peer_scenes
@@ -162,7 +162,7 @@ fn headline(s: &mut String, r: &Report) {
         let [record, wait, convert] = fig.detect_phases_ms;
         let _ = writeln!(
             s,
-            "| {scene} | {triangles} | {contacts} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {scene} | {triangles} | {contacts} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             f(record),
             f(wait),
             f(convert),
@@ -170,6 +170,11 @@ fn headline(s: &mut String, r: &Report) {
             f(fig.gpu_frame_ms),
             mm(fig.detect_view_ms, fig.detect_view_min_ms),
             mm(fig.detect_view_read_ms, fig.detect_view_read_min_ms),
+            fig.readback_chunks,
+            mm(fig.detect_wall_ms, fig.detect_wall_min_ms),
+            mm(fig.detect_whole_ms, fig.detect_whole_min_ms),
+            f(fig.detect_whole_phases_ms[1]),
+            f(fig.detect_whole_phases_ms[2]),
         );
     }
 }

@@ -62,6 +62,13 @@ pub struct FrameFigures {
     pub detect_view_read_min_ms: f64,
     /// Medians of `detect_into`'s phases: record + submit, wait (GPU, copy, mapping), convert.
     pub detect_phases_ms: [f64; 3],
+    /// `detect_into()` with the records in one submission (`Config::readback_chunk` 0),
+    /// interleaved with `detect_wall`'s calls, and its phases.
+    pub detect_whole_ms: f64,
+    pub detect_whole_min_ms: f64,
+    pub detect_whole_phases_ms: [f64; 3],
+    /// Readback submissions of `detect_wall`'s last call (1 + the chunks past the first).
+    pub readback_chunks: u32,
     pub detect_runs: usize,
     /// Submit-and-wait trips per `detect` (1 + second trips per call).
     pub round_trips: f64,
@@ -99,6 +106,10 @@ impl FrameFigures {
             detect_view_read_ms: ms(detect.view_read.median),
             detect_view_read_min_ms: ms(detect.view_read.min),
             detect_phases_ms: detect.phases.each_ref().map(|p| ms(p.median)),
+            detect_whole_ms: ms(detect.whole.median),
+            detect_whole_min_ms: ms(detect.whole.min),
+            detect_whole_phases_ms: detect.whole_phases.each_ref().map(|p| ms(p.median)),
+            readback_chunks: detect.readback_chunks,
             detect_runs: detect.wall.runs,
             round_trips: detect.round_trips,
             host_sorts_per_detect: detect.host_sorts,

@@ -369,7 +369,7 @@ async fn time_gpu_in(
     let mut rounds: [Vec<Vec<Duration>>; 4] = Default::default();
     let (t0, mut done) = (Instant::now(), 0);
     for _ in 0..sampling.rounds {
-        let mut this: [Vec<Duration>; 4] = Default::default();
+        let mut this: [Vec<Duration>; 5] = Default::default();
         for _ in 0..sampling.per_round() {
             if sampling.spent(t0, done) {
                 break;
@@ -440,6 +440,14 @@ pub struct DetectTimes {
     pub view_read: Stat,
     /// `wall`'s calls by phase ([`selvedge::DetectPhases`]): record, wait, convert.
     pub phases: [Stat; 3],
+    /// `detect_into` with the records read back in one submission
+    /// ([`selvedge::Config::readback_chunk`] 0), interleaved the same way: against `wall`, what
+    /// the chunked readback saves (the same where the records fit one chunk).
+    pub whole: Stat,
+    /// `whole`'s calls by phase.
+    pub whole_phases: [Stat; 3],
+    /// Chunks the last `wall` call read its records in.
+    pub readback_chunks: u32,
     /// Submit-and-wait trips per call: 1 + the second trips the timed calls needed, per call.
     pub round_trips: f64,
     /// Calls that ordered their results on the host (the adapter cut the GPU ordering short),
@@ -472,10 +480,18 @@ enum Call {
     View,
     /// `detect_view`, a word of every record read.
     ViewRead,
+    /// `detect_into` with the records in one submission, refilling a second `Contacts`.
+    Whole,
 }
 
 impl Call {
-    const ALL: [Call; 4] = [Call::Into, Call::Fresh, Call::View, Call::ViewRead];
+    const ALL: [Call; 5] = [
+        Call::Into,
+        Call::Fresh,
+        Call::View,
+        Call::ViewRead,
+        Call::Whole,
+    ];
 }
 
 /// Times `detect` on a built (or not yet built) detector: warm-up per `sampling` plus two
@@ -499,13 +515,17 @@ pub async fn time_detect(
         },
     };
     let mut contacts = det.detect(device, queue).await?;
+    let mut whole_contacts = contacts.clone();
+    let chunk = det.config().readback_chunk;
     let (trips0, sorts0) = (det.second_trips(), det.host_sorts());
     // Per call kind (see `Call`), its rounds of timed calls.
-    let mut rounds: [Vec<Vec<Duration>>; 4] = Default::default();
+    let mut rounds: [Vec<Vec<Duration>>; 5] = Default::default();
     let mut phases: [Vec<Duration>; 3] = Default::default();
+    let mut whole_phases: [Vec<Duration>; 3] = Default::default();
+    let mut readback_chunks = 1;
     let (started, mut done) = (Instant::now(), 0);
     for _ in 0..sampling.rounds {
-        let mut this: [Vec<Duration>; 4] = Default::default();
+        let mut this: [Vec<Duration>; 5] = Default::default();
         for _ in 0..sampling.per_round() {
             if sampling.spent(started, done) {
                 break;
@@ -524,13 +544,25 @@ pub async fn time_detect(
                             &det.detect_view(device, queue).await?,
                         ));
                     }
+                    Call::Whole => {
+                        det.set_readback_chunk(0);
+                        let r = det.detect_into(device, queue, &mut whole_contacts).await;
+                        det.set_readback_chunk(chunk);
+                        r?;
+                    }
                 }
                 times.push(t0.elapsed());
-                if call == Call::Into {
-                    let p = det.last_detect_phases();
-                    for (all, d) in phases.iter_mut().zip([p.record, p.wait, p.convert]) {
-                        all.push(d);
+                let p = det.last_detect_phases();
+                let into = match call {
+                    Call::Into => {
+                        readback_chunks = p.readback_chunks;
+                        &mut phases
                     }
+                    Call::Whole => &mut whole_phases,
+                    _ => continue,
+                };
+                for (all, d) in into.iter_mut().zip([p.record, p.wait, p.convert]) {
+                    all.push(d);
                 }
             }
         }
@@ -538,7 +570,7 @@ pub async fn time_detect(
             all.push(round);
         }
     }
-    let [wall, fresh, view, view_read] = rounds.map(|r| Stat::of(&r));
+    let [wall, fresh, view, view_read, whole] = rounds.map(|r| Stat::of(&r));
     let calls = (Call::ALL.len() * wall.runs).max(1) as f64;
     Ok(DetectTimes {
         round_trips: 1.0 + (det.second_trips() - trips0) as f64 / calls,
@@ -548,6 +580,9 @@ pub async fn time_detect(
         view,
         view_read,
         phases: phases.map(|p| Stat::of(&[p])),
+        whole,
+        whole_phases: whole_phases.map(|p| Stat::of(&[p])),
+        readback_chunks,
         warmup,
         contacts,
     })

@@ -4,6 +4,7 @@
 //! (overflow and rebuild).
 
 mod bind;
+mod chunks;
 mod engine;
 mod obstacle;
 mod phases;
@@ -15,6 +16,7 @@ mod view;
 
 use std::sync::Arc;
 
+pub use chunks::READBACK_CHUNKS;
 pub use engine::VertexBuffer;
 pub use obstacle::{ClothObjectBuffers, ObjectBuffers, ObstacleBuffers, ObstacleId};
 pub use phases::DetectPhases;
@@ -87,11 +89,11 @@ pub struct Detector {
     object: obstacle::ObjectBuffers,
     /// With CCD and obstacles: `cloth_object_order` bound over the impact lists.
     impact_order: Option<ObjectKernels<Bound>>,
-    /// Grow-only staging per list (pairs, vertex-face, edge-edge, the CCD lists, then the
-    /// cloth–object vertex-face, face-vertex, edge-edge) for record readback.
-    staging: [Option<wgpu::Buffer>; readback::LISTS],
-    /// Which staging buffers are mapped now.
-    mapped: [bool; readback::LISTS],
+    /// Grow-only staging per readback chunk and list (pairs, vertex-face, edge-edge, the CCD
+    /// lists, then the cloth–object vertex-face, face-vertex, edge-edge and their CCD lists).
+    staging: Vec<[Option<wgpu::Buffer>; readback::LISTS]>,
+    /// Which staging buffers are mapped (or being mapped) now, per chunk.
+    mapped: Vec<[bool; readback::LISTS]>,
     second_trips: usize,
     host_sorts: usize,
     /// Host time of the last `detect` call, by phase.
@@ -209,8 +211,8 @@ impl Detector {
             obstacles: Vec::new(),
             object: obstacle::ObjectBuffers::new(device, &capacities, 0),
             impact_order: None,
-            staging: Default::default(),
-            mapped: [false; readback::LISTS],
+            staging: Vec::new(),
+            mapped: Vec::new(),
             second_trips: 0,
             host_sorts: 0,
             last_phases: DetectPhases::default(),
@@ -307,6 +309,12 @@ impl Detector {
     /// per-step profile; [`PassMode::Fused`] (the default): one pass for the ordering.
     pub fn set_frame_pass_mode(&mut self, mode: PassMode) {
         self.frame_mode = mode;
+    }
+
+    /// [`Config::readback_chunk`] from the next `detect` on (an A/B of the split readback
+    /// against one submission on the same detector).
+    pub fn set_readback_chunk(&mut self, bytes: u64) {
+        self.config.readback_chunk = bytes;
     }
 
     pub fn plan(&self) -> &Plan {

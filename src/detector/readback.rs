@@ -1,13 +1,14 @@
 //! Counters and records from the GPU to the host, and [`Detector::detect`], the one-call frame:
 //! one submission and one wait in the steady state, reading only what the caller asked for.
 
+use super::chunks::Split;
 use super::phases::{DetectPhases, Stopwatch};
 use super::view::ContactsView;
 use super::Detector;
 use crate::config::{OverflowPolicy, PassMode};
-use crate::contacts::{Contacts, RawContacts};
+use crate::contacts::{Contacts, Put, RawContacts};
 use crate::error::{Error, Result};
-use crate::gpu::map_read;
+use crate::gpu::{finish_maps, request_maps, PendingMaps};
 use crate::sizes::Capacities;
 use crate::types::{FLAG_LOOP_CUT, FLAG_UNORDERED, FLAG_VISITS_WRAPPED, FLAG_WRAPPED};
 
@@ -110,8 +111,8 @@ pub(super) fn bytes_of(view: &Option<wgpu::BufferView>) -> &[u8] {
 /// vertex-face, face-vertex and edge-edge lists, then their CCD lists.
 pub(super) const LISTS: usize = 11;
 /// Records to copy per list.
-type Lens = [u64; LISTS];
-const RECORD_BYTES: Lens = [8, 24, 32, 24, 32, 32, 32, 32, 32, 32, 32];
+pub(super) type Lens = [u64; LISTS];
+pub(super) const RECORD_BYTES: Lens = [8, 24, 32, 24, 32, 32, 32, 32, 32, 32, 32];
 
 impl Detector {
     /// Counters of the last recorded frame (waits for them; cached once read).
@@ -158,10 +159,11 @@ impl Detector {
             ]
             .map(Clone::clone),
         );
-        self.copy_records(device, &mut encoder, raw, lens);
+        self.copy_records(device, &mut encoder, &raw, 0, [0; LISTS], lens);
         queue.submit([encoder.finish()]);
-        self.map_staging(device, lens).await?;
-        let views = self.staged_bytes(lens)?;
+        let pending = self.request_staging(0, lens);
+        finish_maps(device, None, pending).await?;
+        let views = self.staged_bytes(0, lens)?;
         let bytes = views.each_ref().map(bytes_of);
         let raw = RawContacts::from_gpu_bytes([bytes[0], bytes[1], bytes[2], bytes[3], bytes[4]]);
         drop(views);
@@ -191,7 +193,10 @@ impl Detector {
     /// [`Detector::detect`] into `contacts`, every list replaced and its allocation kept: the
     /// per-frame call. A list refilled in place touches no fresh memory, where `detect`'s new
     /// lists page-fault on every page they fill (most of the host's share of a frame with
-    /// millions of contacts). On error `contacts` is left as it was.
+    /// millions of contacts). Past [`Config::readback_chunk`](crate::Config::readback_chunk)
+    /// bytes the records come back in chunks, each converted while the GPU copies the next.
+    /// On error `contacts` is left as it was, except after a failed mapping of a later chunk
+    /// (a lost device): then its lists are emptied, never left half filled.
     ///
     /// # Errors
     /// As [`Detector::detect`].
@@ -201,17 +206,55 @@ impl Detector {
         queue: &wgpu::Queue,
         contacts: &mut Contacts,
     ) -> Result<()> {
-        // The view's lists converted (and sorted, if the adapter cut the GPU ordering short:
-        // see canonical_order and cloth_object_order) into the caller's.
-        let view = self.detect_view(device, queue).await?;
         let mut clock = Stopwatch::start();
-        view.fill(contacts);
-        let ordered = view.in_canonical_order();
-        drop(view);
-        if !ordered {
+        let (c, need, mut rest) = self.detect_mapped(device, queue, &mut clock, true).await?;
+        self.observe_visits(c.visits());
+        let filled = self
+            .fill_chunks(device, &mut clock, &need, &mut rest, contacts)
+            .await;
+        self.unmap_staging();
+        if let Err(e) = filled {
+            contacts.put_all_gpu_bytes([&[]; LISTS], Put::Replace);
+            return Err(e);
+        }
+        // Sorted here if the adapter cut the GPU ordering short (see canonical_order and
+        // cloth_object_order).
+        if c.flags & FLAG_UNORDERED != 0 {
+            contacts.sort();
             self.host_sorts += 1;
         }
         self.last_phases.convert += clock.lap();
+        Ok(())
+    }
+
+    /// Converts every chunk of `rest` into `contacts` in order, waiting for each in turn (the
+    /// first is mapped already).
+    async fn fill_chunks(
+        &mut self,
+        device: &wgpu::Device,
+        clock: &mut Stopwatch,
+        need: &Lens,
+        rest: &mut Readback,
+        contacts: &mut Contacts,
+    ) -> Result<()> {
+        self.last_phases.readback_chunks = rest.split.chunks as u32;
+        for k in 0..rest.split.chunks {
+            if k > 0 && rest.split.past(k, need) {
+                break;
+            }
+            if k > 0 {
+                let pending = std::mem::take(&mut rest.pending[k]);
+                finish_maps(device, Some(rest.submissions[k].clone()), pending).await?;
+                self.last_phases.wait += clock.lap();
+            }
+            let lens = rest.split.wanted(k, need);
+            let views = self.staged_bytes(k, lens)?;
+            let put = if k == 0 { Put::Replace } else { Put::Append };
+            contacts.put_all_gpu_bytes(views.each_ref().map(bytes_of), put);
+            drop(views);
+            self.unmap_chunk(k);
+            self.last_phases.convert += clock.lap();
+        }
         Ok(())
     }
 
@@ -232,8 +275,8 @@ impl Detector {
         queue: &wgpu::Queue,
     ) -> Result<ContactsView<'_>> {
         let mut clock = Stopwatch::start();
-        let (c, need) = self.detect_mapped(device, queue, &mut clock).await?;
-        let views = match self.staged_bytes(need) {
+        let (c, need, _) = self.detect_mapped(device, queue, &mut clock, false).await?;
+        let views = match self.staged_bytes(0, need) {
             Ok(v) => v,
             Err(e) => {
                 self.unmap_staging();
@@ -242,18 +285,21 @@ impl Detector {
         };
         self.observe_visits(c.visits());
         self.last_phases.convert += clock.lap();
+        self.last_phases.readback_chunks = 1;
         ContactsView::new(self, views, c.flags & FLAG_UNORDERED == 0)
     }
 
-    /// One frame with its records copied and mapped (one submission and one wait unless the
-    /// guess was short; regrown and rerun on overflow per the policy): the counts and the
-    /// records mapped per list.
+    /// One frame with its records copied (in chunks with `split`, else in one) and the first
+    /// chunk mapped (one submission per chunk and one wait for the first unless the guess was
+    /// short; regrown and rerun on overflow per the policy): the counts, the records wanted,
+    /// and the chunks still on their way.
     async fn detect_mapped(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         clock: &mut Stopwatch,
-    ) -> Result<(Counts, Lens)> {
+        split: bool,
+    ) -> Result<(Counts, Lens, Readback)> {
         self.last_phases = DetectPhases::default();
         loop {
             // wgpu errors of this call (a lost device, say) come back as errors, not panics.
@@ -266,9 +312,22 @@ impl Detector {
             }
             let frame = self.record_frame(&mut encoder, None);
             let guess = self.guess();
+            let split = match split {
+                true => Split::new(guess, self.config.readback_chunk),
+                false => Split::one(guess),
+            };
             let sorted = self.sorted_outputs();
-            self.copy_records(device, &mut encoder, sorted, guess);
-            queue.submit([encoder.finish()]);
+            // The first chunk rides in the frame's submission, each other in its own.
+            let mut submissions = Vec::with_capacity(split.chunks);
+            let (start, len) = split.chunk(0);
+            self.copy_records(device, &mut encoder, &sorted, 0, start, len);
+            submissions.push(queue.submit([encoder.finish()]));
+            for k in 1..split.chunks {
+                let mut encoder = device.create_command_encoder(&Default::default());
+                let (start, len) = split.chunk(k);
+                self.copy_records(device, &mut encoder, &sorted, k, start, len);
+                submissions.push(queue.submit([encoder.finish()]));
+            }
             if let Some(e) = scope.pop().await {
                 return Err(Error::Wgpu {
                     context: "recording a frame".into(),
@@ -277,8 +336,12 @@ impl Detector {
             }
             self.map_counts(frame);
             self.last_phases.record += clock.lap();
-            self.map_staging(device, guess).await?;
-            let c = self.wait_counts(device, frame).await?;
+            let mut pending: Vec<_> = (0..split.chunks)
+                .map(|k| self.request_staging(k, split.chunk(k).1))
+                .collect();
+            let first = Some(submissions[0].clone());
+            finish_maps(device, first.clone(), std::mem::take(&mut pending[0])).await?;
+            let c = self.wait_counts_until(device, frame, first).await?;
             self.last_phases.wait += clock.lap();
             self.last_counts = Some((frame, c));
             match self.check(&c) {
@@ -295,18 +358,30 @@ impl Detector {
             }
             let need = self.wanted(&c);
             if need.iter().zip(&guess).any(|(n, g)| n > g) {
-                // The guess was short: a second trip for the whole lists.
+                // The guess was short: a second trip for the whole lists, in one chunk.
                 self.unmap_staging();
                 let mut encoder = device.create_command_encoder(&Default::default());
                 let sorted = self.sorted_outputs();
-                self.copy_records(device, &mut encoder, sorted, need);
-                queue.submit([encoder.finish()]);
+                self.copy_records(device, &mut encoder, &sorted, 0, [0; LISTS], need);
+                let submission = queue.submit([encoder.finish()]);
                 self.last_phases.record += clock.lap();
-                self.map_staging(device, need).await?;
+                let pending = self.request_staging(0, need);
+                finish_maps(device, Some(submission.clone()), pending).await?;
                 self.last_phases.wait += clock.lap();
                 self.second_trips += 1;
+                let rest = Readback {
+                    split: Split::one(need),
+                    submissions: vec![submission],
+                    pending: vec![Vec::new()],
+                };
+                return Ok((c, need, rest));
             }
-            return Ok((c, need));
+            let rest = Readback {
+                split,
+                submissions,
+                pending,
+            };
+            return Ok((c, need, rest));
         }
     }
 
@@ -397,49 +472,60 @@ impl Detector {
         })
     }
 
-    /// Copies the first `lens` records of each source into the grow-only staging buffers.
+    /// Copies `len` records of each source from record `start` into chunk `chunk`'s grow-only
+    /// staging buffers.
     fn copy_records(
         &mut self,
         device: &wgpu::Device,
         encoder: &mut wgpu::CommandEncoder,
-        sources: [wgpu::Buffer; LISTS],
-        lens: Lens,
+        sources: &[wgpu::Buffer; LISTS],
+        chunk: usize,
+        start: Lens,
+        len: Lens,
     ) {
+        if self.staging.len() <= chunk {
+            self.staging.resize_with(chunk + 1, Default::default);
+            self.mapped.resize(chunk + 1, [false; LISTS]);
+        }
         for i in 0..LISTS {
-            let bytes = lens[i] * RECORD_BYTES[i];
+            let bytes = len[i] * RECORD_BYTES[i];
             if bytes == 0 {
                 continue;
             }
-            if self.staging[i].as_ref().is_none_or(|s| s.size() < bytes) {
+            let staging = &mut self.staging[chunk][i];
+            if staging.as_ref().is_none_or(|s| s.size() < bytes) {
                 // Never past the source, which the device limits already bound.
                 let size = bytes.next_power_of_two().min(sources[i].size());
-                self.staging[i] = Some(crate::gpu::staging(device, "selvedge.readback", size));
+                *staging = Some(crate::gpu::staging(device, "selvedge.readback", size));
             }
-            let staging = self.staging[i].as_ref().expect("staging");
-            encoder.copy_buffer_to_buffer(&sources[i], 0, staging, 0, bytes);
+            let staging = staging.as_ref().expect("staging");
+            let offset = start[i] * RECORD_BYTES[i];
+            encoder.copy_buffer_to_buffer(&sources[i], offset, staging, 0, bytes);
         }
     }
 
-    async fn map_staging(&mut self, device: &wgpu::Device, lens: Lens) -> Result<()> {
+    /// Requests the mapping of the first `lens` records of each list of chunk `chunk`.
+    fn request_staging(&mut self, chunk: usize, lens: Lens) -> PendingMaps {
+        let staging = &self.staging[chunk];
         let parts: Vec<_> = (0..LISTS)
             .filter(|&i| lens[i] > 0)
             .map(|i| {
                 (
-                    self.staging[i].as_ref().expect("staging"),
+                    staging[i].as_ref().expect("staging"),
                     lens[i] * RECORD_BYTES[i],
                 )
             })
             .collect();
-        // Marked before the wait: a failed mapping is still unmapped (a no-op) afterwards.
-        self.mapped = lens.map(|n| n > 0);
-        map_read(device, &parts).await
+        // Marked before the wait: a failed or pending mapping is still unmapped afterwards.
+        self.mapped[chunk] = lens.map(|n| n > 0);
+        request_maps(&parts)
     }
 
-    /// The mapped bytes of the first `lens` records of each list.
-    fn staged_bytes(&self, lens: Lens) -> Result<[Option<wgpu::BufferView>; LISTS]> {
+    /// The mapped bytes of the first `lens` records of each list of chunk `chunk`.
+    fn staged_bytes(&self, chunk: usize, lens: Lens) -> Result<[Option<wgpu::BufferView>; LISTS]> {
         let view = |i: usize| -> Result<Option<wgpu::BufferView>> {
             let bytes = lens[i] * RECORD_BYTES[i];
-            let Some(s) = self.staging[i].as_ref().filter(|_| bytes > 0) else {
+            let Some(s) = self.staging[chunk][i].as_ref().filter(|_| bytes > 0) else {
                 return Ok(None);
             };
             let v = s
@@ -455,8 +541,12 @@ impl Detector {
         Ok(views)
     }
 
-    pub(super) fn unmap_staging(&mut self) {
-        for (s, mapped) in self.staging.iter().zip(&mut self.mapped) {
+    /// Unmaps chunk `chunk`'s staging (a mapping still pending is cancelled).
+    fn unmap_chunk(&mut self, chunk: usize) {
+        let Some(mapped) = self.mapped.get_mut(chunk) else {
+            return;
+        };
+        for (s, mapped) in self.staging[chunk].iter().zip(mapped) {
             if std::mem::take(mapped) {
                 if let Some(s) = s {
                     s.unmap();
@@ -464,4 +554,18 @@ impl Detector {
             }
         }
     }
+
+    pub(super) fn unmap_staging(&mut self) {
+        for k in 0..self.mapped.len() {
+            self.unmap_chunk(k);
+        }
+    }
+}
+
+/// The chunks of a readback ([`Split`]) with their submissions, the first mapped already and
+/// the others' mappings pending.
+struct Readback {
+    split: Split,
+    submissions: Vec<wgpu::SubmissionIndex>,
+    pending: Vec<PendingMaps>,
 }

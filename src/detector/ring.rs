@@ -125,8 +125,19 @@ impl Detector {
     /// # Errors
     /// As [`Detector::try_counts`]; an unknown or already read frame is [`Error::Poll`].
     pub async fn wait_counts(&mut self, device: &wgpu::Device, frame: FrameId) -> Result<Counts> {
+        self.wait_counts_until(device, frame, None).await
+    }
+
+    /// [`Detector::wait_counts`], polling only until `submission` (the one the frame was
+    /// recorded in; None: the last) has run, so later submissions may still be running.
+    pub(super) async fn wait_counts_until(
+        &mut self,
+        device: &wgpu::Device,
+        frame: FrameId,
+        submission: Option<wgpu::SubmissionIndex>,
+    ) -> Result<Counts> {
         self.map_counts(frame);
-        crate::gpu::poll_wait(device)?;
+        crate::gpu::poll_until(device, submission)?;
         if let Some(rx) = self.slot(frame).and_then(|s| s.done.take()) {
             // Natively the poll above already ran the callback; on the web this awaits it.
             let _ = rx.await;

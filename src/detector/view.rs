@@ -3,7 +3,7 @@
 
 use super::readback::{bytes_of, LISTS};
 use super::Detector;
-use crate::contacts::Contacts;
+use crate::contacts::{Contacts, Put};
 use crate::error::{Error, Result};
 use crate::types::{
     GpuEdgeEdge, GpuEdgeEdgeCcd, GpuObstacleEdgeEdge, GpuObstacleEdgeEdgeCcd,
@@ -102,14 +102,7 @@ impl<'a> ContactsView<'a> {
     /// The records as [`Detector::detect_into`] returns them, into `contacts` (sorted here
     /// when the GPU could not order them).
     pub fn fill(&self, contacts: &mut Contacts) {
-        let b = self.views.each_ref().map(bytes_of);
-        contacts.fill_from_gpu_bytes([b[0], b[1], b[2], b[3], b[4]]);
-        contacts
-            .cloth_object
-            .fill_from_gpu_bytes([b[5], b[6], b[7]]);
-        contacts
-            .cloth_object
-            .fill_ccd_from_gpu_bytes([b[8], b[9], b[10]]);
+        contacts.put_all_gpu_bytes(self.views.each_ref().map(bytes_of), Put::Replace);
         if !self.ordered {
             contacts.sort();
         }

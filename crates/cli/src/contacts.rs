@@ -126,10 +126,13 @@ pub async fn run(
         let c = selvedge_bench::measure::with_pairs(&mut det, &device, &queue, d.contacts.clone())
             .await?;
         println!(
-            "GPU frame {}; detect_into() end to end {} ({}), detect() (new lists) {}, detect_view() (in place) {}, detect_view() reading every record {}, {:.2} round trips per call; GPU frame median per round {}",
+            "GPU frame {}; detect_into() end to end {} ({}; {} readback chunks), in one submission {} ({}), detect() (new lists) {}, detect_view() (in place) {}, detect_view() reading every record {}, {:.2} round trips per call; GPU frame median per round {}",
             stat(t.frame()),
             stat(&d.wall),
-            phases(&d),
+            phases(&d.phases),
+            d.readback_chunks,
+            stat(&d.whole),
+            phases(&d.whole_phases),
             stat(&d.fresh),
             stat(&d.view),
             stat(&d.view_read),

@@ -305,8 +305,8 @@ fn ms(d: Duration) -> String {
 }
 
 /// `detect_into`'s phases, medians: "record X, wait Y, convert Z".
-fn phases(d: &selvedge_bench::timing::DetectTimes) -> String {
-    let [record, wait, convert] = d.phases.each_ref().map(|p| ms(p.median));
+fn phases(p: &[Stat; 3]) -> String {
+    let [record, wait, convert] = p.each_ref().map(|p| ms(p.median));
     format!(
         "record {}, wait {}, convert {}",
         record.trim_start(),

@@ -68,10 +68,13 @@ pub async fn run(filter: Option<&str>) -> Res<()> {
         ms(cpu.frame.median)
     );
     println!(
-        "\nend to end, what a caller pays per frame:\n  detect_into() wall (contacts only): {}, {:.2} round trips per call\n  detect_into() by phase (medians):   {}\n  detect() wall (new lists):          {}\n  detect_view() wall (in place):      {}\n  detect_view() + reading every rec.: {}\n  GPU frame (timestamps):             {}\n  CPU path frame:                     {}",
+        "\nend to end, what a caller pays per frame:\n  detect_into() wall (contacts only): {}, {:.2} round trips per call\n  detect_into() by phase (medians):   {} ({} readback chunks)\n  detect_into() in one submission:    {}\n    by phase (medians):               {}\n  detect() wall (new lists):          {}\n  detect_view() wall (in place):      {}\n  detect_view() + reading every rec.: {}\n  GPU frame (timestamps):             {}\n  CPU path frame:                     {}",
         stat(&detect.wall),
         detect.round_trips,
-        phases(&detect),
+        phases(&detect.phases),
+        detect.readback_chunks,
+        stat(&detect.whole),
+        phases(&detect.whole_phases),
         stat(&detect.fresh),
         stat(&detect.view),
         stat(&detect.view_read),
