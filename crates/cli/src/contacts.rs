@@ -18,6 +18,8 @@ pub struct Outputs {
     pub check: bool,
     pub profile: bool,
     pub unordered: bool,
+    /// `Config::readback_chunk` (None: the default).
+    pub readback_chunk: Option<u64>,
 }
 
 pub async fn run(
@@ -33,6 +35,7 @@ pub async fn run(
         check,
         profile,
         unordered,
+        readback_chunk,
     } = out;
     let loaded = selvedge_scenes::mesh_io::load_mesh(path)?;
     let mesh: &Mesh = &loaded.mesh;
@@ -81,9 +84,11 @@ pub async fn run(
         let info = adapter.get_info();
         println!("adapter: {}", gpu::describe(&info));
         let sampling = Sampling::for_adapter(&info, 6);
+        let defaults = Config::new(h);
         let config = Config {
             order_on_gpu: !unordered,
-            ..Config::new(h)
+            readback_chunk: readback_chunk.unwrap_or(defaults.readback_chunk),
+            ..defaults
         };
         if unordered {
             println!("GPU ordering off (Config::order_on_gpu): detect sorts on the host");
