@@ -52,12 +52,13 @@ pub struct Config {
     /// and [`Detector::detect`](crate::Detector::detect) sorts on the host. For engines that
     /// read the contacts on the GPU and need no fixed order.
     pub order_on_gpu: bool,
-    /// Bytes of records per readback submission in
-    /// [`Detector::detect_into`](crate::Detector::detect_into): lists longer than this come
-    /// back in up to [`READBACK_CHUNKS`](crate::READBACK_CHUNKS) chunks, each copied in a
-    /// submission of its own, and the host converts one while the GPU copies the next
-    /// (millions of records take as long to copy over PCIe as to convert). 0: one submission.
-    pub readback_chunk: u64,
+    /// In [`Detector::detect_into`](crate::Detector::detect_into), records past this many
+    /// bytes come back in [`READBACK_CHUNKS`](crate::READBACK_CHUNKS) chunks, each copied in
+    /// a submission of its own, and the host converts one while the GPU copies the next.
+    /// None: one submission. The default, 256 MiB, is where the split paid on the H200
+    /// (README, "What detect returns and costs"): below it the host's conversion, slowed by
+    /// the copies still arriving, lost what the overlap saved.
+    pub chunked_readback: Option<u64>,
 }
 
 impl Config {
@@ -72,7 +73,7 @@ impl Config {
             read_pairs: false,
             ccd: false,
             order_on_gpu: true,
-            readback_chunk: 8 << 20,
+            chunked_readback: Some(256 << 20),
         }
     }
 }

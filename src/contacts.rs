@@ -522,6 +522,27 @@ impl Contacts {
         self.cloth_object
             .put_ccd_gpu_bytes([b[8], b[9], b[10]], put);
     }
+
+    /// Empties every list and makes room for `lens` records each (readback order, as
+    /// [`Contacts::put_all_gpu_bytes`]): chunks appended after it never reallocate a list.
+    pub(crate) fn clear_for(&mut self, lens: [usize; 11]) {
+        fn room<T>(v: &mut Vec<T>, n: usize) {
+            v.clear();
+            v.reserve(n);
+        }
+        let o = &mut self.cloth_object;
+        room(&mut self.triangle_pairs, lens[0]);
+        room(&mut self.vertex_face, lens[1]);
+        room(&mut self.edge_edge, lens[2]);
+        room(&mut self.vertex_face_ccd, lens[3]);
+        room(&mut self.edge_edge_ccd, lens[4]);
+        room(&mut o.vertex_face, lens[5]);
+        room(&mut o.face_vertex, lens[6]);
+        room(&mut o.edge_edge, lens[7]);
+        room(&mut o.vertex_face_ccd, lens[8]);
+        room(&mut o.face_vertex_ccd, lens[9]);
+        room(&mut o.edge_edge_ccd, lens[10]);
+    }
 }
 
 impl Contacts {

@@ -179,24 +179,27 @@ fn sheet_over_a_sphere_at_several_h() {
 
 #[test]
 fn cloth_object_records_read_back_in_chunks_equal_one_readback() {
-    // 1 KiB chunks: every cloth–object list split across chunks, converted one by one.
+    // Split past 1 KiB: every cloth–object list across chunks, converted one by one.
     let g = gpu();
     let (cloth, h) = (sheet(12, 0.0), 0.12);
     let ball = sphere([0.05, -0.03, -0.41], 0.4, 10, 16);
-    let config = |readback_chunk| Config {
-        readback_chunk,
+    let config = |chunked_readback| Config {
+        chunked_readback,
         ..Config::new(h)
     };
-    let want =
-        pollster::block_on(with_obstacles(&cloth, &[&ball], config(0)).detect(&g.device, &g.queue))
-            .unwrap();
+    let want = pollster::block_on(
+        with_obstacles(&cloth, &[&ball], config(None)).detect(&g.device, &g.queue),
+    )
+    .unwrap();
     let o = &want.cloth_object;
     assert!(o.vertex_face.len() > 50 && o.face_vertex.len() > 50 && o.edge_edge.len() > 50);
-    let mut det = with_obstacles(&cloth, &[&ball], config(1024));
+    let mut det = with_obstacles(&cloth, &[&ball], config(Some(1024)));
     let mut got = selvedge::Contacts::default();
     for frame in 0..2 {
         pollster::block_on(det.detect_into(&g.device, &g.queue, &mut got)).unwrap();
         assert_eq!(got, want, "frame {frame}");
+        let chunks = det.last_detect_phases().readback_chunks;
+        assert_eq!(chunks as usize, selvedge::READBACK_CHUNKS, "frame {frame}");
     }
 }
 

@@ -425,25 +425,33 @@ fn self_only_pipelines_detect_the_same_and_refuse_what_they_lack() {
 
 #[test]
 fn records_read_back_in_chunks_equal_one_readback() {
-    // 4 KiB chunks: the fold's records (hundreds of KiB) come back in the most chunks, each
+    // Split past 4 KiB: the fold's records (hundreds of KiB) come back in chunks, each
     // converted while the GPU copies the next. The same lists, each record once, in order, on
     // the GPU ordering and on the host's fallback sort alike, frame after frame.
     let g = gpu();
     let (mesh, h) = fold(3_000);
     for order_on_gpu in [true, false] {
-        let config = |readback_chunk| Config {
-            readback_chunk,
+        let config = |chunked_readback| Config {
+            chunked_readback,
             order_on_gpu,
             ..Config::new(h)
         };
-        let mut whole = default_detector(&mesh, config(0));
-        let mut split = default_detector(&mesh, config(4096));
+        let mut whole = default_detector(&mesh, config(None));
+        let mut split = default_detector(&mesh, config(Some(4096)));
         let want = pollster::block_on(whole.detect(&g.device, &g.queue)).unwrap();
         assert!(want.is_canonical() && want.edge_edge.len() > 2_000);
         let mut got = selvedge::Contacts::default();
         for frame in 0..3 {
             pollster::block_on(split.detect_into(&g.device, &g.queue, &mut got)).unwrap();
             assert_eq!(got, want, "frame {frame}, order_on_gpu {order_on_gpu}");
+            // The first frame's second trip reads the whole lists in one.
+            let chunks = split.last_detect_phases().readback_chunks as usize;
+            let want_chunks = if frame == 0 {
+                1
+            } else {
+                selvedge::READBACK_CHUNKS
+            };
+            assert_eq!(chunks, want_chunks, "frame {frame}");
         }
         // Only the first frame's guess (one record per triangle) is short.
         assert_eq!(split.second_trips(), 1);

@@ -62,7 +62,7 @@ pub struct FrameFigures {
     pub detect_view_read_min_ms: f64,
     /// Medians of `detect_into`'s phases: record + submit, wait (GPU, copy, mapping), convert.
     pub detect_phases_ms: [f64; 3],
-    /// `detect_into()` with the records in one submission (`Config::readback_chunk` 0),
+    /// `detect_into()` with the records in one submission (`Config::chunked_readback` None),
     /// interleaved with `detect_wall`'s calls, and its phases.
     pub detect_whole_ms: f64,
     pub detect_whole_min_ms: f64,

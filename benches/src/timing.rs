@@ -441,7 +441,7 @@ pub struct DetectTimes {
     /// `wall`'s calls by phase ([`selvedge::DetectPhases`]): record, wait, convert.
     pub phases: [Stat; 3],
     /// `detect_into` with the records read back in one submission
-    /// ([`selvedge::Config::readback_chunk`] 0), interleaved the same way: against `wall`, what
+    /// ([`selvedge::Config::chunked_readback`] None), interleaved the same way: against `wall`, what
     /// the chunked readback saves (the same where the records fit one chunk).
     pub whole: Stat,
     /// `whole`'s calls by phase.
@@ -516,7 +516,7 @@ pub async fn time_detect(
     };
     let mut contacts = det.detect(device, queue).await?;
     let mut whole_contacts = contacts.clone();
-    let chunk = det.config().readback_chunk;
+    let chunked = det.config().chunked_readback;
     let (trips0, sorts0) = (det.second_trips(), det.host_sorts());
     // Per call kind (see `Call`), its rounds of timed calls.
     let mut rounds: [Vec<Vec<Duration>>; 5] = Default::default();
@@ -545,9 +545,9 @@ pub async fn time_detect(
                         ));
                     }
                     Call::Whole => {
-                        det.set_readback_chunk(0);
+                        det.set_chunked_readback(None);
                         let r = det.detect_into(device, queue, &mut whole_contacts).await;
-                        det.set_readback_chunk(chunk);
+                        det.set_chunked_readback(chunked);
                         r?;
                     }
                 }

@@ -1,10 +1,10 @@
 //! The records' readback split into chunks, each copied in a submission of its own, so the host
 //! converts one chunk while the GPU copies the next: at millions of records the copy over PCIe
-//! takes about as long as the conversion (H200, 1M folded triangles: 2.0 and 2.2 ms).
+//! takes about as long as the conversion (H200, Newton's two sheets: 16.2 and 16.0 ms).
 
 use super::readback::{Lens, RECORD_BYTES};
 
-/// The most chunks one readback splits into: each costs a submission and a wait.
+/// Chunks a split readback takes: each costs a submission and a wait.
 pub const READBACK_CHUNKS: usize = 8;
 
 /// Which records of each list every chunk holds: chunk `k` of list `i` holds records
@@ -26,13 +26,13 @@ impl Split {
         }
     }
 
-    /// About `chunk_bytes` of records per chunk, at most [`READBACK_CHUNKS`] (0: one chunk).
-    pub fn new(lens: Lens, chunk_bytes: u64) -> Self {
+    /// [`READBACK_CHUNKS`] chunks when the records are more than `above` bytes, else one.
+    pub fn new(lens: Lens, above: Option<u64>) -> Self {
         let bytes: u64 = lens.iter().zip(RECORD_BYTES).map(|(n, b)| n * b).sum();
-        if chunk_bytes == 0 || bytes <= chunk_bytes {
+        if above.is_none_or(|a| bytes <= a) {
             return Self::one(lens);
         }
-        let chunks = bytes.div_ceil(chunk_bytes).min(READBACK_CHUNKS as u64);
+        let chunks = READBACK_CHUNKS as u64;
         Self {
             chunks: chunks as usize,
             per: lens.map(|n| n.div_ceil(chunks)),
@@ -72,7 +72,7 @@ mod tests {
         lens[1] = 1_000_003;
         lens[2] = 2_500_001;
         lens[7] = 17;
-        let split = Split::new(lens, 8 << 20);
+        let split = Split::new(lens, Some(8 << 20));
         assert_eq!(split.chunks, READBACK_CHUNKS);
         let mut next = [0u64; LISTS];
         for k in 0..split.chunks {
@@ -87,7 +87,8 @@ mod tests {
         let wanted: u64 = (0..split.chunks).map(|k| split.wanted(k, &need)[2]).sum();
         assert_eq!(wanted, need[2]);
         assert!(split.past(READBACK_CHUNKS - 1, &need));
-        assert_eq!(Split::new(lens, 0), Split::one(lens));
-        assert_eq!(Split::new([64; LISTS], 8 << 20).chunks, 1);
+        assert_eq!(Split::new(lens, None), Split::one(lens));
+        assert_eq!(Split::new(lens, Some(200 << 20)), Split::one(lens));
+        assert_eq!(Split::new([64; LISTS], Some(0)).chunks, READBACK_CHUNKS);
     }
 }

@@ -311,10 +311,10 @@ impl Detector {
         self.frame_mode = mode;
     }
 
-    /// [`Config::readback_chunk`] from the next `detect` on (an A/B of the split readback
+    /// [`Config::chunked_readback`] from the next `detect` on (an A/B of the split readback
     /// against one submission on the same detector).
-    pub fn set_readback_chunk(&mut self, bytes: u64) {
-        self.config.readback_chunk = bytes;
+    pub fn set_chunked_readback(&mut self, above: Option<u64>) {
+        self.config.chunked_readback = above;
     }
 
     pub fn plan(&self) -> &Plan {

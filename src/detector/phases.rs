@@ -17,7 +17,7 @@ pub struct DetectPhases {
     /// Converting the mapped records into the caller's lists, and unmapping.
     pub convert: Duration,
     /// Chunks the records came back in, each in a submission of its own
-    /// ([`Config::readback_chunk`](crate::Config::readback_chunk)); 1 for one.
+    /// ([`Config::chunked_readback`](crate::Config::chunked_readback)); 1 for one.
     pub readback_chunks: u32,
 }
 

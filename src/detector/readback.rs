@@ -193,7 +193,7 @@ impl Detector {
     /// [`Detector::detect`] into `contacts`, every list replaced and its allocation kept: the
     /// per-frame call. A list refilled in place touches no fresh memory, where `detect`'s new
     /// lists page-fault on every page they fill (most of the host's share of a frame with
-    /// millions of contacts). Past [`Config::readback_chunk`](crate::Config::readback_chunk)
+    /// millions of contacts). Past [`Config::chunked_readback`](crate::Config::chunked_readback)
     /// bytes the records come back in chunks, each converted while the GPU copies the next.
     /// On error `contacts` is left as it was, except after a failed mapping of a later chunk
     /// (a lost device): then its lists are emptied, never left half filled.
@@ -238,6 +238,11 @@ impl Detector {
         contacts: &mut Contacts,
     ) -> Result<()> {
         self.last_phases.readback_chunks = rest.split.chunks as u32;
+        if rest.split.chunks > 1 {
+            // Room for every chunk at once: a fresh list grown chunk by chunk would reallocate
+            // and copy itself several times.
+            contacts.clear_for(need.map(|n| n as usize));
+        }
         for k in 0..rest.split.chunks {
             if k > 0 && rest.split.past(k, need) {
                 break;
@@ -249,7 +254,11 @@ impl Detector {
             }
             let lens = rest.split.wanted(k, need);
             let views = self.staged_bytes(k, lens)?;
-            let put = if k == 0 { Put::Replace } else { Put::Append };
+            let put = if rest.split.chunks == 1 {
+                Put::Replace
+            } else {
+                Put::Append
+            };
             contacts.put_all_gpu_bytes(views.each_ref().map(bytes_of), put);
             drop(views);
             self.unmap_chunk(k);
@@ -313,7 +322,7 @@ impl Detector {
             let frame = self.record_frame(&mut encoder, None);
             let guess = self.guess();
             let split = match split {
-                true => Split::new(guess, self.config.readback_chunk),
+                true => Split::new(guess, self.config.chunked_readback),
                 false => Split::one(guess),
             };
             let sorted = self.sorted_outputs();

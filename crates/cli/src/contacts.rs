@@ -18,8 +18,8 @@ pub struct Outputs {
     pub check: bool,
     pub profile: bool,
     pub unordered: bool,
-    /// `Config::readback_chunk` (None: the default).
-    pub readback_chunk: Option<u64>,
+    /// `Config::chunked_readback` (None: the default).
+    pub chunked_readback_above: Option<u64>,
 }
 
 pub async fn run(
@@ -35,7 +35,7 @@ pub async fn run(
         check,
         profile,
         unordered,
-        readback_chunk,
+        chunked_readback_above,
     } = out;
     let loaded = selvedge_scenes::mesh_io::load_mesh(path)?;
     let mesh: &Mesh = &loaded.mesh;
@@ -87,7 +87,7 @@ pub async fn run(
         let defaults = Config::new(h);
         let config = Config {
             order_on_gpu: !unordered,
-            readback_chunk: readback_chunk.unwrap_or(defaults.readback_chunk),
+            chunked_readback: chunked_readback_above.or(defaults.chunked_readback),
             ..defaults
         };
         if unordered {

@@ -68,10 +68,10 @@ enum Command {
         /// sorting on the host.
         #[arg(long, conflicts_with_all = ["to", "cpu"])]
         unordered: bool,
-        /// `Config::readback_chunk` in bytes (0: one submission); the timing interleaves
-        /// `detect_into` with it against one submission.
+        /// `Config::chunked_readback`: records past this many bytes come back in chunks (the
+        /// timing interleaves `detect_into` so against one submission).
         #[arg(long, conflicts_with_all = ["to", "cpu"])]
-        readback_chunk: Option<u64>,
+        chunked_readback_above: Option<u64>,
     },
     /// Run a cloth scene (drape, fold, crumple, twist) and write its pictures, OBJ frames, a
     /// per-frame CSV and a plot into --out; or write a static generated mesh (folded, crumpled,
@@ -189,7 +189,7 @@ fn main() {
             obstacles,
             profile,
             unordered,
-            readback_chunk,
+            chunked_readback_above,
             ..
         }) => pollster::block_on(contacts::run(
             &mesh,
@@ -201,7 +201,7 @@ fn main() {
                 check,
                 profile,
                 unordered,
-                readback_chunk,
+                chunked_readback_above,
             },
             cli.adapter.as_deref(),
         )),
