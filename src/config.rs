@@ -53,7 +53,7 @@ pub struct Config {
     /// read the contacts on the GPU and need no fixed order.
     pub order_on_gpu: bool,
     /// In [`Detector::detect_into`](crate::Detector::detect_into), records past this many
-    /// bytes come back in [`READBACK_CHUNKS`](crate::READBACK_CHUNKS) chunks, each copied in
+    /// bytes (as many as the frame reads: the last frame's and a quarter) come back in [`READBACK_CHUNKS`](crate::READBACK_CHUNKS) chunks, each copied in
     /// a submission of its own, and the host converts one while the GPU copies the next.
     /// None: one submission. The default, 256 MiB, is where the split paid on the H200
     /// (README, "What detect returns and costs"): below it the host's conversion, slowed by
