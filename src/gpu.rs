@@ -162,15 +162,6 @@ pub async fn finish_maps(
     Ok(())
 }
 
-/// Maps `buffer[..size]` of every part for reading, with one wait for all of them (one round
-/// trip). Parts of size 0 are skipped. The caller reads the mapped ranges, then unmaps.
-///
-/// # Errors
-/// [`Error::Map`] if a mapping fails (device lost), [`Error::Poll`].
-pub async fn map_read(device: &wgpu::Device, parts: &[(&wgpu::Buffer, u64)]) -> Result<()> {
-    finish_maps(device, None, request_maps(parts)).await
-}
-
 /// Maps `buffer[..size]` for reading and copies it out.
 ///
 /// # Errors

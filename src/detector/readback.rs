@@ -195,8 +195,8 @@ impl Detector {
     /// lists page-fault on every page they fill (most of the host's share of a frame with
     /// millions of contacts). Past [`Config::chunked_readback`](crate::Config::chunked_readback)
     /// bytes the records come back in chunks, each converted while the GPU copies the next.
-    /// On error `contacts` is left as it was, except after a failed mapping of a later chunk
-    /// (a lost device): then its lists are emptied, never left half filled.
+    /// On error `contacts` is left as it was, except when reading the mapped records fails (a
+    /// lost device): then its lists are emptied, never left half filled.
     ///
     /// # Errors
     /// As [`Detector::detect`].
@@ -238,11 +238,9 @@ impl Detector {
         contacts: &mut Contacts,
     ) -> Result<()> {
         self.last_phases.readback_chunks = rest.split.chunks as u32;
-        if rest.split.chunks > 1 {
-            // Room for every chunk at once: a fresh list grown chunk by chunk would reallocate
-            // and copy itself several times.
-            contacts.clear_for(need.map(|n| n as usize));
-        }
+        // Room for every chunk at once: a fresh list grown chunk by chunk would reallocate and
+        // copy itself several times.
+        contacts.clear_for(need.map(|n| n as usize));
         for k in 0..rest.split.chunks {
             if k > 0 && rest.split.past(k, need) {
                 break;
@@ -254,12 +252,7 @@ impl Detector {
             }
             let lens = rest.split.wanted(k, need);
             let views = self.staged_bytes(k, lens)?;
-            let put = if rest.split.chunks == 1 {
-                Put::Replace
-            } else {
-                Put::Append
-            };
-            contacts.put_all_gpu_bytes(views.each_ref().map(bytes_of), put);
+            contacts.put_all_gpu_bytes(views.each_ref().map(bytes_of), Put::Append);
             drop(views);
             self.unmap_chunk(k);
             self.last_phases.convert += clock.lap();
