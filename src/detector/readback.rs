@@ -179,8 +179,10 @@ impl Detector {
     /// # Performance
     /// One submission and one wait: the records are copied in the frame's own submission,
     /// sized from the previous frame's counts with a quarter of headroom; only when that
-    /// guess was short does a second trip fetch the rest. Each record is copied once on the
-    /// host, straight from the mapped buffer.
+    /// guess was short does a second trip fetch the rest. Past
+    /// [`Config::chunked_readback`](crate::Config::chunked_readback) bytes the copy is split
+    /// over [`READBACK_CHUNKS`](crate::READBACK_CHUNKS) submissions (one wait each). Each record
+    /// is copied once on the host, straight from the mapped buffer.
     ///
     /// # Errors
     /// As [`Detector::read_raw`], plus [`Error::CountOverflow`] past 2^32 - 1 records.
