@@ -129,14 +129,16 @@ impl ClothObjectContacts {
     /// [`Self::from_gpu_bytes`] into these lists, reusing their allocations (the CCD lists
     /// are left as they are).
     pub fn fill_from_gpu_bytes(&mut self, bytes: [&[u8]; 3]) {
-        self.put_gpu_bytes(bytes, Put::Replace);
+        self.vertex_face.clear();
+        self.face_vertex.clear();
+        self.edge_edge.clear();
+        self.append_gpu_bytes(bytes);
     }
 
-    pub(crate) fn put_gpu_bytes(&mut self, bytes: [&[u8]; 3], put: Put) {
+    pub(crate) fn append_gpu_bytes(&mut self, bytes: [&[u8]; 3]) {
         records_into(
             bytes[0],
             &mut self.vertex_face,
-            put,
             |c: GpuObstacleVertexFace| ObstacleVertexFace {
                 vertex: c.v,
                 obstacle: c.obstacle,
@@ -148,7 +150,6 @@ impl ClothObjectContacts {
         records_into(
             bytes[1],
             &mut self.face_vertex,
-            put,
             |c: GpuObstacleFaceVertex| ObstacleFaceVertex {
                 face: c.f,
                 obstacle: c.obstacle,
@@ -157,33 +158,32 @@ impl ClothObjectContacts {
                 barycentric: c.bary,
             },
         );
-        records_into(
-            bytes[2],
-            &mut self.edge_edge,
-            put,
-            |c: GpuObstacleEdgeEdge| ObstacleEdgeEdge {
+        records_into(bytes[2], &mut self.edge_edge, |c: GpuObstacleEdgeEdge| {
+            ObstacleEdgeEdge {
                 a: c.a,
                 obstacle: c.obstacle,
                 b: c.b,
                 distance: c.dist,
                 s: c.s,
                 t: c.t,
-            },
-        );
+            }
+        });
     }
 
     /// The continuous impacts from the GPU's records (vertex–face, face–vertex, edge–edge),
     /// converted as they are (no sort, no dedup; `cloth_object_order` ordered them), reusing
     /// the lists' allocations.
     pub fn fill_ccd_from_gpu_bytes(&mut self, bytes: [&[u8]; 3]) {
-        self.put_ccd_gpu_bytes(bytes, Put::Replace);
+        self.vertex_face_ccd.clear();
+        self.face_vertex_ccd.clear();
+        self.edge_edge_ccd.clear();
+        self.append_ccd_gpu_bytes(bytes);
     }
 
-    pub(crate) fn put_ccd_gpu_bytes(&mut self, bytes: [&[u8]; 3], put: Put) {
+    pub(crate) fn append_ccd_gpu_bytes(&mut self, bytes: [&[u8]; 3]) {
         records_into(
             bytes[0],
             &mut self.vertex_face_ccd,
-            put,
             |c: GpuObstacleVertexFaceCcd| ObstacleVertexFaceCcd {
                 vertex: c.v,
                 obstacle: c.obstacle,
@@ -195,7 +195,6 @@ impl ClothObjectContacts {
         records_into(
             bytes[1],
             &mut self.face_vertex_ccd,
-            put,
             |c: GpuObstacleFaceVertexCcd| ObstacleFaceVertexCcd {
                 face: c.f,
                 obstacle: c.obstacle,
@@ -207,7 +206,6 @@ impl ClothObjectContacts {
         records_into(
             bytes[2],
             &mut self.edge_edge_ccd,
-            put,
             |c: GpuObstacleEdgeEdgeCcd| ObstacleEdgeEdgeCcd {
                 a: c.a,
                 obstacle: c.obstacle,
@@ -420,7 +418,7 @@ fn edge_edge_ccd(c: GpuEdgeEdgeCcd) -> EdgeEdgeCcd {
 /// Records of type `T` packed in `bytes` (any alignment: a mapped GPU range), each read once.
 fn records<T: bytemuck::Pod, U: Copy + Send>(bytes: &[u8], f: impl Fn(T) -> U + Sync) -> Vec<U> {
     let mut out = Vec::new();
-    records_into(bytes, &mut out, Put::Replace, f);
+    records_into(bytes, &mut out, f);
     out
 }
 
@@ -430,26 +428,14 @@ fn records<T: bytemuck::Pod, U: Copy + Send>(bytes: &[u8], f: impl Fn(T) -> U + 
 #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
 const PARALLEL_CHUNK: usize = 8192;
 
-/// Whether [`records_into`] replaces what a list held or appends to it (a readback in chunks
-/// appends each chunk's records in order).
-#[derive(Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Put {
-    Replace,
-    Append,
-}
-
-/// [`records`] into `out` per `put`, keeping its allocation: a list refilled every frame
+/// [`records`] appended to `out`, in its spare room: a list cleared and refilled every frame
 /// touches no fresh pages (at millions of records, the page faults of a new allocation cost
-/// more than the copy).
+/// more than the copy), and a readback in chunks appends each chunk in order.
 fn records_into<T: bytemuck::Pod, U: Copy + Send>(
     bytes: &[u8],
     out: &mut Vec<U>,
-    put: Put,
     f: impl Fn(T) -> U + Sync,
 ) {
-    if put == Put::Replace {
-        out.clear();
-    }
     let size = std::mem::size_of::<T>();
     let convert = |c: &[u8]| f(bytemuck::pod_read_unaligned(c));
     #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
@@ -515,16 +501,15 @@ impl RawContacts {
 
 impl Contacts {
     /// Every list's records in readback order (the five self lists, the cloth–object lists,
-    /// then their CCD lists), converted as they are, per `put`.
-    pub(crate) fn put_all_gpu_bytes(&mut self, b: [&[u8]; 11], put: Put) {
-        self.put_gpu_bytes([b[0], b[1], b[2], b[3], b[4]], put);
-        self.cloth_object.put_gpu_bytes([b[5], b[6], b[7]], put);
-        self.cloth_object
-            .put_ccd_gpu_bytes([b[8], b[9], b[10]], put);
+    /// then their CCD lists), converted as they are, appended to the lists.
+    pub(crate) fn append_all_gpu_bytes(&mut self, b: [&[u8]; 11]) {
+        self.append_gpu_bytes([b[0], b[1], b[2], b[3], b[4]]);
+        self.cloth_object.append_gpu_bytes([b[5], b[6], b[7]]);
+        self.cloth_object.append_ccd_gpu_bytes([b[8], b[9], b[10]]);
     }
 
     /// Empties every list and makes room for `lens` records each (readback order, as
-    /// [`Contacts::put_all_gpu_bytes`]): chunks appended after it never reallocate a list.
+    /// [`Contacts::append_all_gpu_bytes`]): chunks appended after it never reallocate a list.
     pub(crate) fn clear_for(&mut self, lens: [usize; 11]) {
         fn room<T>(v: &mut Vec<T>, n: usize) {
             v.clear();
@@ -556,19 +541,24 @@ impl Contacts {
     /// [`Self::from_gpu_bytes`] into these lists, reusing their allocations (`cloth_object` is
     /// left as it is).
     pub fn fill_from_gpu_bytes(&mut self, bytes: ListBytes<'_>) {
-        self.put_gpu_bytes(bytes, Put::Replace);
+        self.triangle_pairs.clear();
+        self.vertex_face.clear();
+        self.edge_edge.clear();
+        self.vertex_face_ccd.clear();
+        self.edge_edge_ccd.clear();
+        self.append_gpu_bytes(bytes);
     }
 
-    pub(crate) fn put_gpu_bytes(&mut self, bytes: ListBytes<'_>, put: Put) {
-        records_into(bytes[0], &mut self.triangle_pairs, put, pair);
-        records_into(bytes[1], &mut self.vertex_face, put, |c: GpuVertexFace| {
+    pub(crate) fn append_gpu_bytes(&mut self, bytes: ListBytes<'_>) {
+        records_into(bytes[0], &mut self.triangle_pairs, pair);
+        records_into(bytes[1], &mut self.vertex_face, |c: GpuVertexFace| {
             vertex_face(&c)
         });
-        records_into(bytes[2], &mut self.edge_edge, put, |c: GpuEdgeEdge| {
+        records_into(bytes[2], &mut self.edge_edge, |c: GpuEdgeEdge| {
             edge_edge(&c)
         });
-        records_into(bytes[3], &mut self.vertex_face_ccd, put, vertex_face_ccd);
-        records_into(bytes[4], &mut self.edge_edge_ccd, put, edge_edge_ccd);
+        records_into(bytes[3], &mut self.vertex_face_ccd, vertex_face_ccd);
+        records_into(bytes[4], &mut self.edge_edge_ccd, edge_edge_ccd);
     }
 
     /// Sorts every list into canonical order on the host (duplicates kept).

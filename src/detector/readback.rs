@@ -6,7 +6,7 @@ use super::phases::{DetectPhases, Stopwatch};
 use super::view::ContactsView;
 use super::Detector;
 use crate::config::{OverflowPolicy, PassMode};
-use crate::contacts::{Contacts, Put, RawContacts};
+use crate::contacts::{Contacts, RawContacts};
 use crate::error::{Error, Result};
 use crate::gpu::{finish_maps, request_maps, PendingMaps};
 use crate::sizes::Capacities;
@@ -216,7 +216,7 @@ impl Detector {
             .await;
         self.unmap_staging();
         if let Err(e) = filled {
-            contacts.put_all_gpu_bytes([&[]; LISTS], Put::Replace);
+            contacts.clear_for([0; LISTS]);
             return Err(e);
         }
         // Sorted here if the adapter cut the GPU ordering short (see canonical_order and
@@ -239,22 +239,21 @@ impl Detector {
         rest: &mut Readback,
         contacts: &mut Contacts,
     ) -> Result<()> {
-        self.last_phases.readback_chunks = rest.split.chunks as u32;
         // Room for every chunk at once: a fresh list grown chunk by chunk would reallocate and
         // copy itself several times.
         contacts.clear_for(need.map(|n| n as usize));
         for k in 0..rest.split.chunks {
-            if k > 0 && rest.split.past(k, need) {
-                break;
-            }
             if k > 0 {
+                if rest.split.past(k, need) {
+                    break;
+                }
                 let pending = std::mem::take(&mut rest.pending[k]);
                 finish_maps(device, Some(rest.submissions[k].clone()), pending).await?;
                 self.last_phases.wait += clock.lap();
             }
             let lens = rest.split.wanted(k, need);
             let views = self.staged_bytes(k, lens)?;
-            contacts.put_all_gpu_bytes(views.each_ref().map(bytes_of), Put::Append);
+            contacts.append_all_gpu_bytes(views.each_ref().map(bytes_of));
             drop(views);
             self.unmap_chunk(k);
             self.last_phases.convert += clock.lap();
@@ -289,7 +288,6 @@ impl Detector {
         };
         self.observe_visits(c.visits());
         self.last_phases.convert += clock.lap();
-        self.last_phases.readback_chunks = 1;
         ContactsView::new(self, views, c.flags & FLAG_UNORDERED == 0)
     }
 
@@ -373,6 +371,7 @@ impl Detector {
                 finish_maps(device, Some(submission.clone()), pending).await?;
                 self.last_phases.wait += clock.lap();
                 self.second_trips += 1;
+                self.last_phases.readback_chunks = 1;
                 let rest = Readback {
                     split: Split::one(need),
                     submissions: vec![submission],
@@ -380,6 +379,7 @@ impl Detector {
                 };
                 return Ok((c, need, rest));
             }
+            self.last_phases.readback_chunks = split.chunks as u32;
             let rest = Readback {
                 split,
                 submissions,

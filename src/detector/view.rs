@@ -1,9 +1,9 @@
 //! [`ContactsView`]: a frame's records read in place from the mapped readback buffers, the
 //! return of [`Detector::detect_view`].
 
-use super::readback::{bytes_of, LISTS};
+use super::readback::{bytes_of, LISTS, RECORD_BYTES};
 use super::Detector;
-use crate::contacts::{Contacts, Put};
+use crate::contacts::Contacts;
 use crate::error::{Error, Result};
 use crate::types::{
     GpuEdgeEdge, GpuEdgeEdgeCcd, GpuObstacleEdgeEdge, GpuObstacleEdgeEdgeCcd,
@@ -102,7 +102,11 @@ impl<'a> ContactsView<'a> {
     /// The records as [`Detector::detect_into`] returns them, into `contacts` (sorted here
     /// when the GPU could not order them).
     pub fn fill(&self, contacts: &mut Contacts) {
-        contacts.put_all_gpu_bytes(self.views.each_ref().map(bytes_of), Put::Replace);
+        let bytes = self.views.each_ref().map(bytes_of);
+        contacts.clear_for(std::array::from_fn(|i| {
+            bytes[i].len() / RECORD_BYTES[i] as usize
+        }));
+        contacts.append_all_gpu_bytes(bytes);
         if !self.ordered {
             contacts.sort();
         }
