@@ -1,6 +1,7 @@
 //! The records' readback split into chunks, each copied in a submission of its own, so the host
 //! converts one chunk while the GPU copies the next: at millions of records the copy over PCIe
-//! takes about as long as the conversion (H200, Newton's two sheets: 16.2 and 16.0 ms).
+//! takes about as long as the conversion (H200, Newton's two sheets in one submission: a 16.2 ms
+//! wait, of which the frame alone 5.2, then 16.0 ms converting; README).
 
 use super::readback::{Lens, RECORD_BYTES};
 
